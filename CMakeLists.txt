@@ -1,0 +1,75 @@
+cmake_minimum_required(VERSION 3.16)
+project(virtual_finishing LANGUAGES CXX)
+
+# Release with -O3 unless the caller asks for something else.
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+
+find_package(catkin REQUIRED COMPONENTS roscpp rosbag std_msgs geometry_msgs visualization_msgs rosgraph_msgs tf2_ros)
+find_package(Eigen3 REQUIRED)
+find_package(assimp REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(OpenMP REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES vf_dem
+  CATKIN_DEPENDS roscpp rosbag std_msgs geometry_msgs visualization_msgs rosgraph_msgs tf2_ros
+)
+
+# ---- ROS-free core: Eigen, assimp, yaml-cpp, OpenMP; never roscpp ----
+add_library(vf_dem
+  src/dem/bodies.cpp
+  src/dem/contact_forces.cpp
+  src/dem/integrator.cpp
+  src/dem/materials.cpp
+  src/dem/mesh.cpp
+  src/dem/mesh_grid.cpp
+  src/dem/neighbor_list.cpp
+  src/dem/scene.cpp
+  src/dem/settings.cpp
+  src/dem/simulation.cpp
+  src/dem/wall_contacts.cpp
+  src/dem/yaml_reader.cpp
+)
+target_include_directories(vf_dem PUBLIC include ${EIGEN3_INCLUDE_DIR})
+target_link_libraries(vf_dem PUBLIC yaml-cpp assimp::assimp OpenMP::OpenMP_CXX)
+target_compile_options(vf_dem PRIVATE -Wall -Wextra)
+
+# Virtual experiments (calibration tests, bowl fill), also ROS-free.
+add_library(vf_experiments
+  src/experiments/bowl_fill.cpp
+  src/experiments/drop_test.cpp
+  src/experiments/experiment.cpp
+  src/experiments/incline.cpp
+  src/experiments/pendulum.cpp
+)
+target_link_libraries(vf_experiments PUBLIC vf_dem)
+target_compile_options(vf_experiments PRIVATE -Wall -Wextra)
+
+# ---- Offline runner: runs an experiment config, writes results and a bag ----
+add_executable(vf_run src/runner/run_experiment.cpp src/runner/bag_writer.cpp)
+target_include_directories(vf_run PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(vf_run vf_experiments ${catkin_LIBRARIES})
+
+# ---- Benchmark (bench/, not a test) ----
+if(EXISTS ${PROJECT_SOURCE_DIR}/bench/bench_spheres.cpp)
+add_executable(vf_bench_spheres bench/bench_spheres.cpp)
+target_link_libraries(vf_bench_spheres vf_dem)
+endif()
+
+# ---- Tests ----
+if(CATKIN_ENABLE_TESTING)
+  set(VF_TESTS
+    test_calibration
+  )
+  foreach(t ${VF_TESTS})
+    catkin_add_gtest(${t} test/${t}.cpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    target_link_libraries(${t} vf_experiments)
+    target_compile_definitions(${t} PRIVATE VF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endforeach()
+endif()

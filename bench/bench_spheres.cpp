@@ -1,0 +1,524 @@
+// Speed benchmark of the DEM core on the case "cdf-spheres" (/work/shared/bench/CASE.md):
+// monodisperse spheres in a cylindrical wall on a flat disc that turns at 140 min^-1.
+//
+//   vf_bench_spheres [--n N ...] [--threads T ...] [--meshes DIR] [--scale S]
+//
+// For every N (default 5000 and 17000) and every thread count (default 1 and 2): fill, settle
+// 14,000 steps with the disc at rest, spin up 28,000 steps, then time 20,000 steps and report
+// particle-steps per second = N x steps / wall time of the timed phase, plus the physics check
+// quantities of CASE.md. --scale S multiplies all three step counts (0.05 for a smoke run).
+//
+// The LIGGGHTS figures printed for comparison were measured on another day (CASE.md), not in
+// this run; the ratios against them are only indicative on a shared machine.
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "virtual_finishing/dem/bodies.hpp"
+#include "virtual_finishing/dem/config_error.hpp"
+#include "virtual_finishing/dem/materials.hpp"
+#include "virtual_finishing/dem/mesh.hpp"
+#include "virtual_finishing/dem/settings.hpp"
+#include "virtual_finishing/dem/simulation.hpp"
+
+namespace fs = std::filesystem;
+using vf::dem::Vec3;
+
+namespace {
+
+// ---- The case (CASE.md); nothing here is tuned. ----
+constexpr double kDiameter = 0.011;           // m
+constexpr double kRadius = 0.5 * kDiameter;   // m
+constexpr double kDensity = 2520.0;           // kg/m^3
+constexpr double kLattice = 0.0116;           // m, simple-cubic spacing
+constexpr double kFillRadius = 0.194;         // m, lattice sites with r <= this
+constexpr double kFirstLayerZ = 0.0058;       // m
+constexpr double kJitter = 0.0002;            // m, per coordinate, uniform in [-j, j]
+constexpr double kVelocitySigma = 0.05;       // m/s, per component
+constexpr double kTimestep = 1.4e-5;          // s
+constexpr double kDiscRpm = 140.0;            // min^-1
+constexpr double kSkin = 0.25;                // of the largest diameter (0.00275 m)
+constexpr double kWallRadius = 0.200;         // m, inner radius of wall.stl
+constexpr double kDiscRadius = 0.199;         // m
+constexpr long kSettleSteps = 14000;
+constexpr long kSpinSteps = 28000;
+constexpr long kTimedSteps = 20000;
+constexpr std::uint64_t kSeed = 20261213;
+
+// LIGGGHTS 3.8 on the 2-core development machine, measured 2026-12-13 (CASE.md).
+struct SpeedRef { int n; int ranks; double median; double best; };
+constexpr SpeedRef kSpeedRef[] = {
+    {5000, 1, 3.4e6, 3.7e6}, {5000, 2, 6.1e6, 7.2e6}, {17000, 1, 3.5e6, 4.0e6}, {17000, 2, 5.7e6, 6.8e6}};
+// Flow state at the end of the timed phase (LIGGGHTS, 2 ranks); rotational KE known for 17,000 only.
+struct FlowRef { int n; double mean_speed, mean_vt, ke, ke_rot, z_max; };
+constexpr FlowRef kFlowRef[] = {{17000, 0.118, 0.105, 0.739, 0.368, 0.170}, {5000, 0.876, 0.863, 3.66, -1.0, 0.084}};
+
+const SpeedRef* speed_ref(int n, int threads) {
+  for (const SpeedRef& r : kSpeedRef)
+    if (r.n == n && r.ranks == threads) return &r;
+  return nullptr;
+}
+const FlowRef* flow_ref(int n) {
+  for (const FlowRef& r : kFlowRef)
+    if (r.n == n) return &r;
+  return nullptr;
+}
+
+// ---- Reproducible random numbers: mt19937_64 is fully specified by the standard; the
+// conversions to uniform and normal deviates are our own (the std:: distributions are not). ----
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) : g_(seed) {}
+  // Uniform in [0, 1) with 53 random bits.
+  double uniform() { return static_cast<double>(g_() >> 11) * 0x1.0p-53; }
+  double uniform(double a, double b) { return a + (b - a) * uniform(); }
+  // Standard normal by Box-Muller (both deviates of a pair are used).
+  double normal() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
+    double u1 = 0.0;
+    while (u1 <= 0.0) u1 = uniform();
+    const double u2 = uniform();
+    const double rho = std::sqrt(-2.0 * std::log(u1));
+    const double phi = 2.0 * vf::dem::kPi * u2;
+    spare_ = rho * std::sin(phi);
+    has_spare_ = true;
+    return rho * std::cos(phi);
+  }
+
+ private:
+  std::mt19937_64 g_;
+  bool has_spare_ = false;
+  double spare_ = 0.0;
+};
+
+// Lowest N sites of the simple-cubic lattice inside r <= 0.194 m: layer by layer from the
+// bottom; within the (partial) top layer the sites nearest the axis first (ties by j, then i).
+std::vector<Vec3> lattice_sites(int n) {
+  struct Site { int i, j; double r2; };
+  std::vector<Site> layer;
+  const int m = static_cast<int>(std::floor(kFillRadius / kLattice)) + 1;
+  for (int j = -m; j <= m; ++j)
+    for (int i = -m; i <= m; ++i) {
+      const double x = i * kLattice, y = j * kLattice;
+      const double r2 = x * x + y * y;
+      if (r2 <= kFillRadius * kFillRadius * (1.0 + 1e-12)) layer.push_back({i, j, r2});
+    }
+  std::sort(layer.begin(), layer.end(), [](const Site& a, const Site& b) {
+    if (a.r2 != b.r2) return a.r2 < b.r2;
+    return a.j != b.j ? a.j < b.j : a.i < b.i;
+  });
+  std::vector<Vec3> sites;
+  sites.reserve(n);
+  for (int k = 0; static_cast<int>(sites.size()) < n; ++k) {
+    std::vector<Site> part(layer.begin(), layer.begin() + std::min<std::size_t>(layer.size(), n - sites.size()));
+    // Store each layer in lattice order (j, i) so that neighbours stay near in memory.
+    std::sort(part.begin(), part.end(), [](const Site& a, const Site& b) { return a.j != b.j ? a.j < b.j : a.i < b.i; });
+    for (const Site& s : part) sites.emplace_back(s.i * kLattice, s.j * kLattice, kFirstLayerZ + k * kLattice);
+  }
+  return sites;
+}
+
+int sites_per_layer() {
+  int count = 0;
+  const int m = static_cast<int>(std::floor(kFillRadius / kLattice)) + 1;
+  for (int j = -m; j <= m; ++j)
+    for (int i = -m; i <= m; ++i) {
+      const double x = i * kLattice, y = j * kLattice;
+      if (x * x + y * y <= kFillRadius * kFillRadius * (1.0 + 1e-12)) ++count;
+    }
+  return count;
+}
+
+// ---- Where the meshes are ----
+bool is_repo_root(const fs::path& p) {
+  std::ifstream f(p / "package.xml");
+  if (!f) return false;
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str().find("<name>virtual_finishing</name>") != std::string::npos;
+}
+
+fs::path find_repo_root_from(fs::path p) {
+  std::error_code ec;
+  p = fs::weakly_canonical(p, ec);
+  for (; !p.empty(); p = p.parent_path()) {
+    if (is_repo_root(p)) return p;
+    if (p == p.root_path()) break;
+  }
+  return {};
+}
+
+// --meshes DIR, else ../shared/bench/meshes relative to the repository root, which is found
+// from the working directory upwards, then from the executable's directory upwards.
+fs::path find_mesh_dir(const std::string& given, std::string& tried) {
+  if (!given.empty()) {
+    tried = given;
+    return given;
+  }
+  std::vector<fs::path> roots;
+  std::error_code ec;
+  const fs::path from_cwd = find_repo_root_from(fs::current_path(ec));
+  if (!from_cwd.empty()) roots.push_back(from_cwd);
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path from_exe = find_repo_root_from(exe.parent_path());
+    if (!from_exe.empty() && (roots.empty() || roots[0] != from_exe)) roots.push_back(from_exe);
+  }
+  for (const fs::path& r : roots) {
+    const fs::path d = r.parent_path() / "shared" / "bench" / "meshes";
+    tried += (tried.empty() ? "" : ", ") + d.string();
+    if (fs::exists(d / "wall.stl") && fs::exists(d / "disc.stl")) return d;
+  }
+  if (roots.empty())
+    tried = "(no virtual_finishing repository root found above the working directory or the executable)";
+  return {};
+}
+
+// ---- One run ----
+struct Result {
+  int n = 0;
+  int threads = 0;
+  bool ok = false;
+  std::string error;
+  long timed_steps = 0;
+  double settle_s = 0.0, spin_s = 0.0, timed_s = 0.0;
+  double rate = 0.0;            // particle-steps/s, timed phase
+  int rebuilds_timed = 0;       // neighbour-list rebuilds in the timed phase
+  double mean_speed = 0.0, mean_vt = 0.0, ke = 0.0, ke_rot = 0.0, z_max = 0.0, z_com = 0.0;
+  double z_min = 0.0, r_max = 0.0;            // sphere centres
+  double wall_overlap_max = 0.0, disc_overlap_max = 0.0;  // m
+  int below_disc = 0, outside_wall = 0;       // spheres that got through a mesh
+  int sphere_contacts = 0;
+};
+
+struct Options {
+  std::vector<int> n;
+  std::vector<int> threads;
+  std::string meshes;
+  double scale = 1.0;
+};
+
+// The 1-minute load average: on a 2-core machine other jobs spoil the 2-thread figures.
+std::string load_average() {
+  std::ifstream f("/proc/loadavg");
+  std::string one;
+  if (!(f >> one)) return "?";
+  return one;
+}
+
+long scaled(long steps, double scale) { return std::max(1L, std::lround(steps * scale)); }
+
+void measure_state(const vf::dem::Simulation& sim, int disc, int wall, Result& r) {
+  const auto& b = sim.bodies();
+  const auto& s = sim.spheres();
+  const int nb = b.size();
+  double sum_v = 0.0, sum_vt = 0.0, ke_rot = 0.0, sum_mz = 0.0, sum_m = 0.0;
+  r.z_max = -1e300;
+  r.z_min = 1e300;
+  r.r_max = 0.0;
+  for (int i = 0; i < nb; ++i) {
+    const Vec3& x = b.position[i];
+    const Vec3& v = b.velocity[i];
+    sum_v += v.norm();
+    const double rho = std::hypot(x.x(), x.y());
+    // Azimuthal velocity, positive in the sense the disc turns (+z, right hand).
+    if (rho > 0.0) sum_vt += (-x.y() * v.x() + x.x() * v.y()) / rho;
+    const Vec3& w = b.angular_velocity[i];
+    ke_rot += 0.5 * b.inertia[i].x() * w.squaredNorm();  // spheres: isotropic inertia
+    sum_mz += b.mass[i] * x.z();
+    sum_m += b.mass[i];
+    r.z_max = std::max(r.z_max, x.z());
+    r.z_min = std::min(r.z_min, x.z());
+    r.r_max = std::max(r.r_max, rho);
+    if (x.z() < 0.0) ++r.below_disc;
+    if (rho > kWallRadius) ++r.outside_wall;
+  }
+  r.mean_speed = sum_v / nb;
+  r.mean_vt = sum_vt / nb;
+  r.ke = sim.kinetic_energy();
+  r.ke_rot = ke_rot;
+  r.z_com = sum_mz / sum_m;
+  for (int i = 0; i < s.size(); ++i)
+    for (int k = 0; k < sim.wall_contact_count(i); ++k) {
+      const auto& c = sim.wall_contact(i, k);
+      if (c.mesh == disc) r.disc_overlap_max = std::max(r.disc_overlap_max, c.overlap);
+      if (c.mesh == wall) r.wall_overlap_max = std::max(r.wall_overlap_max, c.overlap);
+    }
+  r.sphere_contacts = sim.sphere_contact_count();
+}
+
+Result run_case(int n, int threads, const fs::path& mesh_dir, double scale) {
+  Result r;
+  r.n = n;
+  r.threads = threads;
+  const long n_settle = scaled(kSettleSteps, scale), n_spin = scaled(kSpinSteps, scale),
+             n_timed = scaled(kTimedSteps, scale);
+  r.timed_steps = n_timed;
+  try {
+    omp_set_num_threads(threads);
+
+    vf::dem::MaterialTable materials;
+    // Elastic constants are not used: every pair has an explicit stiffness (CASE.md).
+    const int media = materials.add({"media", kDensity, 6.0e10, 0.25});
+    const int pu = materials.add({"polyurethane", 1200.0, 2.5e7, 0.45});
+    materials.set_pair(media, media, {0.41, 0.72, 0.0, 4.4e5});
+    materials.set_pair(media, pu, {0.93, 0.76, 0.0, 1379.0});
+    materials.set_pair(pu, pu, {0.5, 0.5, 0.0, 0.0});  // never used (both walls are meshes)
+
+    vf::dem::Settings settings;
+    settings.timestep = kTimestep;
+    settings.threads = threads;
+    settings.gravity = Vec3(0.0, 0.0, -9.81);
+    settings.skin = kSkin;
+
+    vf::dem::Simulation sim(materials, settings);
+
+    Rng rng(kSeed);
+    const std::vector<Vec3> sites = lattice_sites(n);
+    for (const Vec3& site : sites) {
+      const Vec3 jitter(rng.uniform(-kJitter, kJitter), rng.uniform(-kJitter, kJitter), rng.uniform(-kJitter, kJitter));
+      vf::dem::BodySpec spec = vf::dem::solid_sphere(kRadius, kDensity, media, site + jitter);
+      spec.velocity = Vec3(rng.normal(), rng.normal(), rng.normal()) * kVelocitySigma;
+      sim.add_body(spec);
+    }
+
+    const vf::dem::TriangleMesh wall_mesh = vf::dem::load_stl((mesh_dir / "wall.stl").string(), vf::dem::MeshTransform{});
+    const vf::dem::TriangleMesh disc_mesh = vf::dem::load_stl((mesh_dir / "disc.stl").string(), vf::dem::MeshTransform{});
+    const int wall = sim.add_wall(wall_mesh, pu);  // at rest
+    vf::dem::MeshMotion spin;
+    spin.kind = vf::dem::MeshMotion::Kind::Rotation;
+    spin.axis_point = Vec3::Zero();
+    spin.axis = Vec3::UnitZ();
+    spin.speed_rpm = kDiscRpm;
+    spin.start_time = n_settle * kTimestep;  // at rest while settling
+    const int disc = sim.add_wall(disc_mesh, pu, spin);
+
+    sim.initialize();
+    std::printf("  N = %d, %d thread(s) (omp max %d): dt = %.4g s (critical %.4g s, %s); %d + %d triangles; "
+                "load average %s\n",
+                n, threads, omp_get_max_threads(), sim.timestep(), sim.timestep_limit().timestep,
+                sim.timestep_limit().pair.c_str(), wall_mesh.size(), disc_mesh.size(), load_average().c_str());
+    std::fflush(stdout);
+
+    using clock = std::chrono::steady_clock;
+    auto seconds = [](clock::time_point a, clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+
+    auto t0 = clock::now();
+    for (long k = 0; k < n_settle; ++k) sim.step();
+    auto t1 = clock::now();
+    r.settle_s = seconds(t0, t1);
+    std::printf("    settle  %6ld steps  %8.2f s  (%.3g particle-steps/s, not timed)\n", n_settle, r.settle_s,
+                n * double(n_settle) / r.settle_s);
+    std::fflush(stdout);
+
+    t0 = clock::now();
+    for (long k = 0; k < n_spin; ++k) sim.step();
+    t1 = clock::now();
+    r.spin_s = seconds(t0, t1);
+    std::printf("    spin-up %6ld steps  %8.2f s  (%.3g particle-steps/s, not timed)\n", n_spin, r.spin_s,
+                n * double(n_spin) / r.spin_s);
+    std::fflush(stdout);
+
+    const int rebuilds0 = sim.neighbors().rebuild_count();
+    t0 = clock::now();
+    for (long k = 0; k < n_timed; ++k) sim.step();
+    t1 = clock::now();
+    r.timed_s = seconds(t0, t1);
+    r.rebuilds_timed = sim.neighbors().rebuild_count() - rebuilds0;
+    r.rate = n * double(n_timed) / r.timed_s;
+    std::printf("    TIMED   %6ld steps  %8.2f s  -> %.3g particle-steps/s (%d neighbour rebuilds, every %.1f steps; "
+                "load average %s)\n",
+                n_timed, r.timed_s, r.rate, r.rebuilds_timed,
+                r.rebuilds_timed > 0 ? double(n_timed) / r.rebuilds_timed : 0.0, load_average().c_str());
+
+    measure_state(sim, disc, wall, r);
+    std::printf("    state at t = %.4f s: mean speed %.4f m/s, mean tangential %.4f m/s, KE %.4g J (rot %.4g J), "
+                "z_max %.4f m, z_com %.4f m\n",
+                sim.time(), r.mean_speed, r.mean_vt, r.ke, r.ke_rot, r.z_max, r.z_com);
+    std::printf("    sanity: centre z_min %.4f m, centre r_max %.4f m (+ radius = %.4f m; wall at %.3f m, disc edge %.3f m), "
+                "below disc %d, outside wall %d, max overlap disc %.3f mm / wall %.3f mm, %d sphere contacts\n",
+                r.z_min, r.r_max, r.r_max + kRadius, kWallRadius, kDiscRadius, r.below_disc, r.outside_wall,
+                1e3 * r.disc_overlap_max, 1e3 * r.wall_overlap_max, r.sphere_contacts);
+    std::fflush(stdout);
+    r.ok = true;
+  } catch (const vf::dem::InstabilityError& e) {
+    r.error = std::string("InstabilityError: ") + e.what();
+  } catch (const vf::dem::ConfigError& e) {
+    r.error = std::string("ConfigError: ") + e.what();
+  } catch (const std::exception& e) {
+    r.error = std::string("error: ") + e.what();
+  }
+  if (!r.ok) {
+    std::printf("    FAILED: %s\n", r.error.c_str());
+    std::fflush(stdout);
+  }
+  return r;
+}
+
+[[noreturn]] void usage(int code) {
+  std::printf(
+      "usage: vf_bench_spheres [--n N ...] [--threads T ...] [--meshes DIR] [--scale S]\n"
+      "  --n N        sphere count (repeatable, or a comma list; default 5000 17000)\n"
+      "  --threads T  OpenMP threads (repeatable, or a comma list; default 1 2)\n"
+      "  --meshes DIR directory with wall.stl and disc.stl\n"
+      "               (default: ../shared/bench/meshes relative to the repository root)\n"
+      "  --scale S    multiplies the settle/spin-up/timed step counts 14000/28000/20000 (default 1)\n");
+  std::exit(code);
+}
+
+// Values after a flag: "--n 5000 17000", "--n 5000 --n 17000" and "--n 5000,17000" all work.
+void take_ints(int argc, char** argv, int& i, std::vector<int>& out, const char* flag) {
+  bool any = false;
+  while (i + 1 < argc && argv[i + 1][0] != '-') {
+    std::stringstream s(argv[++i]);
+    std::string item;
+    while (std::getline(s, item, ',')) {
+      if (item.empty()) continue;
+      char* end = nullptr;
+      const long v = std::strtol(item.c_str(), &end, 10);
+      if (*end != '\0' || v <= 0) {
+        std::fprintf(stderr, "vf_bench_spheres: %s needs positive integers, got '%s'\n", flag, item.c_str());
+        std::exit(2);
+      }
+      out.push_back(static_cast<int>(v));
+      any = true;
+    }
+  }
+  if (!any) {
+    std::fprintf(stderr, "vf_bench_spheres: %s needs a value\n", flag);
+    std::exit(2);
+  }
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--n") {
+      take_ints(argc, argv, i, o.n, "--n");
+    } else if (a == "--threads") {
+      take_ints(argc, argv, i, o.threads, "--threads");
+    } else if (a == "--meshes") {
+      if (i + 1 >= argc) usage(2);
+      o.meshes = argv[++i];
+    } else if (a == "--scale") {
+      if (i + 1 >= argc) usage(2);
+      char* end = nullptr;
+      o.scale = std::strtod(argv[++i], &end);
+      if (*end != '\0' || !(o.scale > 0.0)) {
+        std::fprintf(stderr, "vf_bench_spheres: --scale needs a number > 0, got '%s'\n", argv[i]);
+        std::exit(2);
+      }
+    } else if (a == "-h" || a == "--help") {
+      usage(0);
+    } else {
+      std::fprintf(stderr, "vf_bench_spheres: unknown argument '%s'\n", a.c_str());
+      usage(2);
+    }
+  }
+  if (o.n.empty()) o.n = {5000, 17000};
+  if (o.threads.empty()) o.threads = {1, 2};
+  return o;
+}
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options opt = parse(argc, argv);
+
+  std::string tried;
+  const fs::path mesh_dir = find_mesh_dir(opt.meshes, tried);
+  if (mesh_dir.empty() || !fs::exists(mesh_dir / "wall.stl") || !fs::exists(mesh_dir / "disc.stl")) {
+    std::fprintf(stderr,
+                 "vf_bench_spheres: the benchmark meshes wall.stl and disc.stl were not found (looked in: %s).\n"
+                 "  They belong to the case /work/shared/bench (CASE.md); pass --meshes DIR, or run from inside the\n"
+                 "  repository with the shared directory next to it (<repo>/../shared/bench/meshes).\n",
+                 tried.c_str());
+    return 2;
+  }
+
+  const int per_layer = sites_per_layer();
+  for (int n : opt.n)
+    if (n > per_layer * 25) {  // 25 layers reach z = 0.29 m of the 0.3 m wall
+      std::fprintf(stderr, "vf_bench_spheres: N = %d does not fit in the wall (%d sites per layer)\n", n, per_layer);
+      return 2;
+    }
+
+  const long n_settle = scaled(kSettleSteps, opt.scale), n_spin = scaled(kSpinSteps, opt.scale),
+             n_timed = scaled(kTimedSteps, opt.scale);
+  std::printf("vf_bench_spheres: case cdf-spheres (CASE.md), meshes %s\n", mesh_dir.string().c_str());
+  std::printf("  d = %.0f mm, rho = %.0f kg/m^3, dt = %.3g s, disc %.0f min^-1, skin %.2f d; %d lattice sites per layer\n",
+              kDiameter * 1e3, kDensity, kTimestep, kDiscRpm, kSkin, per_layer);
+  std::printf("  steps: settle %ld, spin-up %ld, timed %ld (scale %g)%s\n", n_settle, n_spin, n_timed, opt.scale,
+              opt.scale == 1.0 ? "" : "  -- NOT the full protocol: flow state not comparable to the reference");
+  std::printf("  cores online: %d, omp_get_num_procs %d\n\n", static_cast<int>(std::thread::hardware_concurrency()),
+              omp_get_num_procs());
+  std::fflush(stdout);
+
+  std::vector<Result> results;
+  for (int n : opt.n)
+    for (int t : opt.threads) results.push_back(run_case(n, t, mesh_dir, opt.scale));
+
+  std::printf("\n=== vf_bench_spheres summary (timed phase: %ld steps; scale %g) ===\n", n_timed, opt.scale);
+  std::printf("%7s %3s %9s %12s | %12s %8s | %7s %7s %8s %8s %7s %7s | %7s %7s\n", "N", "thr", "wall_s",
+              "p-steps/s", "LIGGGHTS med", "ratio", "v_mean", "v_tang", "KE_J", "KErot_J", "z_max", "z_com",
+              "z_min", "r_max");
+  for (const Result& r : results) {
+    if (!r.ok) {
+      std::printf("%7d %3d  FAILED: %s\n", r.n, r.threads, r.error.substr(0, 100).c_str());
+      continue;
+    }
+    const SpeedRef* ref = speed_ref(r.n, r.threads);
+    std::printf("%7d %3d %9.2f %12.3e | %12s %8s | %7.4f %7.4f %8.4f %8.4f %7.4f %7.4f | %7.4f %7.4f\n", r.n, r.threads,
+                r.timed_s, r.rate, ref ? fmt("%.2e", ref->median).c_str() : "-",
+                ref ? fmt("%.3f", r.rate / ref->median).c_str() : "-", r.mean_speed, r.mean_vt, r.ke, r.ke_rot,
+                r.z_max, r.z_com, r.z_min, r.r_max);
+  }
+  std::printf("  ratio = this run / LIGGGHTS 3.8 median measured on ANOTHER DAY (2026-12-13, CASE.md), not in this run;\n"
+              "  the LIGGGHTS loop times on this shared 2-core machine spread up to 40 %%. LIGGGHTS medians (best):\n");
+  for (const SpeedRef& s : kSpeedRef)
+    std::printf("    N = %5d, %d rank(s): %.2e (%.2e) particle-steps/s\n", s.n, s.ranks, s.median, s.best);
+  std::printf("  LIGGGHTS flow state at the end of the timed phase (2 ranks; full protocol only; check: within 10 %%):\n");
+  for (const FlowRef& f : kFlowRef) {
+    std::printf("    N = %5d: v_mean %.3f, v_tang %.3f m/s, KE %.3f J", f.n, f.mean_speed, f.mean_vt, f.ke);
+    if (f.ke_rot >= 0.0) std::printf(" (rot %.3f J)", f.ke_rot);
+    std::printf(", z_max %.3f m\n", f.z_max);
+  }
+  for (const Result& r : results) {
+    const FlowRef* f = flow_ref(r.n);
+    if (!r.ok || !f) continue;
+    std::printf("    this run N = %5d, %d thr: v_mean %.3f, v_tang %.3f, KE %.3f, z_max %.3f  (/ LIGGGHTS: %.2f %.2f %.2f %.2f)%s\n",
+                r.n, r.threads, r.mean_speed, r.mean_vt, r.ke, r.z_max, r.mean_speed / f->mean_speed,
+                r.mean_vt / f->mean_vt, r.ke / f->ke, r.z_max / f->z_max,
+                opt.scale == 1.0 ? "" : "  [scaled run: not comparable]");
+  }
+  std::printf("  z_max, z_com, z_min, r_max: sphere centres (m); wall r = %.3f m, disc r = %.3f m, sphere r = %.4f m\n",
+              kWallRadius, kDiscRadius, kRadius);
+
+  bool all_ok = true;
+  for (const Result& r : results) all_ok = all_ok && r.ok;
+  return all_ok ? 0 : 1;
+}

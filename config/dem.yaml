@@ -1,0 +1,10 @@
+# DEM engine settings (SPEC section 5). Every key is optional; the value shown is the default.
+stiffness_factor: 1.0e-3     # f_k, -, > 0: k_i = f_k E_i L_i (1e-3 is the study's smallest stable value)
+timestep: 0.0                # s, >= 0: 0 = timestep_fraction x critical (2 pi sqrt(m*/k_n)/20); larger than critical is refused
+timestep_fraction: 1.0       # -, (0.001, 1]: share of the critical timestep used when timestep is 0
+gravity: [0.0, 0.0, -9.81]   # m/s^2, world frame (z up, REP 103)
+skin: 0.25                   # -, [0.01, 2]: neighbour-list skin as a fraction of the largest sphere diameter
+max_speed: 50.0              # m/s, > 0: a faster body stops the run as unstable
+max_overlap_fraction: 0.5    # -, [0.01, 1]: an overlap above this share of a sphere diameter stops the run
+mesh_merge_angle_deg: 15.0   # deg, [0, 60]: wall contacts of one sphere whose normals differ less are one contact
+threads: 0                   # -, [0, 256]: OpenMP threads, 0 = all cores (results are identical for a fixed count)

@@ -1,0 +1,62 @@
+// Sphere-sphere broad phase: a uniform cell grid and a half neighbour list with a skin.
+// The list is rebuilt when any sphere has moved more than half the skin since the last build;
+// the tangential history of pairs in contact is carried over to the new list.
+#pragma once
+
+#include <vector>
+
+#include "virtual_finishing/dem/bodies.hpp"
+
+namespace vf::dem {
+
+// History of one sphere-sphere pair, kept while the spheres touch.
+struct PairHistory {
+  Vec3 spring = Vec3::Zero();   // m, accumulated tangential displacement
+  double overlap = 0.0;         // m, overlap at the previous step (0: not touching)
+  double normal_force = 0.0;    // N, F_n at the previous step
+  double start_time = 0.0;      // s
+  double work_loading = 0.0;    // J
+  double work_total = 0.0;      // J
+  double peak_force = 0.0;      // N
+  bool touching = false;
+};
+
+class NeighborList {
+ public:
+  // Rebuilds the pairs (i < j, different bodies, not both fixed) closer than r_i + r_j + skin.
+  void build(const SphereStore& spheres, const BodyStore& bodies, double skin);
+  // True when some sphere moved more than half the skin since the last build.
+  bool needs_rebuild(const SphereStore& spheres) const;
+
+  int rows() const { return static_cast<int>(row_start_.size()) - 1; }
+  int pairs() const { return static_cast<int>(partner_.size()); }
+  int rebuild_count() const { return rebuilds_; }
+
+  // Pairs of sphere i as first member: indices [row_start(i), row_start(i+1)).
+  int row_start(int i) const { return row_start_[i]; }
+  int partner(int k) const { return partner_[k]; }
+  // Pairs in which sphere j is the second member (for gathering reaction forces).
+  int reverse_start(int j) const { return reverse_start_[j]; }
+  int reverse_pair(int k) const { return reverse_pair_[k]; }
+  int first_of(int k) const { return first_[k]; }
+
+  PairHistory& history(int k) { return history_[k]; }
+  const PairHistory& history(int k) const { return history_[k]; }
+
+ private:
+  bool rows_match(int n) const;
+
+  double skin_ = 0.0;
+  int rebuilds_ = 0;
+  std::vector<Vec3> built_at_;
+  std::vector<int> row_start_{0};
+  std::vector<int> partner_;
+  std::vector<int> first_;
+  std::vector<int> reverse_start_;
+  std::vector<int> reverse_pair_;
+  std::vector<PairHistory> history_;
+  // Scratch reused between builds.
+  std::vector<int> cell_of_, cell_start_, cell_items_;
+};
+
+}  // namespace vf::dem

@@ -1,0 +1,29 @@
+// Engine settings (config/dem.yaml). Defaults documented there; validated at load.
+#pragma once
+
+#include <string>
+
+#include "virtual_finishing/dem/types.hpp"
+
+namespace vf::dem {
+
+struct Settings {
+  double stiffness_factor = 1.0e-3;   // f_k, -
+  double timestep = 0.0;              // s; 0 = timestep_fraction x the critical timestep of SPEC section 5
+  double timestep_fraction = 1.0;     // -, (0, 1]; used when timestep = 0
+  Vec3 gravity = Vec3(0.0, 0.0, -9.81);  // m/s^2
+  double skin = 0.25;                 // neighbour-list skin as a fraction of the largest sphere diameter
+  double max_speed = 50.0;            // m/s; a faster body stops the run
+  double max_overlap_fraction = 0.5;  // of the smaller sphere diameter; more stops the run
+  double mesh_merge_angle_deg = 15.0; // wall contacts of one sphere closer in normal are one contact
+  int threads = 0;                    // OpenMP threads, 0 = all cores
+};
+
+class YamlReader;
+
+// Reads the keys of a `dem:` map; unknown or out-of-range keys are refused with a message
+// naming the file and the key. Missing keys keep the values in `base`.
+Settings parse_settings(const YamlReader& reader, Settings base = Settings());
+Settings load_settings(const std::string& yaml_path, const Settings& base = Settings());
+
+}  // namespace vf::dem

@@ -1,0 +1,131 @@
+// The DEM engine: bodies made of spheres, triangle-mesh walls, the contact law of SPEC
+// section 5, velocity Verlet integration, and the contact record stream.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "virtual_finishing/dem/bodies.hpp"
+#include "virtual_finishing/dem/contact_law.hpp"
+#include "virtual_finishing/dem/contact_records.hpp"
+#include "virtual_finishing/dem/materials.hpp"
+#include "virtual_finishing/dem/neighbor_list.hpp"
+#include "virtual_finishing/dem/settings.hpp"
+#include "virtual_finishing/dem/wall_contacts.hpp"
+
+namespace vf::dem {
+
+// A body held at a fixed distance from a fixed point (a pendulum string).
+struct DistanceConstraint {
+  int body;
+  Vec3 pivot;      // m, world
+  double length;   // m
+};
+
+// The pair that sets the critical timestep.
+struct TimestepLimit {
+  double timestep = 0.0;      // s, 2 pi sqrt(m*/k_n) / 20
+  std::string pair;           // e.g. "ceramic-polyurethane (sphere-wall)"
+};
+
+class Simulation {
+ public:
+  Simulation(MaterialTable materials, Settings settings);
+
+  int add_body(const BodySpec& spec);
+  int add_wall(TriangleMesh mesh, int material, MeshMotion motion = {});
+  void add_constraint(const DistanceConstraint& c) { constraints_.push_back(c); }
+  void add_observer(ContactObserver* observer) { observers_.push_back(observer); }
+  void watch_body(int b) { body_watched_[b] = 1; watching_ = true; }
+  void watch_wall(int w) { walls_[w].watched = true; watching_ = true; }
+
+  // Call after all bodies and walls are added. Fixes the timestep: the configured one, which
+  // must not exceed the critical one (ConfigError otherwise), or the critical one.
+  void initialize();
+  TimestepLimit critical_timestep() const;
+  double timestep() const { return dt_; }
+  // The limit found by initialize() (the pair that sets it, and its value).
+  const TimestepLimit& timestep_limit() const { return limit_; }
+
+  void step();
+  void run_until(double t_end);
+  void set_gravity(const Vec3& g) { settings_.gravity = g; }
+
+  double time() const { return time_; }
+  long steps() const { return steps_; }
+  const Settings& settings() const { return settings_; }
+  const MaterialTable& materials() const { return materials_; }
+  const BodyStore& bodies() const { return bodies_; }
+  BodyStore& bodies() { return bodies_; }
+  const SphereStore& spheres() const { return spheres_; }
+  const std::vector<Wall>& walls() const { return walls_; }
+  const NeighborList& neighbors() const { return neighbors_; }
+
+  // Active contacts of every sphere with every wall (slots per sphere).
+  int wall_contact_count(int sphere) const { return wall_count_[sphere]; }
+  const WallContact& wall_contact(int sphere, int k) const { return wall_slots_[sphere * kMaxWallContacts + k]; }
+  // Total force (N) that the spheres exert on wall w this step.
+  Vec3 wall_load(int w) const;
+  // Number of sphere-sphere pairs in contact this step.
+  int sphere_contact_count() const;
+
+  // Kinetic energy (J): translational + rotational.
+  double kinetic_energy() const;
+  // Elastic energy (J) stored in normal and tangential springs.
+  double elastic_energy() const;
+
+  static constexpr int kMaxWallContacts = 6;
+
+ private:
+  void update_sphere_positions();
+  void compute_forces();
+  void sphere_sphere_forces();
+  void sphere_wall_forces();
+  void gather_body_forces();
+  void kick(double half_dt);
+  void drift();
+  void apply_constraints_position();
+  void apply_constraints_velocity();
+  void check_stability();
+  void notify_observers();
+  bool watched_pair(int sa, int sb) const;
+  bool watched_wall_contact(int s, int wall) const;
+  ContactState pair_state(int k) const;
+  ContactState wall_state(int s, const WallContact& c) const;
+  ContactCoefficients pair_coefficients(int sa, int sb) const;
+  ContactCoefficients wall_coefficients(int s, int material) const;
+
+  MaterialTable materials_;
+  Settings settings_;
+  BodyStore bodies_;
+  SphereStore spheres_;
+  std::vector<Wall> walls_;
+  std::vector<DistanceConstraint> constraints_;
+  NeighborList neighbors_;
+  std::vector<ContactObserver*> observers_;
+  std::vector<unsigned char> body_watched_;
+  bool watching_ = false;
+
+  // Per-pair results of the force loop, gathered onto spheres without atomics.
+  std::vector<Vec3> pair_force_;    // on the first sphere
+  std::vector<Vec3> pair_point_;
+  std::vector<WallPose> wall_poses_;  // this step's pose of every wall
+  TimestepLimit limit_;
+  // Wall contacts: kMaxWallContacts slots per sphere.
+  std::vector<WallContact> wall_slots_;
+  std::vector<int> wall_count_;
+  // Contacts that ended this step (only for watched bodies/walls), and active ones.
+  std::vector<ContactRecord> ended_;
+  std::vector<ContactState> active_;
+  std::vector<std::vector<ContactRecord>> ended_per_sphere_;
+  // Worst overlap / diameter this step, for the stability check.
+  double worst_overlap_ratio_ = 0.0;
+
+  double dt_ = 0.0;
+  double time_ = 0.0;
+  long steps_ = 0;
+  double max_radius_ = 0.0;
+  bool initialized_ = false;
+};
+
+}  // namespace vf::dem

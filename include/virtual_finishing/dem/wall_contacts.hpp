@@ -1,0 +1,71 @@
+// Sphere-wall contacts: narrow phase against triangle meshes with one contact per touched
+// surface patch (no double counting over shared edges and vertices), and their history.
+#pragma once
+
+#include <vector>
+
+#include "virtual_finishing/dem/mesh.hpp"
+#include "virtual_finishing/dem/mesh_grid.hpp"
+
+namespace vf::dem {
+
+// A wall as the engine uses it: geometry in its reference frame, grid, material, motion.
+struct Wall {
+  TriangleMesh mesh;
+  MeshGrid grid;
+  int material = 0;
+  MeshMotion motion;
+  bool watched = false;          // contacts with it go to the observers
+};
+
+// One contact of a sphere with a wall, with the history that survives from step to step.
+struct WallContact {
+  int mesh = -1;
+  int triangle = -1;
+  int wall_material = 0;
+  Vec3 normal = Vec3::Zero();    // unit, world, from the wall to the sphere centre
+  Vec3 point = Vec3::Zero();     // m, world, on the wall surface
+  double overlap = 0.0;          // m
+  Vec3 spring = Vec3::Zero();    // m, accumulated tangential displacement
+  Vec3 force = Vec3::Zero();     // N, on the sphere
+  double normal_force = 0.0;     // N
+  double overlap_rate = 0.0;     // m/s
+  Vec3 slip_velocity = Vec3::Zero();  // m/s
+  double start_time = 0.0;       // s
+  double work_loading = 0.0;     // J
+  double work_total = 0.0;       // J
+  double peak_force = 0.0;       // N
+};
+
+// Where a wall is at one instant: the rotation from its reference frame, and its velocity.
+struct WallPose {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // reference frame -> world
+  Vec3 axis_point = Vec3::Zero();                          // m
+  Vec3 omega = Vec3::Zero();                               // rad/s
+  bool moved = false;                                      // rotation is not the identity
+
+  static WallPose at(const MeshMotion& motion, double t);
+  Vec3 to_reference(const Vec3& p) const {
+    return moved ? Vec3(rotation.transpose() * (p - axis_point) + axis_point) : p;
+  }
+  Vec3 to_world(const Vec3& p) const { return moved ? Vec3(rotation * (p - axis_point) + axis_point) : p; }
+  Vec3 surface_velocity(const Vec3& p) const { return omega.cross(p - axis_point); }
+};
+
+// Candidate contact geometry found by the narrow phase (in world coordinates).
+struct WallHit {
+  int triangle;
+  Vec3 point;      // closest point on the triangle
+  Vec3 normal;     // from the point towards the sphere centre
+  double overlap;  // m
+};
+
+// Finds the contacts of a sphere (centre c, radius r, world) with one wall in its pose, one per
+// surface patch: hits are taken deepest first, and a hit is dropped when its normal is within
+// the merge angle of an accepted one or its point does not stand out of an accepted contact's
+// tangent plane (a ghost contact at an edge or vertex of a flat or gently curved surface).
+// Writes at most `max_hits` hits and returns their number.
+int find_wall_hits(const Wall& wall, const WallPose& pose, const Vec3& c, double r, double cos_merge,
+                   WallHit* hits, int max_hits);
+
+}  // namespace vf::dem

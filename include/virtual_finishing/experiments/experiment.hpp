@@ -1,0 +1,62 @@
+// Virtual experiments: an experiment config (config/experiments/*.yaml) names its type, the
+// materials and engine settings, and its own parameters; running it prints and writes the
+// measured quantities next to the configured ones.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "virtual_finishing/dem/materials.hpp"
+#include "virtual_finishing/dem/settings.hpp"
+#include "virtual_finishing/dem/simulation.hpp"
+#include "virtual_finishing/dem/yaml_reader.hpp"
+
+namespace vf::experiments {
+
+// One measured quantity against the value the configuration put in.
+struct Measurement {
+  std::string label;       // e.g. "ceramic on steel, h0 = 0.1 m"
+  std::string quantity;    // e.g. "restitution"
+  double configured = 0.0;
+  double measured = 0.0;
+  double relative_error() const { return (measured - configured) / configured; }
+};
+
+struct ExperimentResult {
+  std::string experiment;               // type, e.g. "drop_test"
+  std::vector<Measurement> measurements;
+  std::vector<std::string> files;       // what was written
+  std::vector<std::string> notes;       // lines for the person reading the result
+};
+
+// Receives the state of a running simulation at a fixed period of simulated time
+// (the offline runner writes it to a bag; the core knows nothing of ROS).
+class FrameSink {
+ public:
+  virtual ~FrameSink() = default;
+  virtual void write(const dem::Simulation& sim) = 0;
+};
+
+// What every experiment gets: its own config section, materials, settings, output folder.
+struct ExperimentInput {
+  dem::YamlReader params;        // the section named after the experiment type
+  dem::MaterialTable materials;
+  dem::Settings settings;
+  std::string output_dir;        // empty: write no files
+  FrameSink* sink = nullptr;
+  double sink_period = 0.02;     // s of simulated time between frames
+};
+
+// Reads the config, runs the experiment it names, writes results.csv and summary.txt.
+ExperimentResult run_experiment(const std::string& config_path, const std::string& output_dir,
+                                FrameSink* sink = nullptr);
+
+ExperimentResult run_drop_test(const ExperimentInput& in);
+ExperimentResult run_incline(const ExperimentInput& in);
+ExperimentResult run_pendulum(const ExperimentInput& in);
+ExperimentResult run_bowl_fill(const ExperimentInput& in);
+
+// "label  quantity  configured  measured  error" lines, for the terminal and summary.txt.
+std::string format_result(const ExperimentResult& r);
+
+}  // namespace vf::experiments

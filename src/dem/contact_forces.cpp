@@ -1,0 +1,271 @@
+// The force loops: sphere-sphere pairs from the neighbour list, sphere-wall contacts from
+// the wall grids, and the gathering onto spheres and bodies. Each loop writes only what its
+// own index owns, so the result does not depend on the thread schedule (no atomics).
+#include <algorithm>
+#include <cmath>
+
+#include "virtual_finishing/dem/simulation.hpp"
+
+namespace vf::dem {
+
+namespace {
+
+// Velocity of the material point p of a body.
+inline Vec3 point_velocity(const BodyStore& b, int body, const Vec3& p) {
+  return b.velocity[body] + b.angular_velocity[body].cross(p - b.position[body]);
+}
+
+// Work of F_n over the overlap change ds (trapezoid), split into loading and total.
+inline void add_work(double fn_old, double fn_new, double ds, double& loading, double& total) {
+  const double w = 0.5 * (fn_old + fn_new) * ds;
+  total += w;
+  if (ds > 0.0) loading += w;
+}
+
+}  // namespace
+
+bool Simulation::watched_pair(int sa, int sb) const {
+  return body_watched_[spheres_.body[sa]] || body_watched_[spheres_.body[sb]];
+}
+
+bool Simulation::watched_wall_contact(int s, int wall) const {
+  return body_watched_[spheres_.body[s]] || walls_[wall].watched;
+}
+
+void Simulation::compute_forces() {
+  for (std::size_t w = 0; w < walls_.size(); ++w) wall_poses_[w] = WallPose::at(walls_[w].motion, time_);
+  worst_overlap_ratio_ = 0.0;
+  sphere_sphere_forces();
+  sphere_wall_forces();
+  gather_body_forces();
+}
+
+ContactState Simulation::pair_state(int k) const {
+  const PairHistory& h = neighbors_.history(k);
+  const int a = neighbors_.first_of(k), b = neighbors_.partner(k);
+  ContactState c;
+  c.body_a = spheres_.body[a];
+  c.sphere_a = a;
+  c.body_b = spheres_.body[b];
+  c.sphere_b = b;
+  const Vec3 d = spheres_.position[a] - spheres_.position[b];
+  c.normal = d.normalized();
+  c.overlap = h.overlap;
+  c.point = spheres_.position[a] - c.normal * (spheres_.radius[a] - 0.5 * h.overlap);
+  c.normal_force = h.normal_force;
+  c.tangential_force = pair_force_[k] - h.normal_force * c.normal;
+  const Vec3 v = point_velocity(bodies_, c.body_a, c.point) - point_velocity(bodies_, c.body_b, c.point);
+  c.overlap_rate = -v.dot(c.normal);
+  c.slip_velocity = v + c.overlap_rate * c.normal;
+  c.start_time = h.start_time;
+  c.work_loading = h.work_loading;
+  c.work_total = h.work_total;
+  c.peak_normal_force = h.peak_force;
+  return c;
+}
+
+ContactState Simulation::wall_state(int s, const WallContact& w) const {
+  ContactState c;
+  c.body_a = spheres_.body[s];
+  c.sphere_a = s;
+  c.mesh = w.mesh;
+  c.triangle = w.triangle;
+  c.point = w.point;
+  c.normal = w.normal;
+  c.overlap = w.overlap;
+  c.overlap_rate = w.overlap_rate;
+  c.normal_force = w.normal_force;
+  c.tangential_force = w.force - w.normal_force * w.normal;
+  c.slip_velocity = w.slip_velocity;
+  c.start_time = w.start_time;
+  c.work_loading = w.work_loading;
+  c.work_total = w.work_total;
+  c.peak_normal_force = w.peak_force;
+  return c;
+}
+
+void Simulation::sphere_sphere_forces() {
+  const int n = spheres_.size();
+  pair_force_.resize(neighbors_.pairs());
+  pair_point_.resize(neighbors_.pairs());
+  const double dt = dt_;
+  const double t = time_;
+  double worst = 0.0;
+#pragma omp parallel for schedule(dynamic, 256) reduction(max : worst)
+  for (int i = 0; i < n; ++i) {
+    ended_per_sphere_[i].clear();
+    const Vec3 pi = spheres_.position[i];
+    const double ri = spheres_.radius[i];
+    const int bi = spheres_.body[i];
+    for (int k = neighbors_.row_start(i); k < neighbors_.row_start(i + 1); ++k) {
+      const int j = neighbors_.partner(k);
+      PairHistory& h = neighbors_.history(k);
+      const Vec3 d = pi - spheres_.position[j];
+      const double rj = spheres_.radius[j];
+      const double dist2 = d.squaredNorm();
+      const double reach = ri + rj;
+      if (dist2 >= reach * reach) {
+        if (h.touching) {
+          if (watching_ && watched_pair(i, j)) {
+            ContactRecord rec{pair_state(k), t};
+            rec.last.overlap = 0.0;
+            ended_per_sphere_[i].push_back(rec);
+          }
+          h = PairHistory();
+        }
+        pair_force_[k].setZero();
+        continue;
+      }
+      const double dist = std::sqrt(dist2);
+      const Vec3 nrm = d / dist;
+      const double overlap = reach - dist;
+      worst = std::max(worst, overlap / (2.0 * std::min(ri, rj)));
+      const Vec3 p = pi - nrm * (ri - 0.5 * overlap);
+      const int bj = spheres_.body[j];
+      const Vec3 v = point_velocity(bodies_, bi, p) - point_velocity(bodies_, bj, p);
+      const double rate = -v.dot(nrm);
+      const Vec3 slip = v + rate * nrm;
+      if (!h.touching) {
+        h.touching = true;
+        h.start_time = t;
+      }
+      const ContactForce f = LinearSpringDashpot::apply(pair_coefficients(i, j), overlap, rate, nrm, slip, dt, h.spring);
+      add_work(h.normal_force, f.normal, overlap - h.overlap, h.work_loading, h.work_total);
+      h.overlap = overlap;
+      h.normal_force = f.normal;
+      h.peak_force = std::max(h.peak_force, f.normal);
+      pair_force_[k] = f.force;
+      pair_point_[k] = p;
+    }
+  }
+  worst_overlap_ratio_ = std::max(worst_overlap_ratio_, worst);
+
+  // Gather: +F for pairs where the sphere is first, -F where it is second, in pair order.
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    const Vec3 xb = bodies_.position[spheres_.body[i]];
+    Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
+    for (int k = neighbors_.row_start(i); k < neighbors_.row_start(i + 1); ++k) {
+      if (!neighbors_.history(k).touching) continue;
+      f += pair_force_[k];
+      tq += (pair_point_[k] - xb).cross(pair_force_[k]);
+    }
+    for (int r = neighbors_.reverse_start(i); r < neighbors_.reverse_start(i + 1); ++r) {
+      const int k = neighbors_.reverse_pair(r);
+      if (!neighbors_.history(k).touching) continue;
+      f -= pair_force_[k];
+      tq -= (pair_point_[k] - xb).cross(pair_force_[k]);
+    }
+    spheres_.force[i] = f;
+    spheres_.torque[i] = tq;
+  }
+}
+
+void Simulation::sphere_wall_forces() {
+  if (walls_.empty()) return;
+  const int n = spheres_.size();
+  const double dt = dt_;
+  const double t = time_;
+  const double cos_merge = std::cos(settings_.mesh_merge_angle_deg * kPi / 180.0);
+  double worst = 0.0;
+#pragma omp parallel for schedule(dynamic, 256) reduction(max : worst)
+  for (int s = 0; s < n; ++s) {
+    const Vec3 c = spheres_.position[s];
+    const double r = spheres_.radius[s];
+    const int b = spheres_.body[s];
+    WallContact* slots = &wall_slots_[static_cast<std::size_t>(s) * kMaxWallContacts];
+    const int n_old = wall_count_[s];
+    WallContact old[kMaxWallContacts];
+    std::copy(slots, slots + n_old, old);
+    bool old_used[kMaxWallContacts] = {};
+    int n_new = 0;
+    Vec3 f_sum = Vec3::Zero(), t_sum = Vec3::Zero();
+    for (int w = 0; w < static_cast<int>(walls_.size()) && n_new < kMaxWallContacts; ++w) {
+      WallHit hits[kMaxWallContacts];
+      const int n_hits = find_wall_hits(walls_[w], wall_poses_[w], c, r, cos_merge, hits, kMaxWallContacts - n_new);
+      for (int h = 0; h < n_hits; ++h) {
+        const WallHit& hit = hits[h];
+        // The same surface patch as a contact of the last step keeps that contact's history.
+        int match = -1;
+        double best = cos_merge;
+        for (int o = 0; o < n_old; ++o)
+          if (!old_used[o] && old[o].mesh == w && old[o].normal.dot(hit.normal) > best) {
+            best = old[o].normal.dot(hit.normal);
+            match = o;
+          }
+        WallContact wc;
+        if (match >= 0) {
+          wc = old[match];
+          old_used[match] = true;
+        } else {
+          wc.mesh = w;
+          wc.wall_material = walls_[w].material;
+          wc.start_time = t;
+        }
+        const double overlap_old = wc.overlap;
+        const double fn_old = wc.normal_force;
+        wc.triangle = hit.triangle;
+        wc.normal = hit.normal;
+        wc.overlap = hit.overlap;
+        wc.point = c - hit.normal * (r - 0.5 * hit.overlap);
+        worst = std::max(worst, hit.overlap / (2.0 * r));
+        const Vec3 v = point_velocity(bodies_, b, wc.point) - wall_poses_[w].surface_velocity(wc.point);
+        wc.overlap_rate = -v.dot(hit.normal);
+        wc.slip_velocity = v + wc.overlap_rate * hit.normal;
+        const ContactForce f = LinearSpringDashpot::apply(wall_coefficients(s, wc.wall_material), wc.overlap,
+                                                          wc.overlap_rate, hit.normal, wc.slip_velocity, dt, wc.spring);
+        add_work(fn_old, f.normal, wc.overlap - overlap_old, wc.work_loading, wc.work_total);
+        wc.normal_force = f.normal;
+        wc.force = f.force;
+        wc.peak_force = std::max(wc.peak_force, f.normal);
+        f_sum += f.force;
+        t_sum += (wc.point - bodies_.position[b]).cross(f.force);
+        slots[n_new++] = wc;
+      }
+    }
+    if (watching_)
+      for (int o = 0; o < n_old; ++o)
+        if (!old_used[o] && watched_wall_contact(s, old[o].mesh)) {
+          ContactRecord rec{wall_state(s, old[o]), t};
+          rec.last.overlap = 0.0;
+          ended_per_sphere_[s].push_back(rec);
+        }
+    wall_count_[s] = n_new;
+    spheres_.force[s] += f_sum;
+    spheres_.torque[s] += t_sum;
+  }
+  worst_overlap_ratio_ = std::max(worst_overlap_ratio_, worst);
+}
+
+void Simulation::gather_body_forces() {
+  const int nb = bodies_.size();
+  const Vec3 g = settings_.gravity;
+#pragma omp parallel for schedule(static)
+  for (int b = 0; b < nb; ++b) {
+    Vec3 f = bodies_.mass[b] * g, tq = Vec3::Zero();
+    const int s0 = bodies_.first_sphere[b], s1 = s0 + bodies_.sphere_count[b];
+    for (int s = s0; s < s1; ++s) {
+      f += spheres_.force[s];
+      tq += spheres_.torque[s];
+    }
+    bodies_.force[b] = f;
+    bodies_.torque[b] = tq;
+  }
+}
+
+void Simulation::notify_observers() {
+  if (observers_.empty() || !watching_) return;
+  active_.clear();
+  for (int k = 0; k < neighbors_.pairs(); ++k)
+    if (neighbors_.history(k).touching && watched_pair(neighbors_.first_of(k), neighbors_.partner(k)))
+      active_.push_back(pair_state(k));
+  for (int s = 0; s < spheres_.size(); ++s)
+    for (int k = 0; k < wall_count_[s]; ++k)
+      if (watched_wall_contact(s, wall_contact(s, k).mesh)) active_.push_back(wall_state(s, wall_contact(s, k)));
+  for (ContactObserver* o : observers_) o->on_step(time_, active_);
+  for (int s = 0; s < spheres_.size(); ++s)
+    for (const ContactRecord& r : ended_per_sphere_[s])
+      for (ContactObserver* o : observers_) o->on_contact_ended(r);
+}
+
+}  // namespace vf::dem

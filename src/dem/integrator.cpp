@@ -1,0 +1,91 @@
+// Velocity Verlet for translation; for rotation, half kicks of the angular momentum and a
+// drift that turns the orientation at the angular velocity of the mid-step orientation, so
+// that torque-free asymmetric bodies keep their angular momentum and energy.
+#include <cmath>
+
+#include "virtual_finishing/dem/simulation.hpp"
+
+namespace vf::dem {
+
+namespace {
+
+// Rotation by the vector w * dt as a unit quaternion.
+inline Quat rotation_quaternion(const Vec3& w, double dt) {
+  const double angle = w.norm() * dt;
+  if (angle < 1e-300) return Quat::Identity();
+  return Quat(Eigen::AngleAxisd(angle, w / w.norm()));
+}
+
+inline bool isotropic(const Vec3& inertia) {
+  return inertia.x() == inertia.y() && inertia.y() == inertia.z();
+}
+
+// World angular velocity of a body with world angular momentum L in orientation q.
+inline Vec3 omega_from_momentum(const Quat& q, const Vec3& inv_inertia, const Vec3& L) {
+  return q * inv_inertia.cwiseProduct(q.conjugate() * L);
+}
+
+inline Vec3 momentum_from_omega(const Quat& q, const Vec3& inertia, const Vec3& w) {
+  return q * inertia.cwiseProduct(q.conjugate() * w);
+}
+
+}  // namespace
+
+void Simulation::kick(double h) {
+  const int nb = bodies_.size();
+#pragma omp parallel for schedule(static)
+  for (int b = 0; b < nb; ++b) {
+    if (bodies_.inv_mass[b] == 0.0) continue;
+    bodies_.velocity[b] += bodies_.force[b] * (bodies_.inv_mass[b] * h);
+    const Quat& q = bodies_.orientation[b];
+    if (isotropic(bodies_.inertia[b])) {
+      bodies_.angular_velocity[b] += bodies_.torque[b] * (bodies_.inv_inertia[b].x() * h);
+    } else {
+      const Vec3 L = momentum_from_omega(q, bodies_.inertia[b], bodies_.angular_velocity[b]) + bodies_.torque[b] * h;
+      bodies_.angular_velocity[b] = omega_from_momentum(q, bodies_.inv_inertia[b], L);
+    }
+  }
+}
+
+void Simulation::drift() {
+  const int nb = bodies_.size();
+  const double dt = dt_;
+#pragma omp parallel for schedule(static)
+  for (int b = 0; b < nb; ++b) {
+    if (bodies_.inv_mass[b] == 0.0) continue;
+    bodies_.position[b] += bodies_.velocity[b] * dt;
+    const Quat q0 = bodies_.orientation[b];
+    const Vec3 w0 = bodies_.angular_velocity[b];
+    if (isotropic(bodies_.inertia[b])) {
+      bodies_.orientation[b] = (rotation_quaternion(w0, dt) * q0).normalized();
+      continue;
+    }
+    // Free rotation over the step: L is constant, the orientation turns at the angular velocity
+    // of the mid-step orientation (two fixed-point passes make it second order).
+    const Vec3 L = momentum_from_omega(q0, bodies_.inertia[b], w0);
+    Vec3 w_mid = w0;
+    for (int pass = 0; pass < 2; ++pass) {
+      const Quat q_mid = (rotation_quaternion(w_mid, 0.5 * dt) * q0).normalized();
+      w_mid = omega_from_momentum(q_mid, bodies_.inv_inertia[b], L);
+    }
+    const Quat q1 = (rotation_quaternion(w_mid, dt) * q0).normalized();
+    bodies_.orientation[b] = q1;
+    bodies_.angular_velocity[b] = omega_from_momentum(q1, bodies_.inv_inertia[b], L);
+  }
+}
+
+void Simulation::apply_constraints_position() {
+  for (const DistanceConstraint& c : constraints_) {
+    const Vec3 d = bodies_.position[c.body] - c.pivot;
+    bodies_.position[c.body] = c.pivot + d * (c.length / d.norm());
+  }
+}
+
+void Simulation::apply_constraints_velocity() {
+  for (const DistanceConstraint& c : constraints_) {
+    const Vec3 u = (bodies_.position[c.body] - c.pivot).normalized();
+    bodies_.velocity[c.body] -= bodies_.velocity[c.body].dot(u) * u;
+  }
+}
+
+}  // namespace vf::dem

@@ -1,0 +1,265 @@
+// Set-up, the step sequence, timestep and energies of the engine. The force loops are in
+// contact_forces.cpp, the integrator in integrator.cpp.
+#include "virtual_finishing/dem/simulation.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <tuple>
+
+#include "virtual_finishing/dem/config_error.hpp"
+
+namespace vf::dem {
+
+Simulation::Simulation(MaterialTable materials, Settings settings)
+    : materials_(std::move(materials)), settings_(settings) {
+  if (settings_.threads > 0) omp_set_num_threads(settings_.threads);
+}
+
+int Simulation::add_body(const BodySpec& spec) {
+  if (initialized_) throw ConfigError("bodies must be added before initialize()");
+  const int b = bodies_.size();
+  const std::string what = "body " + std::to_string(b);
+  if (spec.spheres.empty()) throw ConfigError(what + ": has no spheres");
+  if (!spec.fixed && !(spec.mass > 0.0)) throw ConfigError(what + ": mass must be > 0");
+  if (!spec.fixed && !(spec.inertia.minCoeff() > 0.0)) throw ConfigError(what + ": inertia must be > 0");
+  if (spec.material < 0 || spec.material >= materials_.size()) throw ConfigError(what + ": unknown material id");
+  const Quat q = spec.orientation.normalized();
+  bodies_.position.push_back(spec.position);
+  bodies_.velocity.push_back(spec.fixed ? Vec3::Zero() : spec.velocity);
+  bodies_.orientation.push_back(q);
+  bodies_.angular_velocity.push_back(spec.fixed ? Vec3::Zero() : spec.angular_velocity);
+  bodies_.force.push_back(Vec3::Zero());
+  bodies_.torque.push_back(Vec3::Zero());
+  bodies_.mass.push_back(spec.mass);
+  bodies_.inv_mass.push_back(spec.fixed ? 0.0 : 1.0 / spec.mass);
+  bodies_.inertia.push_back(spec.inertia);
+  bodies_.inv_inertia.push_back(spec.fixed ? Vec3::Zero() : Vec3(spec.inertia.cwiseInverse()));
+  bodies_.material.push_back(spec.material);
+  bodies_.first_sphere.push_back(spheres_.size());
+  bodies_.sphere_count.push_back(static_cast<int>(spec.spheres.size()));
+  body_watched_.push_back(0);
+  for (const SphereSpec& s : spec.spheres) {
+    if (!(s.radius > 0.0)) throw ConfigError(what + ": sphere radius must be > 0");
+    spheres_.body.push_back(b);
+    spheres_.offset.push_back(s.offset);
+    spheres_.radius.push_back(s.radius);
+    spheres_.material.push_back(spec.material);
+    spheres_.stiffness_length.push_back(spec.stiffness_length > 0.0 ? spec.stiffness_length : 2.0 * s.radius);
+    spheres_.position.push_back(spec.position + q * s.offset);
+    spheres_.force.push_back(Vec3::Zero());
+    spheres_.torque.push_back(Vec3::Zero());
+  }
+  return b;
+}
+
+int Simulation::add_wall(TriangleMesh mesh, int material, MeshMotion motion) {
+  if (initialized_) throw ConfigError("walls must be added before initialize()");
+  if (material < 0 || material >= materials_.size()) throw ConfigError("wall " + mesh.name + ": unknown material id");
+  if (motion.kind == MeshMotion::Kind::Rotation) {
+    if (!(motion.axis.norm() > 0.0)) throw ConfigError("wall " + mesh.name + ": rotation axis must not be zero");
+    motion.axis.normalize();
+  }
+  Wall w;
+  w.mesh = std::move(mesh);
+  w.material = material;
+  w.motion = motion;
+  walls_.push_back(std::move(w));
+  return static_cast<int>(walls_.size()) - 1;
+}
+
+ContactCoefficients Simulation::pair_coefficients(int sa, int sb) const {
+  const int ma = spheres_.material[sa], mb = spheres_.material[sb];
+  const PairParams& p = materials_.pair(ma, mb);
+  const double fk = settings_.stiffness_factor;
+  const double k = p.stiffness > 0.0
+                       ? p.stiffness
+                       : series_stiffness(fk * materials_.material(ma).youngs_modulus * spheres_.stiffness_length[sa],
+                                          fk * materials_.material(mb).youngs_modulus * spheres_.stiffness_length[sb]);
+  const double m = effective_mass(bodies_.inv_mass[spheres_.body[sa]], bodies_.inv_mass[spheres_.body[sb]]);
+  return make_coefficients(k, m, p.damping_ratio, p.friction);
+}
+
+ContactCoefficients Simulation::wall_coefficients(int s, int wall_material) const {
+  const int ms = spheres_.material[s];
+  const PairParams& p = materials_.pair(ms, wall_material);
+  // The wall spring has the particle's size as its length (SPEC section 5).
+  const double kl = settings_.stiffness_factor * spheres_.stiffness_length[s];
+  const double k = p.stiffness > 0.0 ? p.stiffness
+                                     : series_stiffness(kl * materials_.material(ms).youngs_modulus,
+                                                        kl * materials_.material(wall_material).youngs_modulus);
+  const double m = effective_mass(bodies_.inv_mass[spheres_.body[s]], 0.0);
+  return make_coefficients(k, m, p.damping_ratio, p.friction);
+}
+
+TimestepLimit Simulation::critical_timestep() const {
+  // One representative sphere per distinct (body mass, material, stiffness length).
+  std::map<std::tuple<double, int, double>, int> kinds;
+  for (int s = 0; s < spheres_.size(); ++s)
+    kinds.emplace(std::make_tuple(bodies_.inv_mass[spheres_.body[s]], spheres_.material[s],
+                                  spheres_.stiffness_length[s]), s);
+  std::vector<int> reps;
+  for (const auto& kv : kinds) reps.push_back(kv.second);
+
+  TimestepLimit best{1e300, "none"};
+  auto consider = [&](double m_eff, double k, const std::string& what) {
+    const double dt = 2.0 * kPi * std::sqrt(m_eff / k) / 20.0;
+    if (dt < best.timestep) best = {dt, what};
+  };
+  for (std::size_t x = 0; x < reps.size(); ++x) {
+    const int a = reps[x];
+    for (std::size_t y = x; y < reps.size(); ++y) {
+      const int b = reps[y];
+      if (bodies_.inv_mass[spheres_.body[a]] + bodies_.inv_mass[spheres_.body[b]] == 0.0) continue;
+      const ContactCoefficients c = pair_coefficients(a, b);
+      consider(effective_mass(bodies_.inv_mass[spheres_.body[a]], bodies_.inv_mass[spheres_.body[b]]), c.k_n,
+               materials_.material(spheres_.material[a]).name + "-" + materials_.material(spheres_.material[b]).name +
+                   " (sphere-sphere)");
+    }
+    if (bodies_.inv_mass[spheres_.body[a]] == 0.0) continue;
+    for (const Wall& w : walls_) {
+      const ContactCoefficients c = wall_coefficients(a, w.material);
+      consider(effective_mass(bodies_.inv_mass[spheres_.body[a]], 0.0), c.k_n,
+               materials_.material(spheres_.material[a]).name + "-" + materials_.material(w.material).name +
+                   " (sphere-wall " + w.mesh.name + ")");
+    }
+  }
+  return best;
+}
+
+void Simulation::initialize() {
+  if (initialized_) return;
+  max_radius_ = 0.0;
+  for (double r : spheres_.radius) max_radius_ = std::max(max_radius_, r);
+  if (spheres_.size() == 0) throw ConfigError("the scene has no bodies");
+  for (Wall& w : walls_) w.grid = MeshGrid(w.mesh, 2.0 * max_radius_, max_radius_);
+  limit_ = critical_timestep();
+  if (settings_.timestep > 0.0) {
+    if (settings_.timestep > limit_.timestep) {
+      std::ostringstream s;
+      s << "dem.timestep = " << settings_.timestep << " s exceeds the stability limit " << limit_.timestep
+        << " s (2 pi sqrt(m*/k_n)/20 for the pair " << limit_.pair << ")";
+      throw ConfigError(s.str());
+    }
+    dt_ = settings_.timestep;
+  } else {
+    dt_ = settings_.timestep_fraction * limit_.timestep;
+  }
+  const int n = spheres_.size();
+  wall_slots_.assign(static_cast<std::size_t>(n) * kMaxWallContacts, WallContact());
+  wall_count_.assign(n, 0);
+  ended_per_sphere_.assign(n, {});
+  wall_poses_.resize(walls_.size());
+  initialized_ = true;
+  update_sphere_positions();
+  neighbors_.build(spheres_, bodies_, settings_.skin * 2.0 * max_radius_);
+  compute_forces();
+}
+
+void Simulation::step() {
+  if (!initialized_) initialize();
+  kick(0.5 * dt_);
+  drift();
+  apply_constraints_position();
+  time_ += dt_;
+  update_sphere_positions();
+  if (neighbors_.needs_rebuild(spheres_)) neighbors_.build(spheres_, bodies_, settings_.skin * 2.0 * max_radius_);
+  compute_forces();
+  kick(0.5 * dt_);
+  apply_constraints_velocity();
+  ++steps_;
+  check_stability();
+  notify_observers();
+}
+
+void Simulation::run_until(double t_end) {
+  if (!initialized_) initialize();
+  while (time_ + 0.5 * dt_ < t_end) step();
+}
+
+void Simulation::update_sphere_positions() {
+  const int n = spheres_.size();
+#pragma omp parallel for schedule(static)
+  for (int s = 0; s < n; ++s) {
+    const int b = spheres_.body[s];
+    spheres_.position[s] = bodies_.position[b] + bodies_.orientation[b] * spheres_.offset[s];
+  }
+}
+
+void Simulation::check_stability() {
+  const int nb = bodies_.size();
+  int bad = nb;
+#pragma omp parallel for schedule(static) reduction(min : bad)
+  for (int b = 0; b < nb; ++b) {
+    const double v2 = bodies_.velocity[b].squaredNorm();
+    const bool ok = std::isfinite(v2) && bodies_.angular_velocity[b].allFinite() &&
+                    v2 <= settings_.max_speed * settings_.max_speed;
+    if (!ok && b < bad) bad = b;
+  }
+  const bool overlap_bad = worst_overlap_ratio_ > settings_.max_overlap_fraction;
+  if (bad == nb && !overlap_bad) return;
+
+  std::ostringstream s;
+  s << "unstable run at t = " << time_ << " s (step " << steps_ << "): ";
+  if (bad < nb) {
+    s << "body " << bad << " at (" << bodies_.position[bad].transpose() << ") m has speed "
+      << bodies_.velocity[bad].norm() << " m/s (limit dem.max_speed = " << settings_.max_speed << " m/s)";
+  } else {
+    s << "an overlap reached " << 100.0 * worst_overlap_ratio_ << " % of a sphere diameter (limit "
+      << "dem.max_overlap_fraction = " << settings_.max_overlap_fraction << ")";
+  }
+  s << ". Likely cause: the timestep " << dt_ << " s is too large for the stiffness (critical " << limit_.timestep
+    << " s, set by " << limit_.pair << "), the stiffness factor f_k = " << settings_.stiffness_factor
+    << " is too low for the load, or bodies were placed overlapping.";
+  throw InstabilityError(s.str());
+}
+
+int Simulation::sphere_contact_count() const {
+  int n = 0;
+  for (int k = 0; k < neighbors_.pairs(); ++k) n += neighbors_.history(k).touching ? 1 : 0;
+  return n;
+}
+
+Vec3 Simulation::wall_load(int w) const {
+  Vec3 f = Vec3::Zero();
+  for (int s = 0; s < spheres_.size(); ++s)
+    for (int k = 0; k < wall_count_[s]; ++k) {
+      const WallContact& c = wall_contact(s, k);
+      if (c.mesh == w) f -= c.force;
+    }
+  return f;
+}
+
+double Simulation::kinetic_energy() const {
+  double e = 0.0;
+  for (int b = 0; b < bodies_.size(); ++b) {
+    if (bodies_.is_fixed(b)) continue;
+    const Eigen::Matrix3d r = bodies_.orientation[b].toRotationMatrix();
+    const Vec3 w_body = r.transpose() * bodies_.angular_velocity[b];
+    e += 0.5 * bodies_.mass[b] * bodies_.velocity[b].squaredNorm() +
+         0.5 * w_body.dot(bodies_.inertia[b].cwiseProduct(w_body));
+  }
+  return e;
+}
+
+double Simulation::elastic_energy() const {
+  double e = 0.0;
+  for (int k = 0; k < neighbors_.pairs(); ++k) {
+    const PairHistory& h = neighbors_.history(k);
+    if (!h.touching) continue;
+    const ContactCoefficients c = pair_coefficients(neighbors_.first_of(k), neighbors_.partner(k));
+    e += 0.5 * c.k_n * (h.overlap * h.overlap + h.spring.squaredNorm());
+  }
+  for (int s = 0; s < spheres_.size(); ++s)
+    for (int k = 0; k < wall_count_[s]; ++k) {
+      const WallContact& wc = wall_contact(s, k);
+      const ContactCoefficients c = wall_coefficients(s, wc.wall_material);
+      e += 0.5 * c.k_n * (wc.overlap * wc.overlap + wc.spring.squaredNorm());
+    }
+  return e;
+}
+
+}  // namespace vf::dem

@@ -1,0 +1,93 @@
+#include "virtual_finishing/dem/wall_contacts.hpp"
+
+#include <algorithm>
+
+#include "virtual_finishing/dem/closest_point.hpp"
+
+namespace vf::dem {
+
+namespace {
+
+constexpr int kMaxCandidates = 32;
+
+// A sphere touches a triangle when the closest point is nearer than r. Face contacts use the
+// signed distance to the triangle's plane so that a sphere pressed deeper than its radius is
+// still pushed back to the front side (the walls are one-sided and must not be tunnelled);
+// edge and vertex contacts count only for a centre in front of the plane.
+bool touch(const Vec3& c, double r, const Vec3& a, const Vec3& b, const Vec3& cc, const Vec3& n,
+           WallHit& hit) {
+  const double height = (c - a).dot(n);
+  if (height >= r || height <= -r) return false;
+  const ClosestPoint cp = closest_point_on_triangle(c, a, b, cc);
+  if (cp.feature == TriangleFeature::Face) {
+    hit.point = cp.point;
+    hit.normal = n;
+    hit.overlap = r - height;
+    return true;
+  }
+  if (height <= 0.0) return false;
+  const Vec3 d = c - cp.point;
+  const double dist2 = d.squaredNorm();
+  if (dist2 >= r * r) return false;
+  const double dist = std::sqrt(dist2);
+  hit.point = cp.point;
+  hit.normal = d / dist;
+  hit.overlap = r - dist;
+  return true;
+}
+
+}  // namespace
+
+WallPose WallPose::at(const MeshMotion& motion, double t) {
+  WallPose pose;
+  pose.axis_point = motion.axis_point;
+  pose.omega = motion.omega(t);
+  const double angle = motion.angle(t);
+  pose.moved = angle != 0.0;
+  if (pose.moved) pose.rotation = Eigen::AngleAxisd(angle, motion.axis).toRotationMatrix();
+  return pose;
+}
+
+int find_wall_hits(const Wall& wall, const WallPose& pose, const Vec3& c, double r, double cos_merge,
+                   WallHit* hits, int max_hits) {
+  const Vec3 c_ref = pose.to_reference(c);
+
+  WallHit found[kMaxCandidates];
+  int n_found = 0;
+  const MeshGrid::Range range = wall.grid.candidates(c_ref);
+  for (const int* it = range.begin; it != range.end && n_found < kMaxCandidates; ++it) {
+    const int tri = *it;
+    WallHit h;
+    if (touch(c_ref, r, wall.mesh.vertex(tri, 0), wall.mesh.vertex(tri, 1), wall.mesh.vertex(tri, 2),
+              wall.mesh.normals[tri], h)) {
+      h.triangle = tri;
+      found[n_found++] = h;
+    }
+  }
+  if (n_found == 0) return 0;
+
+  // Deepest first; ties by triangle index so the choice does not depend on the grid order.
+  std::sort(found, found + n_found, [](const WallHit& x, const WallHit& y) {
+    return x.overlap != y.overlap ? x.overlap > y.overlap : x.triangle < y.triangle;
+  });
+  const double plane_tol = 1e-6 * r;
+  int n_hits = 0;
+  for (int i = 0; i < n_found && n_hits < max_hits; ++i) {
+    const WallHit& h = found[i];
+    bool same_patch = false;
+    for (int k = 0; k < n_hits && !same_patch; ++k) {
+      const WallHit& a = hits[k];
+      same_patch = h.normal.dot(a.normal) > cos_merge || (h.point - a.point).dot(a.normal) <= plane_tol;
+    }
+    if (!same_patch) hits[n_hits++] = h;
+  }
+  if (pose.moved) {
+    for (int k = 0; k < n_hits; ++k) {
+      hits[k].point = pose.to_world(hits[k].point);
+      hits[k].normal = pose.rotation * hits[k].normal;
+    }
+  }
+  return n_hits;
+}
+
+}  // namespace vf::dem

@@ -1,0 +1,135 @@
+#include "virtual_finishing/dem/yaml_reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "virtual_finishing/dem/config_error.hpp"
+
+namespace vf::dem {
+
+YamlReader YamlReader::open(const std::string& file) {
+  try {
+    return YamlReader(YAML::LoadFile(file), file);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(file + ": cannot open the file");
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(file + ": not valid YAML: " + e.what());
+  }
+}
+
+std::string YamlReader::where(const std::string& key) const {
+  return file_ + ": " + (path_.empty() ? key : path_ + "." + key);
+}
+
+void YamlReader::fail(const std::string& key, const std::string& why) const {
+  throw ConfigError(where(key) + ": " + why);
+}
+
+YamlReader YamlReader::child(const std::string& key) const {
+  if (!has(key)) fail(key, "missing");
+  return YamlReader(node_[key], file_, path_.empty() ? key : path_ + "." + key);
+}
+
+YamlReader YamlReader::item(std::size_t i) const {
+  return YamlReader(node_[i], file_, path_ + "[" + std::to_string(i) + "]");
+}
+
+double YamlReader::number(const std::string& key) const {
+  if (!has(key)) fail(key, "missing");
+  try {
+    const double v = node_[key].as<double>();
+    if (!std::isfinite(v)) fail(key, "must be a finite number");
+    return v;
+  } catch (const YAML::Exception&) {
+    fail(key, "must be a number, got '" + node_[key].as<std::string>("?") + "'");
+  }
+}
+
+double YamlReader::number(const std::string& key, double fallback) const {
+  return has(key) ? number(key) : fallback;
+}
+
+std::string YamlReader::text(const std::string& key) const {
+  if (!has(key)) fail(key, "missing");
+  try {
+    return node_[key].as<std::string>();
+  } catch (const YAML::Exception&) {
+    fail(key, "must be a string");
+  }
+}
+
+std::string YamlReader::text(const std::string& key, const std::string& fallback) const {
+  return has(key) ? text(key) : fallback;
+}
+
+Vec3 YamlReader::vec3(const std::string& key) const {
+  if (!has(key)) fail(key, "missing");
+  const YAML::Node n = node_[key];
+  if (!n.IsSequence() || n.size() != 3) fail(key, "must be a list of 3 numbers [x, y, z]");
+  try {
+    return Vec3(n[0].as<double>(), n[1].as<double>(), n[2].as<double>());
+  } catch (const YAML::Exception&) {
+    fail(key, "must be a list of 3 numbers [x, y, z]");
+  }
+}
+
+Vec3 YamlReader::vec3(const std::string& key, const Vec3& fallback) const {
+  return has(key) ? vec3(key) : fallback;
+}
+
+bool YamlReader::flag(const std::string& key, bool fallback) const {
+  if (!has(key)) return fallback;
+  try {
+    return node_[key].as<bool>();
+  } catch (const YAML::Exception&) {
+    fail(key, "must be true or false");
+  }
+}
+
+double YamlReader::positive(const std::string& key) const {
+  const double v = number(key);
+  if (!(v > 0.0)) {
+    std::ostringstream s;
+    s << "= " << v << ": must be > 0";
+    fail(key, s.str());
+  }
+  return v;
+}
+
+double YamlReader::positive(const std::string& key, double fallback) const {
+  return has(key) ? positive(key) : fallback;
+}
+
+double YamlReader::in_range(const std::string& key, double lo, double hi, double fallback) const {
+  const double v = number(key, fallback);
+  if (v < lo || v > hi) {
+    std::ostringstream s;
+    s << "= " << v << ": must be in [" << lo << ", " << hi << "]";
+    fail(key, s.str());
+  }
+  return v;
+}
+
+void YamlReader::only_keys(std::initializer_list<const char*> allowed) const {
+  if (!node_.IsMap()) return;
+  for (const auto& kv : node_) {
+    const std::string key = kv.first.as<std::string>();
+    const bool known = std::any_of(allowed.begin(), allowed.end(),
+                                   [&](const char* a) { return key == a; });
+    if (!known) {
+      std::string list;
+      for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+      fail(key, "unknown key (known: " + list + ")");
+    }
+  }
+}
+
+std::string resolve_path(const std::string& file, const std::string& relative) {
+  const std::filesystem::path p(relative);
+  if (p.is_absolute()) return relative;
+  return (std::filesystem::path(file).parent_path() / p).lexically_normal().string();
+}
+
+}  // namespace vf::dem

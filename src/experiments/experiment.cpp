@@ -1,0 +1,64 @@
+#include "virtual_finishing/experiments/experiment.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "virtual_finishing/dem/config_error.hpp"
+
+namespace vf::experiments {
+
+using dem::YamlReader;
+
+ExperimentResult run_experiment(const std::string& config_path, const std::string& output_dir, FrameSink* sink) {
+  const YamlReader root = YamlReader::open(config_path);
+  root.only_keys({"experiment", "materials", "dem", "dem_overrides", "output_period", "drop_test", "incline",
+                  "pendulum", "bowl_fill"});
+  const std::string type = root.text("experiment");
+  ExperimentInput in{root.has(type) ? root.child(type) : YamlReader(YAML::Node(YAML::NodeType::Map), config_path, type),
+                     dem::load_materials(dem::resolve_path(config_path, root.text("materials"))),
+                     dem::Settings(), output_dir, sink, root.positive("output_period", 0.02)};
+  if (root.has("dem")) in.settings = dem::load_settings(dem::resolve_path(config_path, root.text("dem")));
+  if (root.has("dem_overrides")) in.settings = dem::parse_settings(root.child("dem_overrides"), in.settings);
+  if (!output_dir.empty()) std::filesystem::create_directories(output_dir);
+
+  ExperimentResult r;
+  if (type == "drop_test") r = run_drop_test(in);
+  else if (type == "incline") r = run_incline(in);
+  else if (type == "pendulum") r = run_pendulum(in);
+  else if (type == "bowl_fill") r = run_bowl_fill(in);
+  else root.fail("experiment", "'" + type + "' is not an experiment (drop_test, incline, pendulum, bowl_fill)");
+
+  if (!output_dir.empty()) {
+    const std::string csv = output_dir + "/results.csv";
+    std::ofstream out(csv);
+    out << "label,quantity,configured,measured,relative_error\n";
+    for (const Measurement& m : r.measurements)
+      out << '"' << m.label << "\"," << m.quantity << ',' << m.configured << ',' << m.measured << ','
+          << m.relative_error() << '\n';
+    r.files.push_back(csv);
+    const std::string txt = output_dir + "/summary.txt";
+    std::ofstream(txt) << "experiment: " << r.experiment << " (" << config_path << ")\n" << format_result(r);
+    r.files.push_back(txt);
+  }
+  return r;
+}
+
+std::string format_result(const ExperimentResult& r) {
+  std::ostringstream s;
+  char line[512];
+  if (!r.measurements.empty()) {
+    std::snprintf(line, sizeof line, "%-44s %-12s %12s %12s %9s\n", "case", "quantity", "configured", "measured", "error");
+    s << line;
+  }
+  for (const Measurement& m : r.measurements) {
+    std::snprintf(line, sizeof line, "%-44s %-12s %12.5g %12.5g %8.2f%%\n", m.label.c_str(), m.quantity.c_str(),
+                  m.configured, m.measured, 100.0 * m.relative_error());
+    s << line;
+  }
+  for (const std::string& n : r.notes) s << n << '\n';
+  return s.str();
+}
+
+}  // namespace vf::experiments
