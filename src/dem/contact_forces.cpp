@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "virtual_finishing/dem/parallel.hpp"
 #include "virtual_finishing/dem/simulation.hpp"
 
 namespace vf::dem {
@@ -53,7 +54,9 @@ ContactState Simulation::pair_state(int k) const {
   c.overlap = h.overlap;
   c.point = spheres_.position[a] - c.normal * (spheres_.radius[a] - 0.5 * h.overlap);
   c.normal_force = h.normal_force;
-  c.tangential_force = pair_force_[k] - h.normal_force * c.normal;
+  // F_t = -k_t s_t holds before and after truncation, and does not depend on per-pair force
+  // arrays that a neighbour-list rebuild has renumbered.
+  c.tangential_force = -pair_coefficients(a, b).k_n * h.spring;
   const Vec3 v = point_velocity(bodies_, c.body_a, c.point) - point_velocity(bodies_, c.body_b, c.point);
   c.overlap_rate = -v.dot(c.normal);
   c.slip_velocity = v + c.overlap_rate * c.normal;
@@ -91,7 +94,7 @@ void Simulation::sphere_sphere_forces() {
   const double dt = dt_;
   const double t = time_;
   double worst = 0.0;
-#pragma omp parallel for schedule(dynamic, 256) reduction(max : worst)
+#pragma omp parallel for schedule(dynamic, 256) reduction(max : worst) if (n >= kMinParallelItems)
   for (int i = 0; i < n; ++i) {
     ended_per_sphere_[i].clear();
     const Vec3 pi = spheres_.position[i];
@@ -141,7 +144,7 @@ void Simulation::sphere_sphere_forces() {
   worst_overlap_ratio_ = std::max(worst_overlap_ratio_, worst);
 
   // Gather: +F for pairs where the sphere is first, -F where it is second, in pair order.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
   for (int i = 0; i < n; ++i) {
     const Vec3 xb = bodies_.position[spheres_.body[i]];
     Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
@@ -168,7 +171,7 @@ void Simulation::sphere_wall_forces() {
   const double t = time_;
   const double cos_merge = std::cos(settings_.mesh_merge_angle_deg * kPi / 180.0);
   double worst = 0.0;
-#pragma omp parallel for schedule(dynamic, 256) reduction(max : worst)
+#pragma omp parallel for schedule(dynamic, 256) reduction(max : worst) if (n >= kMinParallelItems)
   for (int s = 0; s < n; ++s) {
     const Vec3 c = spheres_.position[s];
     const double r = spheres_.radius[s];
@@ -193,7 +196,7 @@ void Simulation::sphere_wall_forces() {
             best = old[o].normal.dot(hit.normal);
             match = o;
           }
-        WallContact wc;
+        WallContact wc{};
         if (match >= 0) {
           wc = old[match];
           old_used[match] = true;
@@ -240,7 +243,7 @@ void Simulation::sphere_wall_forces() {
 void Simulation::gather_body_forces() {
   const int nb = bodies_.size();
   const Vec3 g = settings_.gravity;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nb >= kMinParallelItems)
   for (int b = 0; b < nb; ++b) {
     Vec3 f = bodies_.mass[b] * g, tq = Vec3::Zero();
     const int s0 = bodies_.first_sphere[b], s1 = s0 + bodies_.sphere_count[b];

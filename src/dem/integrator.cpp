@@ -3,6 +3,7 @@
 // that torque-free asymmetric bodies keep their angular momentum and energy.
 #include <cmath>
 
+#include "virtual_finishing/dem/parallel.hpp"
 #include "virtual_finishing/dem/simulation.hpp"
 
 namespace vf::dem {
@@ -33,7 +34,7 @@ inline Vec3 momentum_from_omega(const Quat& q, const Vec3& inertia, const Vec3& 
 
 void Simulation::kick(double h) {
   const int nb = bodies_.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nb >= kMinParallelItems)
   for (int b = 0; b < nb; ++b) {
     if (bodies_.inv_mass[b] == 0.0) continue;
     bodies_.velocity[b] += bodies_.force[b] * (bodies_.inv_mass[b] * h);
@@ -50,7 +51,7 @@ void Simulation::kick(double h) {
 void Simulation::drift() {
   const int nb = bodies_.size();
   const double dt = dt_;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nb >= kMinParallelItems)
   for (int b = 0; b < nb; ++b) {
     if (bodies_.inv_mass[b] == 0.0) continue;
     bodies_.position[b] += bodies_.velocity[b] * dt;

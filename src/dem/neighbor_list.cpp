@@ -1,3 +1,4 @@
+#include "virtual_finishing/dem/parallel.hpp"
 #include "virtual_finishing/dem/neighbor_list.hpp"
 
 #include <algorithm>
@@ -50,7 +51,7 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
 
   // New rows: partners j > i within the cutoff, sorted by j.
   std::vector<std::vector<int>> rows(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
   for (int i = 0; i < n; ++i) {
     const Vec3 pi = spheres.position[i];
     const Eigen::Vector3i c = cell_coords(pi);
@@ -81,7 +82,7 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
   const bool had_rows = rows_match(n);
 
   // Carry the history of each pair still in the list over (both lists are sorted per row).
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
   for (int i = 0; i < n; ++i) {
     int k_old = had_rows ? row_start_[i] : 0;
     const int k_old_end = had_rows ? row_start_[i + 1] : 0;
@@ -115,7 +116,7 @@ bool NeighborList::needs_rebuild(const SphereStore& spheres) const {
   if (static_cast<int>(built_at_.size()) != n) return true;
   const double limit2 = 0.25 * skin_ * skin_;
   int moved = 0;
-#pragma omp parallel for schedule(static) reduction(max : moved)
+#pragma omp parallel for schedule(static) reduction(max : moved) if (n >= kMinParallelItems)
   for (int i = 0; i < n; ++i)
     if ((spheres.position[i] - built_at_[i]).squaredNorm() > limit2) moved = 1;
   return moved != 0;

@@ -1,5 +1,6 @@
 // Set-up, the step sequence, timestep and energies of the engine. The force loops are in
 // contact_forces.cpp, the integrator in integrator.cpp.
+#include "virtual_finishing/dem/parallel.hpp"
 #include "virtual_finishing/dem/simulation.hpp"
 
 #include <omp.h>
@@ -148,8 +149,14 @@ void Simulation::initialize() {
   } else {
     dt_ = settings_.timestep_fraction * limit_.timestep;
   }
+  if (log_) {
+    std::ostringstream s;
+    s << "timestep " << dt_ << " s (critical 2 pi sqrt(m*/k_n)/20 = " << limit_.timestep << " s, set by "
+      << limit_.pair << ")";
+    log_(s.str());
+  }
   const int n = spheres_.size();
-  wall_slots_.assign(static_cast<std::size_t>(n) * kMaxWallContacts, WallContact());
+  wall_slots_.assign(static_cast<std::size_t>(n) * kMaxWallContacts, WallContact{});
   wall_count_.assign(n, 0);
   ended_per_sphere_.assign(n, {});
   wall_poses_.resize(walls_.size());
@@ -182,7 +189,7 @@ void Simulation::run_until(double t_end) {
 
 void Simulation::update_sphere_positions() {
   const int n = spheres_.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
   for (int s = 0; s < n; ++s) {
     const int b = spheres_.body[s];
     spheres_.position[s] = bodies_.position[b] + bodies_.orientation[b] * spheres_.offset[s];
@@ -192,7 +199,7 @@ void Simulation::update_sphere_positions() {
 void Simulation::check_stability() {
   const int nb = bodies_.size();
   int bad = nb;
-#pragma omp parallel for schedule(static) reduction(min : bad)
+#pragma omp parallel for schedule(static) reduction(min : bad) if (nb >= kMinParallelItems)
   for (int b = 0; b < nb; ++b) {
     const double v2 = bodies_.velocity[b].squaredNorm();
     const bool ok = std::isfinite(v2) && bodies_.angular_velocity[b].allFinite() &&
@@ -210,6 +217,33 @@ void Simulation::check_stability() {
   } else {
     s << "an overlap reached " << 100.0 * worst_overlap_ratio_ << " % of a sphere diameter (limit "
       << "dem.max_overlap_fraction = " << settings_.max_overlap_fraction << ")";
+    // Name the bodies of the deepest contact (searched only here, on the error path).
+    double deepest = -1.0;
+    int body = -1;
+    std::string other;
+    for (int k = 0; k < neighbors_.pairs(); ++k) {
+      const PairHistory& h = neighbors_.history(k);
+      if (!h.touching) continue;
+      const int a = neighbors_.first_of(k), b = neighbors_.partner(k);
+      const double ratio = h.overlap / (2.0 * std::min(spheres_.radius[a], spheres_.radius[b]));
+      if (ratio > deepest) {
+        deepest = ratio;
+        body = spheres_.body[a];
+        other = "body " + std::to_string(spheres_.body[b]);
+      }
+    }
+    for (int sp = 0; sp < spheres_.size(); ++sp)
+      for (int k = 0; k < wall_count_[sp]; ++k) {
+        const WallContact& c = wall_contact(sp, k);
+        const double ratio = c.overlap / (2.0 * spheres_.radius[sp]);
+        if (ratio > deepest) {
+          deepest = ratio;
+          body = spheres_.body[sp];
+          other = "wall " + walls_[c.mesh].mesh.name;
+        }
+      }
+    if (body >= 0)
+      s << " between body " << body << " at (" << bodies_.position[body].transpose() << ") m and " << other;
   }
   s << ". Likely cause: the timestep " << dt_ << " s is too large for the stiffness (critical " << limit_.timestep
     << " s, set by " << limit_.pair << "), the stiffness factor f_k = " << settings_.stiffness_factor

@@ -76,6 +76,7 @@ ExperimentResult run_bowl_fill(const ExperimentInput& in) {
   const YamlReader& p = in.params;
   p.only_keys({"walls", "media_material", "media_diameter", "count", "seed", "fill", "duration", "bowl_radius"});
   Simulation sim(in.materials, in.settings);
+  sim.set_logger(in.log);
   const YamlReader walls = p.child("walls");
   for (std::size_t i = 0; i < walls.size(); ++i) add_wall(sim, parse_wall(walls.item(i)));
 

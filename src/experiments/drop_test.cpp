@@ -15,6 +15,7 @@ namespace {
 // Runs one drop and returns the rebound height h1 (m).
 double rebound_height(const ExperimentInput& in, int sphere_mat, int plate_mat, double radius, double h0) {
   Simulation sim(in.materials, in.settings);
+  sim.set_logger(in.log);
   const double density = in.materials.material(sphere_mat).density;
   sim.add_body(solid_sphere(radius, density, sphere_mat, Vec3(0.0, 0.0, h0 + radius)));
   sim.add_wall(make_plate("plate", 4.0 * radius, 4.0 * radius, 0.0, 4, 4), plate_mat);

@@ -11,14 +11,15 @@ namespace vf::experiments {
 
 using dem::YamlReader;
 
-ExperimentResult run_experiment(const std::string& config_path, const std::string& output_dir, FrameSink* sink) {
+ExperimentResult run_experiment(const std::string& config_path, const std::string& output_dir, FrameSink* sink,
+                                std::function<void(const std::string&)> log) {
   const YamlReader root = YamlReader::open(config_path);
   root.only_keys({"experiment", "materials", "dem", "dem_overrides", "output_period", "drop_test", "incline",
                   "pendulum", "bowl_fill"});
   const std::string type = root.text("experiment");
   ExperimentInput in{root.has(type) ? root.child(type) : YamlReader(YAML::Node(YAML::NodeType::Map), config_path, type),
                      dem::load_materials(dem::resolve_path(config_path, root.text("materials"))),
-                     dem::Settings(), output_dir, sink, root.positive("output_period", 0.02)};
+                     dem::Settings(), output_dir, sink, root.positive("output_period", 0.02), std::move(log)};
   if (root.has("dem")) in.settings = dem::load_settings(dem::resolve_path(config_path, root.text("dem")));
   if (root.has("dem_overrides")) in.settings = dem::parse_settings(root.child("dem_overrides"), in.settings);
   if (!output_dir.empty()) std::filesystem::create_directories(output_dir);

@@ -57,6 +57,7 @@ BodySpec upper_tray(const InclineSetup& s, const MaterialTable& mats, double loa
 double onset_angle(const ExperimentInput& in, const InclineSetup& s, int counter_mat, bool counter_is_tray,
                    double load) {
   Simulation sim(in.materials, in.settings);
+  sim.set_logger(in.log);
   BodySpec tray = upper_tray(s, in.materials, load);
   const double g = in.settings.gravity.norm();
   const PairParams& pp = in.materials.pair(s.sample_mat, counter_mat);

@@ -21,6 +21,7 @@ struct Swing {
 
 Swing swing(const ExperimentInput& in, int mat1, int mat2, double radius, double length, double h0) {
   Simulation sim(in.materials, in.settings);
+  sim.set_logger(in.log);
   const Vec3 pivot1(-radius, 0.0, length), pivot2(radius, 0.0, length);
   const double theta0 = std::acos(1.0 - h0 / length);
   const Vec3 start1 = pivot1 + length * Vec3(-std::sin(theta0), 0.0, -std::cos(theta0));

@@ -70,7 +70,11 @@ int main(int argc, char** argv) {
     StoppableSink sink(writer.get());
     vf::experiments::ExperimentResult r;
     try {
-      r = vf::experiments::run_experiment(config, out, &sink);
+      std::string last;
+      r = vf::experiments::run_experiment(config, out, &sink, [&last](const std::string& line) {
+        if (line != last) std::cout << "dem: " << line << std::endl;
+        last = line;
+      });
     } catch (const Interrupted&) {
       if (writer) writer->close();
       std::cerr << "interrupted: the bag recorded so far is closed at " << out << "/experiment.bag\n";

@@ -2,6 +2,7 @@
 // section 5, velocity Verlet integration, and the contact record stream.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,8 @@ class Simulation {
   void add_observer(ContactObserver* observer) { observers_.push_back(observer); }
   void watch_body(int b) { body_watched_[b] = 1; watching_ = true; }
   void watch_wall(int w) { walls_[w].watched = true; watching_ = true; }
+  // Where initialize() reports the timestep it chose (nothing is printed without one).
+  void set_logger(std::function<void(const std::string&)> log) { log_ = std::move(log); }
 
   // Call after all bodies and walls are added. Fixes the timestep: the configured one, which
   // must not exceed the critical one (ConfigError otherwise), or the critical one.
@@ -121,6 +124,7 @@ class Simulation {
   // Worst overlap / diameter this step, for the stability check.
   double worst_overlap_ratio_ = 0.0;
 
+  std::function<void(const std::string&)> log_;
   double dt_ = 0.0;
   double time_ = 0.0;
   long steps_ = 0;

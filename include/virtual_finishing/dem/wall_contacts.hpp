@@ -19,22 +19,24 @@ struct Wall {
 };
 
 // One contact of a sphere with a wall, with the history that survives from step to step.
+// No member initialisers on purpose: the force loop keeps scratch arrays of these per sphere
+// and step, which must cost nothing to declare; value-initialise (WallContact{}) for zeros.
 struct WallContact {
-  int mesh = -1;
-  int triangle = -1;
-  int wall_material = 0;
-  Vec3 normal = Vec3::Zero();    // unit, world, from the wall to the sphere centre
-  Vec3 point = Vec3::Zero();     // m, world, on the wall surface
-  double overlap = 0.0;          // m
-  Vec3 spring = Vec3::Zero();    // m, accumulated tangential displacement
-  Vec3 force = Vec3::Zero();     // N, on the sphere
-  double normal_force = 0.0;     // N
-  double overlap_rate = 0.0;     // m/s
-  Vec3 slip_velocity = Vec3::Zero();  // m/s
-  double start_time = 0.0;       // s
-  double work_loading = 0.0;     // J
-  double work_total = 0.0;       // J
-  double peak_force = 0.0;       // N
+  int mesh;
+  int triangle;
+  int wall_material;
+  Vec3 normal;          // unit, world, from the wall to the sphere centre
+  Vec3 point;           // m, world, middle of the overlap
+  double overlap;       // m
+  Vec3 spring;          // m, accumulated tangential displacement
+  Vec3 force;           // N, on the sphere
+  double normal_force;  // N
+  double overlap_rate;  // m/s
+  Vec3 slip_velocity;   // m/s
+  double start_time;    // s
+  double work_loading;  // J
+  double work_total;    // J
+  double peak_force;    // N
 };
 
 // Where a wall is at one instant: the rotation from its reference frame, and its velocity.

@@ -3,6 +3,7 @@
 // measured quantities next to the configured ones.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -45,11 +46,13 @@ struct ExperimentInput {
   std::string output_dir;        // empty: write no files
   FrameSink* sink = nullptr;
   double sink_period = 0.02;     // s of simulated time between frames
+  std::function<void(const std::string&)> log;  // progress lines (the chosen timestep, ...)
 };
 
 // Reads the config, runs the experiment it names, writes results.csv and summary.txt.
 ExperimentResult run_experiment(const std::string& config_path, const std::string& output_dir,
-                                FrameSink* sink = nullptr);
+                                FrameSink* sink = nullptr,
+                                std::function<void(const std::string&)> log = nullptr);
 
 ExperimentResult run_drop_test(const ExperimentInput& in);
 ExperimentResult run_incline(const ExperimentInput& in);

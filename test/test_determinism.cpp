@@ -1,0 +1,174 @@
+// Reproducibility: the same scene gives bit-identical results for the same thread count (and,
+// as the force loops write only what their index owns, for different thread counts too);
+// the tangential history of a contact survives neighbour-list rebuilds.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "virtual_finishing/dem/scene.hpp"
+#include "virtual_finishing/dem/simulation.hpp"
+
+using namespace vf::dem;
+
+namespace {
+
+constexpr double kRadius = 0.005;
+constexpr double kDensity = 2520.0;
+
+struct State {
+  std::vector<Vec3> position, velocity, angular_velocity;
+  std::vector<Quat> orientation;
+  int contacts = 0;
+  int rebuilds = 0;
+  int wall_contacts = 0;
+};
+
+bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+}
+bool same_bits(const std::vector<Quat>& a, const std::vector<Quat>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Quat)) == 0;
+}
+
+// A vertical wall of the box through `centre`, facing `inward`.
+TriangleMesh side_wall(const std::string& name, const Vec3& centre, const Vec3& inward, double half, double height) {
+  const Vec3 u = Vec3::UnitZ().cross(inward);  // (z x n) x z = n: front side faces inward
+  std::vector<Vec3> p = {centre - half * u, centre + half * u, centre + half * u + height * Vec3::UnitZ(),
+                         centre - half * u + height * Vec3::UnitZ()};
+  return make_mesh(name, p, {{0, 1, 2}, {0, 2, 3}});
+}
+
+// 300 spheres with random offsets and velocities rain into a 60 mm box (polyurethane floor and
+// walls, SPEC 4 parameters); `steps` steps with `threads` OpenMP threads.
+State run_box(int threads, int steps) {
+  MaterialTable t;
+  const int c = t.add({"ceramic", kDensity, 77e9, 0.19});
+  const int pu = t.add({"polyurethane", 1250, 0.1e9, 0.45});
+  t.set_pair(c, c, {0.41, 0.72, 0.0, 0.0});
+  t.set_pair(c, pu, {0.93, 0.76, 0.0, 0.0});
+  t.set_pair(pu, pu, {0.9, 0.7, 0.0, 0.0});
+  Settings s;
+  s.threads = threads;
+  Simulation sim(t, s);
+  std::mt19937 rng(12345u);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double half = 0.03;
+  for (int k = 0; k < 12; ++k)
+    for (int j = 0; j < 5; ++j)
+      for (int i = 0; i < 5; ++i) {
+        const double x = -0.024 + 0.012 * i + 0.0008 * u(rng);
+        const double y = -0.024 + 0.012 * j + 0.0008 * u(rng);
+        BodySpec b = solid_sphere(kRadius, kDensity, c, Vec3(x, y, 0.006 + 0.0105 * k));
+        const double vx = 0.5 * u(rng), vy = 0.5 * u(rng), vz = -0.5 + 0.5 * u(rng);
+        b.velocity = Vec3(vx, vy, vz);
+        sim.add_body(b);
+      }
+  sim.add_wall(make_plate("floor", half, half, 0.0, 12, 12), pu);
+  for (const Vec3& n : {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0)})
+    sim.add_wall(side_wall("side", -half * n, n, half, 0.2), pu);
+  sim.initialize();
+  for (int i = 0; i < steps; ++i) sim.step();
+  State st;
+  st.position = sim.bodies().position;
+  st.velocity = sim.bodies().velocity;
+  st.angular_velocity = sim.bodies().angular_velocity;
+  st.orientation = sim.bodies().orientation;
+  st.contacts = sim.sphere_contact_count();
+  st.rebuilds = sim.neighbors().rebuild_count();
+  for (int sp = 0; sp < sim.spheres().size(); ++sp) st.wall_contacts += sim.wall_contact_count(sp);
+  return st;
+}
+
+void expect_identical(const State& a, const State& b) {
+  EXPECT_TRUE(same_bits(a.position, b.position));
+  EXPECT_TRUE(same_bits(a.velocity, b.velocity));
+  EXPECT_TRUE(same_bits(a.angular_velocity, b.angular_velocity));
+  EXPECT_TRUE(same_bits(a.orientation, b.orientation));
+  EXPECT_EQ(a.contacts, b.contacts);
+  EXPECT_EQ(a.rebuilds, b.rebuilds);
+  EXPECT_EQ(a.wall_contacts, b.wall_contacts);
+}
+
+constexpr int kSteps = 4000;  // 52 ms: the lower layers have landed and pile up
+
+TEST(Determinism, SameThreadCountGivesBitIdenticalResults) {
+  const State a = run_box(2, kSteps);
+  const State b = run_box(2, kSteps);
+  // The scene is not trivial: many sphere-sphere and wall contacts, many list rebuilds.
+  EXPECT_GT(a.contacts, 100);
+  EXPECT_GT(a.wall_contacts, 25);
+  EXPECT_GT(a.rebuilds, 10);
+  expect_identical(a, b);
+}
+
+TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalResults) {
+  const State one = run_box(1, kSteps);
+  const State two = run_box(2, kSteps);
+  expect_identical(one, two);
+}
+
+// Records the contact of the watched body at every step.
+struct ContactLog : ContactObserver {
+  std::vector<ContactState> steps;
+  int missing = 0;
+  void on_step(double, const std::vector<ContactState>& active) override {
+    if (active.empty()) ++missing;
+    else steps.push_back(active.front());
+  }
+};
+
+TEST(Determinism, TangentialHistorySurvivesNeighbourListRebuilds) {
+  // A heavy, non-rotating sphere B slides slowly round a fixed sphere A at constant overlap
+  // (held by a distance constraint about A's centre). With a skin of 1 % of a diameter the
+  // neighbour list is rebuilt every ~100 steps, while the tangential spring needs ~8 steps to
+  // reach the Coulomb limit: if a rebuild lost the history, F_t would drop far below mu F_n.
+  MaterialTable t;
+  const int c = t.add({"ceramic", kDensity, 77e9, 0.19});
+  t.set_pair(c, c, {0.41, 0.72, 0.0, 0.0});
+  Settings s;
+  s.threads = 2;
+  s.gravity = Vec3::Zero();
+  s.skin = 0.01;
+  s.timestep = 5e-5;
+  Simulation sim(t, s);
+  BodySpec a = solid_sphere(kRadius, kDensity, c, Vec3::Zero());
+  a.fixed = true;
+  const double overlap = 1e-5;
+  const double L = 2.0 * kRadius - overlap;
+  BodySpec b = solid_sphere(kRadius, kDensity, c, Vec3(L, 0, 0));
+  b.mass = 1000.0;                          // kg: friction barely slows it
+  b.inertia = Vec3::Constant(1000.0);       // kg m^2: and hardly turns it
+  const double speed = 0.01;                // m/s, 0.5 um per step
+  b.velocity = Vec3(0, speed, 0);
+  sim.add_body(a);
+  const int ib = sim.add_body(b);
+  sim.add_constraint({ib, Vec3::Zero(), L});
+  ContactLog log;
+  sim.add_observer(&log);
+  sim.watch_body(ib);
+  sim.initialize();
+  const int rebuilds0 = sim.neighbors().rebuild_count();
+  const int n_steps = 3000;
+  for (int i = 0; i < n_steps; ++i) sim.step();
+  EXPECT_EQ(log.missing, 0);
+  ASSERT_EQ(static_cast<int>(log.steps.size()), n_steps);
+  EXPECT_GE(sim.neighbors().rebuild_count() - rebuilds0, 20);
+  const double k_n = 0.5 * 1e-3 * 77e9 * 2 * kRadius;
+  for (int i = 50; i < n_steps; ++i) {
+    const ContactState& cs = log.steps[i];
+    ASSERT_NEAR(cs.normal_force / (k_n * overlap), 1.0, 1e-3) << "step " << i;
+    // Sliding: F_t stays at the Coulomb limit, opposing the motion, at every step.
+    ASSERT_NEAR(cs.tangential_force.norm() / (0.41 * cs.normal_force), 1.0, 1e-6) << "step " << i;
+    ASSERT_LT(cs.tangential_force.normalized().dot(cs.slip_velocity.normalized()), -0.999) << "step " << i;
+    // One contact all along: it started at the first step.
+    ASSERT_EQ(cs.start_time, log.steps[0].start_time) << "step " << i;
+  }
+  // It slid 1.5 mm round A (0.15 rad).
+  EXPECT_NEAR(sim.bodies().position[ib].y(), speed * n_steps * 5e-5, 0.05 * speed * n_steps * 5e-5);
+}
+
+}  // namespace

@@ -1,0 +1,143 @@
+// The offline runner as a user meets it: a short bowl experiment writes a real bag that rosbag
+// reads back, bad inputs are refused with messages that name the file and key, and the
+// committed meshes are what scripts/make_meshes.py generates.
+#include <gtest/gtest.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <geometry_msgs/PoseArray.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct RunResult {
+  int status;
+  std::string output;
+};
+
+RunResult run(const std::string& args) {
+  const std::string cmd = std::string(VF_RUN) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int status = pclose(p);
+  return {WEXITSTATUS(status), out};
+}
+
+std::string source(const std::string& rel) { return std::string(VF_SOURCE_DIR) + "/" + rel; }
+
+// A bowl experiment of `count` spheres over `duration` s, written next to the real configs so
+// that its relative paths resolve the same way.
+std::string write_bowl_config(const fs::path& dir, int count, double duration, const std::string& extra = "") {
+  const fs::path file = dir / "bowl.yaml";
+  std::ofstream(file) << "experiment: bowl_fill\n"
+                      << "materials: " << source("config/materials.yaml") << "\n"
+                      << "dem: " << source("config/dem.yaml") << "\n"
+                      << "output_period: 0.01\n" << extra
+                      << "bowl_fill:\n"
+                      << "  walls:\n"
+                      << "    - {mesh: " << source("meshes/bowl_wall.stl") << ", material: polyurethane}\n"
+                      << "    - {mesh: " << source("meshes/disc.stl")
+                      << ", material: polyurethane, motion: {type: rotation, speed_rpm: 140}}\n"
+                      << "  media_material: ceramic\n  media_diameter: 0.010\n  count: " << count << "\n"
+                      << "  fill: {radius: 0.1, z_min: 0.03, spacing: 0.014}\n"
+                      << "  duration: " << duration << "\n";
+  return file.string();
+}
+
+class RunnerCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("vf_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+}  // namespace
+
+TEST_F(RunnerCli, BowlExperimentWritesABagThatRosbagReads) {
+  const RunResult r = run(write_bowl_config(dir_, 40, 0.1) + " --out " + (dir_ / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("results in"), std::string::npos) << r.output;
+
+  rosbag::Bag bag(( dir_ / "out" / "experiment.bag").string(), rosbag::bagmode::Read);
+  rosbag::View view(bag, rosbag::TopicQuery("/media/poses"));
+  int frames = 0;
+  double last_stamp = -1.0, lowest = 1e9;
+  for (const rosbag::MessageInstance& m : view) {
+    const auto poses = m.instantiate<geometry_msgs::PoseArray>();
+    ASSERT_TRUE(poses);
+    EXPECT_EQ(poses->header.frame_id, "world");
+    EXPECT_EQ(poses->poses.size(), 40u);
+    EXPECT_GT(poses->header.stamp.toSec(), last_stamp);
+    last_stamp = poses->header.stamp.toSec();
+    for (const auto& p : poses->poses) lowest = std::min(lowest, p.position.z);
+    ++frames;
+  }
+  EXPECT_EQ(frames, 11);               // the first step, then every 0.01 s up to 0.1 s
+  EXPECT_NEAR(last_stamp, 0.1, 0.011);
+  EXPECT_GT(lowest, -0.005);           // nobody fell through the disc
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "timeseries.csv"));
+}
+
+TEST_F(RunnerCli, SameConfigAndSeedGiveTheSameResult) {
+  const std::string cfg = write_bowl_config(dir_, 30, 0.05);
+  ASSERT_EQ(run(cfg + " --no-bag --out " + (dir_ / "a").string()).status, 0);
+  ASSERT_EQ(run(cfg + " --no-bag --out " + (dir_ / "b").string()).status, 0);
+  auto slurp = [](const fs::path& f) { std::ifstream in(f); return std::string(std::istreambuf_iterator<char>(in), {}); };
+  const std::string a = slurp(dir_ / "a" / "final_state.csv");
+  EXPECT_GT(a.size(), 100u);
+  EXPECT_EQ(a, slurp(dir_ / "b" / "final_state.csv"));
+}
+
+TEST_F(RunnerCli, OutOfRangeKeyIsRefusedWithItsName) {
+  const RunResult r = run(write_bowl_config(dir_, 10, 0.01, "dem_overrides: {stiffness_factor: -1}\n") + " --no-bag --out " +
+                    (dir_ / "o").string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("dem_overrides.stiffness_factor"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("bowl.yaml"), std::string::npos) << r.output;
+}
+
+TEST_F(RunnerCli, TimestepAboveTheLimitIsRefusedWithTheLimit) {
+  const RunResult r = run(write_bowl_config(dir_, 10, 0.01, "dem_overrides: {timestep: 1.0e-3}\n") + " --no-bag --out " +
+                    (dir_ / "o").string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("dem.timestep"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("stability limit 1.3"), std::string::npos) << r.output;
+}
+
+TEST_F(RunnerCli, BrokenStlIsRefusedNamingTheFile) {
+  std::string cfg = write_bowl_config(dir_, 10, 0.01);
+  const fs::path broken = dir_ / "broken.stl";
+  std::ofstream(broken) << "solid broken\n  facet normal 0 0 1\n    outer loop\n      vertex 0 0\n";
+  std::ifstream in(cfg);
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  text.replace(text.find(source("meshes/disc.stl")), source("meshes/disc.stl").size(), broken.string());
+  std::ofstream(cfg) << text;
+  const RunResult r = run(cfg + " --no-bag --out " + (dir_ / "o").string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("broken.stl"), std::string::npos) << r.output;
+}
+
+TEST_F(RunnerCli, UnknownExperimentTypeIsRefused) {
+  const fs::path cfg = dir_ / "x.yaml";
+  std::ofstream(cfg) << "experiment: tumble\nmaterials: " << source("config/materials.yaml") << "\n";
+  const RunResult r = run(cfg.string() + " --no-bag --out " + (dir_ / "o").string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("'tumble' is not an experiment"), std::string::npos) << r.output;
+}
+
+TEST(CommittedMeshes, AreWhatTheGeneratorMakesAndFaceTheMedia) {
+  const std::string cmd = "bash " + source("test/test_meshes_regenerate.sh") + " 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0);
+}
