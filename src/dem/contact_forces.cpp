@@ -30,15 +30,22 @@ bool Simulation::watched_pair(int sa, int sb) const {
 }
 
 bool Simulation::watched_wall_contact(int s, int wall) const {
-  return body_watched_[spheres_.body[s]] || walls_[wall].watched;
+  const int surface_of = walls_[wall].body;
+  return body_watched_[spheres_.body[s]] || walls_[wall].watched || (surface_of >= 0 && body_watched_[surface_of]);
 }
 
 void Simulation::compute_forces() {
-  for (std::size_t w = 0; w < walls_.size(); ++w) wall_poses_[w] = WallPose::at(walls_[w].motion, time_);
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const int b = walls_[w].body;
+    wall_poses_[w] = b < 0 ? WallPose::of_motion(walls_[w].motion, time_)
+                           : WallPose::of_body(bodies_.position[b], bodies_.orientation[b], bodies_.velocity[b],
+                                               bodies_.angular_velocity[b]);
+  }
   worst_overlap_ratio_ = 0.0;
   sphere_sphere_forces();
   sphere_wall_forces();
   gather_body_forces();
+  add_surface_reactions();
 }
 
 ContactState Simulation::pair_state(int k) const {
@@ -71,6 +78,7 @@ ContactState Simulation::wall_state(int s, const WallContact& w) const {
   ContactState c;
   c.body_a = spheres_.body[s];
   c.sphere_a = s;
+  c.body_b = walls_[w.mesh].body;
   c.mesh = w.mesh;
   c.triangle = w.triangle;
   c.point = w.point;
@@ -184,6 +192,9 @@ void Simulation::sphere_wall_forces() {
     int n_new = 0;
     Vec3 f_sum = Vec3::Zero(), t_sum = Vec3::Zero();
     for (int w = 0; w < static_cast<int>(walls_.size()) && n_new < kMaxWallContacts; ++w) {
+      // A body's collision spheres meet machine walls only; nobody touches its own surface.
+      const int wall_body = walls_[w].body;
+      if (wall_body == b || (wall_body >= 0 && spheres_.walls_only[s])) continue;
       WallHit hits[kMaxWallContacts];
       const int n_hits = find_wall_hits(walls_[w], wall_poses_[w], c, r, cos_merge, hits, kMaxWallContacts - n_new);
       for (int h = 0; h < n_hits; ++h) {
@@ -202,7 +213,6 @@ void Simulation::sphere_wall_forces() {
           old_used[match] = true;
         } else {
           wc.mesh = w;
-          wc.wall_material = walls_[w].material;
           wc.start_time = t;
         }
         const double overlap_old = wc.overlap;
@@ -215,7 +225,7 @@ void Simulation::sphere_wall_forces() {
         const Vec3 v = point_velocity(bodies_, b, wc.point) - wall_poses_[w].surface_velocity(wc.point);
         wc.overlap_rate = -v.dot(hit.normal);
         wc.slip_velocity = v + wc.overlap_rate * hit.normal;
-        const ContactForce f = LinearSpringDashpot::apply(wall_coefficients(s, wc.wall_material), wc.overlap,
+        const ContactForce f = LinearSpringDashpot::apply(wall_coefficients(s, w), wc.overlap,
                                                           wc.overlap_rate, hit.normal, wc.slip_velocity, dt, wc.spring);
         add_work(fn_old, f.normal, wc.overlap - overlap_old, wc.work_loading, wc.work_total);
         wc.normal_force = f.normal;
@@ -254,6 +264,19 @@ void Simulation::gather_body_forces() {
     bodies_.force[b] = f;
     bodies_.torque[b] = tq;
   }
+}
+
+// The spheres' pushes on the surfaces of free bodies, in sphere order (serial: deterministic).
+void Simulation::add_surface_reactions() {
+  if (!has_body_surfaces_) return;
+  for (int s = 0; s < spheres_.size(); ++s)
+    for (int k = 0; k < wall_count_[s]; ++k) {
+      const WallContact& c = wall_contact(s, k);
+      const int b = walls_[c.mesh].body;
+      if (b < 0) continue;
+      bodies_.force[b] -= c.force;
+      bodies_.torque[b] -= (c.point - bodies_.position[b]).cross(c.force);
+    }
 }
 
 void Simulation::notify_observers() {

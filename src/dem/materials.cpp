@@ -77,6 +77,7 @@ MaterialTable load_materials(const std::string& yaml_path) {
     if (!names.IsSequence() || names.size() != 2) p.fail("materials", "must name two materials [a, b]");
     int ids[2];
     for (int k = 0; k < 2; ++k) {
+      if (!names[k].IsScalar()) p.fail("materials", "must name two materials [a, b]");
       const std::string n = names[k].as<std::string>();
       if (!table.has(n)) p.fail("materials", "unknown material '" + n + "'");
       ids[k] = table.id(n);

@@ -6,6 +6,7 @@
 #include <assimp/scene.h>
 #include <cmath>
 #include <filesystem>
+#include <map>
 
 #include "virtual_finishing/dem/config_error.hpp"
 
@@ -20,9 +21,15 @@ bool degenerate(const Vec3& a, const Vec3& b, const Vec3& c, double scale2) {
 
 }  // namespace
 
-TriangleMesh make_mesh(std::string name, std::vector<Vec3> vertices,
-                       std::vector<std::array<int, 3>> triangles) {
+TriangleMesh make_mesh(std::string name, std::vector<Vec3> vertices, std::vector<std::array<int, 3>> triangles,
+                       std::vector<int> region, std::vector<std::string> region_names) {
   TriangleMesh m;
+  if (region.empty()) {
+    region.assign(triangles.size(), 0);
+    region_names = {name};
+  }
+  m.region = std::move(region);
+  m.region_names = std::move(region_names);
   m.name = std::move(name);
   m.vertices = std::move(vertices);
   m.triangles = std::move(triangles);
@@ -49,34 +56,43 @@ TriangleMesh load_stl(const std::string& path, const MeshTransform& transform, i
 
   std::vector<Vec3> vertices;
   std::vector<std::array<int, 3>> triangles;
+  std::vector<int> region;
+  std::vector<std::string> region_names;
+  std::map<std::array<float, 3>, int> index_of;  // STL stores floats: equal floats are one vertex
   int n_dropped = 0;
   for (unsigned mi = 0; mi < scene->mNumMeshes; ++mi) {
     const aiMesh* am = scene->mMeshes[mi];
-    const int base = static_cast<int>(vertices.size());
+    std::vector<int> joined(am->mNumVertices);
     for (unsigned v = 0; v < am->mNumVertices; ++v) {
       const aiVector3D& p = am->mVertices[v];
       const Vec3 x = transform.scale * Vec3(p.x, p.y, p.z) + transform.translation;
       if (!x.allFinite()) throw ConfigError("mesh file " + path + ": vertex " + std::to_string(v) + " is not a finite number");
-      vertices.push_back(x);
+      const auto [it, added] = index_of.emplace(std::array<float, 3>{p.x, p.y, p.z}, static_cast<int>(vertices.size()));
+      if (added) vertices.push_back(x);
+      joined[v] = it->second;
     }
+    const std::string solid = am->mName.length > 0 ? am->mName.C_Str() : "surface";
+    const int region_id = static_cast<int>(region_names.size());
+    region_names.push_back(solid);
     for (unsigned f = 0; f < am->mNumFaces; ++f) {
       const aiFace& face = am->mFaces[f];
       if (face.mNumIndices != 3) continue;  // points and lines carry no surface
-      std::array<int, 3> t{base + static_cast<int>(face.mIndices[0]), base + static_cast<int>(face.mIndices[1]),
-                           base + static_cast<int>(face.mIndices[2])};
+      std::array<int, 3> t{joined[face.mIndices[0]], joined[face.mIndices[1]], joined[face.mIndices[2]]};
       if (transform.flip_normals) std::swap(t[1], t[2]);
       if (degenerate(vertices[t[0]], vertices[t[1]], vertices[t[2]], 1.0)) {
         ++n_dropped;
         continue;
       }
       triangles.push_back(t);
+      region.push_back(region_id);
     }
   }
   if (dropped) *dropped = n_dropped;
   if (triangles.empty())
     throw ConfigError("mesh file " + path + ": contains no usable triangles (" + std::to_string(n_dropped) +
                       " degenerate)");
-  return make_mesh(std::filesystem::path(path).stem().string(), std::move(vertices), std::move(triangles));
+  return make_mesh(std::filesystem::path(path).stem().string(), std::move(vertices), std::move(triangles),
+                   std::move(region), std::move(region_names));
 }
 
 }  // namespace vf::dem

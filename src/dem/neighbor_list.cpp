@@ -67,6 +67,7 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
             if (j <= i) continue;
             const int bj = spheres.body[j];
             if (bj == bi || (fixed_i && bodies.is_fixed(bj))) continue;
+            if (spheres.walls_only[i] != spheres.walls_only[j]) continue;  // media meet surfaces instead
             const double cut = spheres.radius[i] + spheres.radius[j] + skin;
             if ((spheres.position[j] - pi).squaredNorm() < cut * cut) row.push_back(j);
           }

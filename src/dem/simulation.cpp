@@ -42,6 +42,7 @@ int Simulation::add_body(const BodySpec& spec) {
   bodies_.material.push_back(spec.material);
   bodies_.first_sphere.push_back(spheres_.size());
   bodies_.sphere_count.push_back(static_cast<int>(spec.spheres.size()));
+  body_length_.push_back(spec.stiffness_length > 0.0 ? spec.stiffness_length : 2.0 * spec.spheres.front().radius);
   body_watched_.push_back(0);
   for (const SphereSpec& s : spec.spheres) {
     if (!(s.radius > 0.0)) throw ConfigError(what + ": sphere radius must be > 0");
@@ -50,11 +51,20 @@ int Simulation::add_body(const BodySpec& spec) {
     spheres_.radius.push_back(s.radius);
     spheres_.material.push_back(spec.material);
     spheres_.stiffness_length.push_back(spec.stiffness_length > 0.0 ? spec.stiffness_length : 2.0 * s.radius);
+    spheres_.walls_only.push_back(s.walls_only ? 1 : 0);
     spheres_.position.push_back(spec.position + q * s.offset);
     spheres_.force.push_back(Vec3::Zero());
     spheres_.torque.push_back(Vec3::Zero());
   }
   return b;
+}
+
+int Simulation::add_body_surface(int body, TriangleMesh mesh, int material) {
+  if (body < 0 || body >= bodies_.size()) throw ConfigError("surface " + mesh.name + ": no body " + std::to_string(body));
+  const int w = add_wall(std::move(mesh), material);
+  walls_[w].body = body;
+  has_body_surfaces_ = true;
+  return w;
 }
 
 int Simulation::add_wall(TriangleMesh mesh, int material, MeshMotion motion) {
@@ -84,15 +94,20 @@ ContactCoefficients Simulation::pair_coefficients(int sa, int sb) const {
   return make_coefficients(k, m, p.damping_ratio, p.friction);
 }
 
-ContactCoefficients Simulation::wall_coefficients(int s, int wall_material) const {
+ContactCoefficients Simulation::wall_coefficients(int s, int wall) const {
+  const Wall& w = walls_[wall];
   const int ms = spheres_.material[s];
-  const PairParams& p = materials_.pair(ms, wall_material);
-  // The wall spring has the particle's size as its length (SPEC section 5).
-  const double kl = settings_.stiffness_factor * spheres_.stiffness_length[s];
+  const PairParams& p = materials_.pair(ms, w.material);
+  const double fk = settings_.stiffness_factor;
+  const double ls = spheres_.stiffness_length[s];
+  // A machine wall's spring has the particle's size as its length (SPEC section 5); the surface
+  // of a free body has that body's size.
+  const double lw = w.body < 0 ? ls : body_length_[w.body];
   const double k = p.stiffness > 0.0 ? p.stiffness
-                                     : series_stiffness(kl * materials_.material(ms).youngs_modulus,
-                                                        kl * materials_.material(wall_material).youngs_modulus);
-  const double m = effective_mass(bodies_.inv_mass[spheres_.body[s]], 0.0);
+                                     : series_stiffness(fk * ls * materials_.material(ms).youngs_modulus,
+                                                        fk * lw * materials_.material(w.material).youngs_modulus);
+  const double inv_wall_mass = w.body < 0 ? 0.0 : bodies_.inv_mass[w.body];
+  const double m = effective_mass(bodies_.inv_mass[spheres_.body[s]], inv_wall_mass);
   return make_coefficients(k, m, p.damping_ratio, p.friction);
 }
 
@@ -120,10 +135,12 @@ TimestepLimit Simulation::critical_timestep() const {
                materials_.material(spheres_.material[a]).name + "-" + materials_.material(spheres_.material[b]).name +
                    " (sphere-sphere)");
     }
-    if (bodies_.inv_mass[spheres_.body[a]] == 0.0) continue;
-    for (const Wall& w : walls_) {
-      const ContactCoefficients c = wall_coefficients(a, w.material);
-      consider(effective_mass(bodies_.inv_mass[spheres_.body[a]], 0.0), c.k_n,
+    for (int wi = 0; wi < static_cast<int>(walls_.size()); ++wi) {
+      const Wall& w = walls_[wi];
+      const double inv_wall_mass = w.body < 0 ? 0.0 : bodies_.inv_mass[w.body];
+      if (bodies_.inv_mass[spheres_.body[a]] + inv_wall_mass == 0.0) continue;
+      const ContactCoefficients c = wall_coefficients(a, wi);
+      consider(effective_mass(bodies_.inv_mass[spheres_.body[a]], inv_wall_mass), c.k_n,
                materials_.material(spheres_.material[a]).name + "-" + materials_.material(w.material).name +
                    " (sphere-wall " + w.mesh.name + ")");
     }
@@ -290,7 +307,7 @@ double Simulation::elastic_energy() const {
   for (int s = 0; s < spheres_.size(); ++s)
     for (int k = 0; k < wall_count_[s]; ++k) {
       const WallContact& wc = wall_contact(s, k);
-      const ContactCoefficients c = wall_coefficients(s, wc.wall_material);
+      const ContactCoefficients c = wall_coefficients(s, wc.mesh);
       e += 0.5 * c.k_n * (wc.overlap * wc.overlap + wc.spring.squaredNorm());
     }
   return e;

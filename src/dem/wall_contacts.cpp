@@ -38,13 +38,27 @@ bool touch(const Vec3& c, double r, const Vec3& a, const Vec3& b, const Vec3& cc
 
 }  // namespace
 
-WallPose WallPose::at(const MeshMotion& motion, double t) {
+WallPose WallPose::of_motion(const MeshMotion& motion, double t) {
   WallPose pose;
-  pose.axis_point = motion.axis_point;
+  pose.center = motion.axis_point;
   pose.omega = motion.omega(t);
   const double angle = motion.angle(t);
   pose.moved = angle != 0.0;
-  if (pose.moved) pose.rotation = Eigen::AngleAxisd(angle, motion.axis).toRotationMatrix();
+  if (pose.moved) {
+    pose.rotation = Eigen::AngleAxisd(angle, motion.axis).toRotationMatrix();
+    pose.translation = motion.axis_point - pose.rotation * motion.axis_point;
+  }
+  return pose;
+}
+
+WallPose WallPose::of_body(const Vec3& position, const Quat& orientation, const Vec3& velocity, const Vec3& omega) {
+  WallPose pose;
+  pose.rotation = orientation.toRotationMatrix();
+  pose.translation = position;
+  pose.center = position;
+  pose.velocity = velocity;
+  pose.omega = omega;
+  pose.moved = true;
   return pose;
 }
 

@@ -14,6 +14,9 @@ namespace vf::dem {
 struct SphereSpec {
   Vec3 offset = Vec3::Zero();   // m, centre relative to the body's centre of mass
   double radius = 0.0;          // m
+  // A collision sphere of a body whose surface is a mesh: it touches walls and other such
+  // spheres only, never media (they touch the mesh instead).
+  bool walls_only = false;
 };
 
 // Everything needed to add a body; mass properties come from the true solid, not the spheres.
@@ -58,6 +61,7 @@ struct SphereStore {
   std::vector<double> radius;          // m
   std::vector<int> material;
   std::vector<double> stiffness_length;  // m, L in k = f_k E L
+  std::vector<unsigned char> walls_only;  // see SphereSpec::walls_only
   std::vector<Vec3> position;          // m, world, refreshed after every drift
   std::vector<Vec3> force;             // N, contact force on this sphere this step
   std::vector<Vec3> torque;            // N m, about its body's centre of mass

@@ -7,8 +7,9 @@
 
 namespace vf::dem {
 
-// The state of one contact in the current step. A contact is between spheres of two bodies
-// (body_b >= 0, mesh = -1) or between a sphere and a triangle of a wall mesh (body_b = -1).
+// The state of one contact in the current step: between spheres of two bodies (mesh = -1),
+// or between a sphere and a triangle of a wall (mesh >= 0; body_b = -1 for a machine wall, or
+// the body whose surface the wall is).
 struct ContactState {
   int body_a = -1, sphere_a = -1;
   int body_b = -1, sphere_b = -1;

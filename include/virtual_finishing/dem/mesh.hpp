@@ -14,6 +14,8 @@ struct TriangleMesh {
   std::vector<Vec3> vertices;              // m
   std::vector<std::array<int, 3>> triangles;
   std::vector<Vec3> normals;               // unit, from the vertex order (right-hand rule)
+  std::vector<int> region;                 // per triangle: index into region_names
+  std::vector<std::string> region_names;   // named surface regions (an STL file's solids)
 
   int size() const { return static_cast<int>(triangles.size()); }
   Vec3 vertex(int t, int k) const { return vertices[triangles[t][k]]; }
@@ -26,12 +28,15 @@ struct MeshTransform {
 };
 
 // Loads an STL; throws ConfigError naming the file for unreadable, empty or broken meshes.
-// Degenerate (zero-area) triangles are dropped; `dropped` reports how many.
+// Degenerate (zero-area) triangles are dropped; `dropped` reports how many. Each solid of an
+// ASCII STL becomes a named region; vertices with identical coordinates are joined across
+// solids, so shared edges and vertices have one index.
 TriangleMesh load_stl(const std::string& path, const MeshTransform& transform, int* dropped = nullptr);
 
-// Builds a mesh from vertex and index arrays (used by tests and generated geometry).
-TriangleMesh make_mesh(std::string name, std::vector<Vec3> vertices,
-                       std::vector<std::array<int, 3>> triangles);
+// Builds a mesh from vertex and index arrays (used by tests and generated geometry); without
+// regions every triangle is in one region named after the mesh.
+TriangleMesh make_mesh(std::string name, std::vector<Vec3> vertices, std::vector<std::array<int, 3>> triangles,
+                       std::vector<int> region = {}, std::vector<std::string> region_names = {});
 
 // Prescribed motion of a wall: at rest, or rotating about an axis.
 struct MeshMotion {

@@ -23,7 +23,8 @@ struct PairHistory {
 
 class NeighborList {
  public:
-  // Rebuilds the pairs (i < j, different bodies, not both fixed) closer than r_i + r_j + skin.
+  // Rebuilds the pairs (i < j, different bodies, not both fixed, both or neither walls-only)
+  // closer than r_i + r_j + skin.
   void build(const SphereStore& spheres, const BodyStore& bodies, double skin);
   // True when some sphere moved more than half the skin since the last build.
   bool needs_rebuild(const SphereStore& spheres) const;

@@ -35,6 +35,9 @@ class Simulation {
 
   int add_body(const BodySpec& spec);
   int add_wall(TriangleMesh mesh, int material, MeshMotion motion = {});
+  // Makes `mesh` (in the body's principal frame, about its centre of mass) the surface that
+  // other bodies' spheres touch; the reaction moves the body. Returns the wall id.
+  int add_body_surface(int body, TriangleMesh mesh, int material);
   void add_constraint(const DistanceConstraint& c) { constraints_.push_back(c); }
   void add_observer(ContactObserver* observer) { observers_.push_back(observer); }
   void watch_body(int b) { body_watched_[b] = 1; watching_ = true; }
@@ -85,6 +88,7 @@ class Simulation {
   void sphere_sphere_forces();
   void sphere_wall_forces();
   void gather_body_forces();
+  void add_surface_reactions();
   void kick(double half_dt);
   void drift();
   void apply_constraints_position();
@@ -96,7 +100,7 @@ class Simulation {
   ContactState pair_state(int k) const;
   ContactState wall_state(int s, const WallContact& c) const;
   ContactCoefficients pair_coefficients(int sa, int sb) const;
-  ContactCoefficients wall_coefficients(int s, int material) const;
+  ContactCoefficients wall_coefficients(int s, int wall) const;
 
   MaterialTable materials_;
   Settings settings_;
@@ -107,7 +111,9 @@ class Simulation {
   NeighborList neighbors_;
   std::vector<ContactObserver*> observers_;
   std::vector<unsigned char> body_watched_;
+  std::vector<double> body_length_;   // m, L of a body's surface in k = f_k E L
   bool watching_ = false;
+  bool has_body_surfaces_ = false;
 
   // Per-pair results of the force loop, gathered onto spheres without atomics.
   std::vector<Vec3> pair_force_;    // on the first sphere

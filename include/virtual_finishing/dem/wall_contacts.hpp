@@ -10,11 +10,14 @@
 namespace vf::dem {
 
 // A wall as the engine uses it: geometry in its reference frame, grid, material, motion.
+// A wall either follows a prescribed motion (body = -1: bowl, disc, plates) or is the surface
+// of a free body (workpiece, sensor) and moves with it; then `motion` is unused.
 struct Wall {
   TriangleMesh mesh;
   MeshGrid grid;
   int material = 0;
   MeshMotion motion;
+  int body = -1;                 // the free body whose surface this is, or -1
   bool watched = false;          // contacts with it go to the observers
 };
 
@@ -24,7 +27,6 @@ struct Wall {
 struct WallContact {
   int mesh;
   int triangle;
-  int wall_material;
   Vec3 normal;          // unit, world, from the wall to the sphere centre
   Vec3 point;           // m, world, middle of the overlap
   double overlap;       // m
@@ -39,19 +41,21 @@ struct WallContact {
   double peak_force;    // N
 };
 
-// Where a wall is at one instant: the rotation from its reference frame, and its velocity.
+// Where a wall is at one instant: world = rotation * reference + translation, and the
+// velocity of its surface (rigid motion about `center`).
 struct WallPose {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // reference frame -> world
-  Vec3 axis_point = Vec3::Zero();                          // m
+  Vec3 translation = Vec3::Zero();                         // m
+  Vec3 center = Vec3::Zero();                              // m, world, the point moving at `velocity`
+  Vec3 velocity = Vec3::Zero();                            // m/s
   Vec3 omega = Vec3::Zero();                               // rad/s
-  bool moved = false;                                      // rotation is not the identity
+  bool moved = false;                                      // not the identity
 
-  static WallPose at(const MeshMotion& motion, double t);
-  Vec3 to_reference(const Vec3& p) const {
-    return moved ? Vec3(rotation.transpose() * (p - axis_point) + axis_point) : p;
-  }
-  Vec3 to_world(const Vec3& p) const { return moved ? Vec3(rotation * (p - axis_point) + axis_point) : p; }
-  Vec3 surface_velocity(const Vec3& p) const { return omega.cross(p - axis_point); }
+  static WallPose of_motion(const MeshMotion& motion, double t);
+  static WallPose of_body(const Vec3& position, const Quat& orientation, const Vec3& velocity, const Vec3& omega);
+  Vec3 to_reference(const Vec3& p) const { return moved ? Vec3(rotation.transpose() * (p - translation)) : p; }
+  Vec3 to_world(const Vec3& p) const { return moved ? Vec3(rotation * p + translation) : p; }
+  Vec3 surface_velocity(const Vec3& p) const { return velocity + omega.cross(p - center); }
 };
 
 // Candidate contact geometry found by the narrow phase (in world coordinates).
