@@ -308,8 +308,8 @@ def square_with_hole(corners, circle):
     """Triangulate a square face with a circular hole, counter-clockwise seen from its front.
 
     corners: the square's corners at angles 45, 135, 225, 315 deg; circle: N points (N a
-    multiple of 8, first on +x, counter-clockwise). Each corner fans to the quarter of the circle
-    facing it (from the middle of one side to the middle of the next), and one triangle per side
+    multiple of 4, so one lies in the middle of each side; first on +x, counter-clockwise).
+    Each corner fans to the quarter of the circle facing it (from the middle of one side to the middle of the next), and one triangle per side
     closes the gap between its two corners and the circle point in the middle of that side. The
     square keeps only its four corners, so the cube's side faces need no extra vertices."""
     n = len(circle)
@@ -339,8 +339,8 @@ def force_sensor(cfg, density, what):
     h = 0.5 * edge
     if height < 0.0:
         raise ValueError("%s: contact_height must be >= 0, got %r" % (what, cfg["contact_height"]))
-    if n < 8 or n % 8:
-        raise ValueError("%s: contact_segments must be a multiple of 8 (>= 8), got %r" % (what, n))
+    if n < 8 or n % 4:
+        raise ValueError("%s: contact_segments must be a multiple of 4 (>= 8), got %r" % (what, n))
     if not radius < h:
         raise ValueError("%s: contact_diameter must be smaller than the cube edge %g m" % (what, edge))
 

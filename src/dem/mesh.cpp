@@ -44,13 +44,10 @@ TriangleMesh make_mesh(std::string name, std::vector<Vec3> vertices, std::vector
 TriangleMesh load_stl(const std::string& path, const MeshTransform& transform, int* dropped) {
   if (!std::filesystem::exists(path)) throw ConfigError("mesh file " + path + ": does not exist");
   Assimp::Importer importer;
-  // Joining identical vertices gives the shared edges and vertices a single index. The STL
-  // importer gives every corner its face's normal, which would keep corners of differently
-  // oriented faces apart, so the normals are removed first (they are recomputed from the
-  // vertex order anyway).
-  importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS);
-  const aiScene* scene =
-      importer.ReadFile(path, aiProcess_RemoveComponent | aiProcess_JoinIdenticalVertices | aiProcess_Triangulate);
+  // No post-processing but triangulation: vertices are joined below by their coordinates, across
+  // solids too (assimp's joining keeps corners of differently oriented faces apart, and works
+  // per solid only).
+  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate);
   if (!scene || !scene->mRootNode || scene->mNumMeshes == 0)
     throw ConfigError("mesh file " + path + ": cannot be read as STL: " + importer.GetErrorString());
 
