@@ -26,12 +26,14 @@ add_library(vf_dem
   src/dem/bodies.cpp
   src/dem/contact_forces.cpp
   src/dem/integrator.cpp
+  src/dem/mass_properties.cpp
   src/dem/materials.cpp
   src/dem/mesh.cpp
   src/dem/mesh_grid.cpp
   src/dem/neighbor_list.cpp
   src/dem/scene.cpp
   src/dem/settings.cpp
+  src/dem/state_file.cpp
   src/dem/simulation.cpp
   src/dem/wall_contacts.cpp
   src/dem/yaml_reader.cpp
@@ -65,6 +67,14 @@ endif()
 # ---- Tests ----
 if(CATKIN_ENABLE_TESTING)
   set(VF_TESTS
+    test_materials
+    test_contact_law
+    test_mesh_contact
+    test_mass_properties
+    test_conservation
+    test_pile_and_disc
+    test_timestep_and_stability
+    test_determinism
     test_calibration
   )
   foreach(t ${VF_TESTS})

@@ -309,9 +309,10 @@ def square_with_hole(corners, circle):
 
     corners: the square's corners at angles 45, 135, 225, 315 deg; circle: N points (N a
     multiple of 4, so one lies in the middle of each side; first on +x, counter-clockwise).
-    Each corner fans to the quarter of the circle facing it (from the middle of one side to the middle of the next), and one triangle per side
-    closes the gap between its two corners and the circle point in the middle of that side. The
-    square keeps only its four corners, so the cube's side faces need no extra vertices."""
+    Each corner fans to the quarter of the circle facing it (from the middle of one side to the
+    middle of the next), and one triangle per side closes the gap between its two corners and the
+    circle point in the middle of that side. The square keeps only its four corners, so the cube's
+    side faces need no extra vertices."""
     n = len(circle)
     quarter = n // 4
     tris = []

@@ -164,6 +164,9 @@ TEST(Restitution, HeadOnSphereSphereMatchesConfigured) {
     // The clamp to a non-attractive force can only shorten the unloading, so e never drops.
     EXPECT_GT(measured, e * (1.0 - 1e-3)) << "configured e = " << e;
   }
+  // At e = 0.72 the dashpot would pull at the end of the unloading; the clamp cuts that off
+  // and the rebound is measurably livelier (about +2 %).
+  EXPECT_GT(head_on_restitution(0.72) / 0.72, 1.005);
 }
 
 TEST(Restitution, ElasticHeadOnIsPerfectlyElastic) {

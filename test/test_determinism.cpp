@@ -2,13 +2,13 @@
 // as the force loops write only what their index owns, for different thread counts too);
 // the tangential history of a contact survives neighbour-list rebuilds.
 #include <gtest/gtest.h>
-#include <omp.h>
 
 #include <cmath>
 #include <cstring>
 #include <random>
 #include <vector>
 
+#include "virtual_finishing/dem/parallel.hpp"
 #include "virtual_finishing/dem/scene.hpp"
 #include "virtual_finishing/dem/simulation.hpp"
 
@@ -42,8 +42,13 @@ TriangleMesh side_wall(const std::string& name, const Vec3& centre, const Vec3& 
   return make_mesh(name, p, {{0, 1, 2}, {0, 2, 3}});
 }
 
-// 300 spheres with random offsets and velocities rain into a 60 mm box (polyurethane floor and
-// walls, SPEC 4 parameters); `steps` steps with `threads` OpenMP threads.
+// 1100 spheres (10 x 10 x 11, random offsets and velocities) rain into a 110 mm box with a
+// polyurethane floor and walls (SPEC 4 parameters); `steps` steps with `threads` OpenMP threads.
+constexpr int kLayers = 11, kPerRow = 10;
+constexpr int kSpheres = kLayers * kPerRow * kPerRow;
+// Enough spheres that the engine's loops really run in parallel.
+static_assert(kSpheres >= kMinParallelItems, "the scene must be large enough for the parallel loops");
+
 State run_box(int threads, int steps) {
   MaterialTable t;
   const int c = t.add({"ceramic", kDensity, 77e9, 0.19});
@@ -56,18 +61,18 @@ State run_box(int threads, int steps) {
   Simulation sim(t, s);
   std::mt19937 rng(12345u);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const double half = 0.03;
-  for (int k = 0; k < 12; ++k)
-    for (int j = 0; j < 5; ++j)
-      for (int i = 0; i < 5; ++i) {
-        const double x = -0.024 + 0.012 * i + 0.0008 * u(rng);
-        const double y = -0.024 + 0.012 * j + 0.0008 * u(rng);
-        BodySpec b = solid_sphere(kRadius, kDensity, c, Vec3(x, y, 0.006 + 0.0105 * k));
+  const double half = 0.055, pitch = 0.0106;
+  for (int k = 0; k < kLayers; ++k)
+    for (int j = 0; j < kPerRow; ++j)
+      for (int i = 0; i < kPerRow; ++i) {
+        const double x = -half + pitch * (i + 0.7) + 0.0002 * u(rng);
+        const double y = -half + pitch * (j + 0.7) + 0.0002 * u(rng);
+        BodySpec b = solid_sphere(kRadius, kDensity, c, Vec3(x, y, 0.0056 + pitch * k));
         const double vx = 0.5 * u(rng), vy = 0.5 * u(rng), vz = -0.5 + 0.5 * u(rng);
         b.velocity = Vec3(vx, vy, vz);
         sim.add_body(b);
       }
-  sim.add_wall(make_plate("floor", half, half, 0.0, 12, 12), pu);
+  sim.add_wall(make_plate("floor", half, half, 0.0, 22, 22), pu);
   for (const Vec3& n : {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0)})
     sim.add_wall(side_wall("side", -half * n, n, half, 0.2), pu);
   sim.initialize();
@@ -93,22 +98,26 @@ void expect_identical(const State& a, const State& b) {
   EXPECT_EQ(a.wall_contacts, b.wall_contacts);
 }
 
-constexpr int kSteps = 4000;  // 52 ms: the lower layers have landed and pile up
+constexpr int kSteps = 2000;  // 26 ms: spheres collide in flight and the lowest layer lands
+
+// The reference run with 2 threads, shared by the tests below.
+const State& reference() {
+  static const State st = run_box(2, kSteps);
+  return st;
+}
 
 TEST(Determinism, SameThreadCountGivesBitIdenticalResults) {
-  const State a = run_box(2, kSteps);
-  const State b = run_box(2, kSteps);
-  // The scene is not trivial: many sphere-sphere and wall contacts, many list rebuilds.
+  const State& a = reference();
+  ASSERT_EQ(static_cast<int>(a.position.size()), kSpheres);
+  // The scene is not trivial: many sphere-sphere and wall contacts, list rebuilds.
   EXPECT_GT(a.contacts, 100);
-  EXPECT_GT(a.wall_contacts, 25);
-  EXPECT_GT(a.rebuilds, 10);
-  expect_identical(a, b);
+  EXPECT_GT(a.wall_contacts, 50);
+  EXPECT_GT(a.rebuilds, 3);
+  expect_identical(a, run_box(2, kSteps));
 }
 
 TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalResults) {
-  const State one = run_box(1, kSteps);
-  const State two = run_box(2, kSteps);
-  expect_identical(one, two);
+  expect_identical(run_box(1, kSteps), reference());
 }
 
 // Records the contact of the watched body at every step.

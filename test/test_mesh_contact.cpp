@@ -176,6 +176,97 @@ TEST(MeshContact, ConcaveCornerOfOneMeshGivesTwoContacts) {
   EXPECT_NEAR(fx / (mass * 3.0), 1.0, 0.01);
 }
 
+TEST(MeshContact, NewWallContactStartsWithoutTangentialHistory) {
+  // Sphere 0 slides across the floor (its tangential spring sits at the Coulomb limit) while
+  // sphere 1, with no horizontal velocity and no spin, lands straight down on the same floor
+  // in the same steps. Nothing pushes sphere 1 sideways: its slip is exactly zero, so its
+  // spring must stay exactly zero and it must not move horizontally at all (a new contact that
+  // inherited any tangential spring, e.g. another contact's, would push it).
+  Table m = make_table(210e9, 0.5, 0.5);
+  Settings s;
+  s.threads = 1;
+  Simulation sim(m.t, s);
+  const double k = wall_stiffness(210e9);
+  for (int i = 0; i < 8; ++i) {  // sliders, lower indices, already in contact
+    BodySpec slider = solid_sphere(kRadius, kDensity, m.ceramic,
+                                   Vec3(-0.04 + 0.011 * i, -0.02, kRadius - sphere_mass() * kG / k));
+    slider.velocity = Vec3(0.3, 0.2 - 0.05 * i, 0.0);
+    slider.angular_velocity = Vec3(-40.0 * i, 30.0, 100.0);
+    sim.add_body(slider);
+  }
+  std::vector<int> droppers;
+  for (int i = 0; i < 8; ++i) {
+    // Over face interiors (contact normal exactly +z; over an edge or vertex rounding of the
+    // closest point would tilt it by ~1e-17).
+    BodySpec d = solid_sphere(kRadius, kDensity, m.ceramic,
+                              Vec3(-0.04 + 0.011 * i + 0.0013, 0.0212, kRadius + 1e-4 * (i + 1)));
+    d.velocity = Vec3(0.0, 0.0, -0.05);
+    droppers.push_back(sim.add_body(d));
+  }
+  sim.add_wall(floor_mesh(), m.floor);
+  sim.initialize();
+  std::vector<int> landed(droppers.size(), 0);
+  for (int step = 0; step < 4000; ++step) {
+    sim.step();
+    for (std::size_t i = 0; i < droppers.size(); ++i) {
+      const int b = droppers[i];
+      if (sim.wall_contact_count(b) > 0) {
+        landed[i] = 1;
+        ASSERT_EQ(sim.wall_contact(b, 0).spring.head<2>().norm(), 0.0) << "dropper " << i << " at step " << step;
+      }
+      ASSERT_EQ(sim.bodies().velocity[b].head<2>().norm(), 0.0) << "dropper " << i << " at step " << step;
+      ASSERT_EQ(sim.bodies().angular_velocity[b].norm(), 0.0) << "dropper " << i << " at step " << step;
+    }
+  }
+  for (std::size_t i = 0; i < droppers.size(); ++i) EXPECT_TRUE(landed[i]) << "dropper " << i;
+  // The sliders really slid (their contacts carry tangential springs).
+  EXPECT_GT(sim.bodies().velocity[0].head<2>().norm(), 0.0);
+}
+
+TEST(MeshContact, TangentialHistorySurvivesCrossingTriangles) {
+  // A heavy, non-rotating sphere slides steadily across the meshed floor: gravity is tilted so
+  // that its pull along the floor equals mu F_n (tan theta = mu). The spring needs ~20 steps
+  // to reach the Coulomb limit, so a contact that lost its history when it moved onto the next
+  // triangle would show F_t far below mu F_n (and a new start time).
+  const double mu = 0.3, k = 5.0e4;
+  Table m = make_table(210e9, mu, 0.5);
+  m.t.set_pair(m.ceramic, m.floor, {mu, 0.5, 0.0, k});
+  Settings s;
+  s.threads = 1;
+  s.timestep = 5e-5;
+  const double theta = std::atan(mu);
+  s.gravity = kG * Vec3(std::sin(theta) * std::cos(0.4), std::sin(theta) * std::sin(0.4), -std::cos(theta));
+  Simulation sim(m.t, s);
+  BodySpec b = solid_sphere(kRadius, kDensity, m.ceramic, Vec3(0.0011, 0.0007, 0.0));
+  b.mass = 1.0;
+  b.inertia = Vec3::Constant(1e3);
+  const double fn = kG * std::cos(theta);
+  b.position.z() = kRadius - fn / k;
+  const double speed = 0.05;  // m/s, 2.5 um per step
+  b.velocity = speed * Vec3(std::cos(0.4), std::sin(0.4), 0.0);
+  sim.add_body(b);
+  sim.add_wall(floor_mesh(), m.floor);
+  sim.initialize();
+  std::set<int> triangles;
+  double start = -1.0, speed_settled = 0.0;
+  for (int step = 0; step < 6000; ++step) {
+    sim.step();
+    ASSERT_EQ(sim.wall_contact_count(0), 1) << "step " << step;
+    const WallContact& c = sim.wall_contact(0, 0);
+    triangles.insert(c.triangle);
+    if (step == 0) start = c.start_time;
+    ASSERT_EQ(c.start_time, start) << "the contact was replaced at step " << step;
+    if (step < 50) continue;
+    if (step == 50) speed_settled = sim.bodies().velocity[0].norm();
+    const Vec3 ft = c.force - c.normal_force * c.normal;
+    ASSERT_NEAR(ft.norm() / (mu * c.normal_force), 1.0, 1e-6) << "step " << step << ", triangle " << c.triangle;
+  }
+  EXPECT_GE(static_cast<int>(triangles.size()), 6);
+  // Steady sliding once the spring has reached the limit: the speed is kept.
+  EXPECT_NEAR(speed_settled, speed, 0.1 * speed);
+  EXPECT_NEAR(sim.bodies().velocity[0].norm() / speed_settled, 1.0, 1e-6);
+}
+
 // A sphere set on a flat plate that rotates about z at `rpm`; returns its velocity after t.
 Vec3 dragged_velocity(double rpm, double t, double start_time = 0.0) {
   Table m = make_table(210e9, 0.5, 0.5);

@@ -213,6 +213,9 @@ void Simulation::sphere_wall_forces() {
           old_used[match] = true;
         } else {
           wc.mesh = w;
+          // `WallContact wc{}` zeroes the scalars but not the Eigen vectors (their default
+          // constructor leaves them uninitialised); the spring is read before it is written.
+          wc.spring.setZero();
           wc.start_time = t;
         }
         const double overlap_old = wc.overlap;

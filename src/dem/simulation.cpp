@@ -21,7 +21,6 @@ Simulation::Simulation(MaterialTable materials, Settings settings)
 }
 
 int Simulation::add_body(const BodySpec& spec) {
-  if (initialized_) throw ConfigError("bodies must be added before initialize()");
   const int b = bodies_.size();
   const std::string what = "body " + std::to_string(b);
   if (spec.spheres.empty()) throw ConfigError(what + ": has no spheres");
@@ -56,7 +55,27 @@ int Simulation::add_body(const BodySpec& spec) {
     spheres_.force.push_back(Vec3::Zero());
     spheres_.torque.push_back(Vec3::Zero());
   }
+  if (initialized_) join_running(b);
   return b;
+}
+
+// A body added to a running simulation (a workpiece dropped into the machine): it must not
+// need a smaller timestep or larger wall reach than the run has; it starts under gravity alone,
+// and the neighbour list is rebuilt at the next step (the sphere count changed).
+void Simulation::join_running(int b) {
+  const int s0 = bodies_.first_sphere[b], s1 = s0 + bodies_.sphere_count[b];
+  for (int s = s0; s < s1; ++s)
+    if (spheres_.radius[s] > max_radius_)
+      throw ConfigError("body " + std::to_string(b) + ": a body added to a running simulation may not have spheres larger than the largest at the start (" +
+                        std::to_string(max_radius_) + " m)");
+  choose_timestep(false);
+  const int n = spheres_.size();
+  wall_slots_.resize(static_cast<std::size_t>(n) * kMaxWallContacts, WallContact{});
+  wall_count_.resize(n, 0);
+  ended_per_sphere_.resize(n);
+  bodies_.force[b] = bodies_.mass[b] * settings_.gravity;
+  bodies_.torque[b].setZero();
+  update_sphere_positions();
 }
 
 int Simulation::add_body_surface(int body, TriangleMesh mesh, int material) {
@@ -68,7 +87,6 @@ int Simulation::add_body_surface(int body, TriangleMesh mesh, int material) {
 }
 
 int Simulation::add_wall(TriangleMesh mesh, int material, MeshMotion motion) {
-  if (initialized_) throw ConfigError("walls must be added before initialize()");
   if (material < 0 || material >= materials_.size()) throw ConfigError("wall " + mesh.name + ": unknown material id");
   if (motion.kind == MeshMotion::Kind::Rotation) {
     if (!(motion.axis.norm() > 0.0)) throw ConfigError("wall " + mesh.name + ": rotation axis must not be zero");
@@ -78,7 +96,12 @@ int Simulation::add_wall(TriangleMesh mesh, int material, MeshMotion motion) {
   w.mesh = std::move(mesh);
   w.material = material;
   w.motion = motion;
+  if (initialized_) {
+    w.grid = MeshGrid(w.mesh, 2.0 * max_radius_, max_radius_);
+    wall_poses_.emplace_back();
+  }
   walls_.push_back(std::move(w));
+  if (initialized_) choose_timestep(false);
   return static_cast<int>(walls_.size()) - 1;
 }
 
@@ -148,30 +171,33 @@ TimestepLimit Simulation::critical_timestep() const {
   return best;
 }
 
-void Simulation::initialize() {
-  if (initialized_) return;
-  max_radius_ = 0.0;
-  for (double r : spheres_.radius) max_radius_ = std::max(max_radius_, r);
-  if (spheres_.size() == 0) throw ConfigError("the scene has no bodies");
-  for (Wall& w : walls_) w.grid = MeshGrid(w.mesh, 2.0 * max_radius_, max_radius_);
+// At start the timestep is chosen; later (bodies or walls added to a running simulation) the
+// chosen one is only checked against the new limit.
+void Simulation::choose_timestep(bool at_start) {
   limit_ = critical_timestep();
-  if (settings_.timestep > 0.0) {
-    if (settings_.timestep > limit_.timestep) {
-      std::ostringstream s;
-      s << "dem.timestep = " << settings_.timestep << " s exceeds the stability limit " << limit_.timestep
-        << " s (2 pi sqrt(m*/k_n)/20 for the pair " << limit_.pair << ")";
-      throw ConfigError(s.str());
-    }
-    dt_ = settings_.timestep;
-  } else {
-    dt_ = settings_.timestep_fraction * limit_.timestep;
+  const double wanted = !at_start ? dt_ : settings_.timestep > 0.0 ? settings_.timestep : settings_.timestep_fraction * limit_.timestep;
+  if (wanted > limit_.timestep) {
+    std::ostringstream s;
+    s << "dem.timestep = " << wanted << " s exceeds the stability limit " << limit_.timestep
+      << " s (2 pi sqrt(m*/k_n)/20 for the pair " << limit_.pair << ")";
+    throw ConfigError(s.str());
   }
+  dt_ = wanted;
   if (log_) {
     std::ostringstream s;
     s << "timestep " << dt_ << " s (critical 2 pi sqrt(m*/k_n)/20 = " << limit_.timestep << " s, set by "
       << limit_.pair << ")";
     log_(s.str());
   }
+}
+
+void Simulation::initialize() {
+  if (initialized_) return;
+  max_radius_ = 0.0;
+  for (double r : spheres_.radius) max_radius_ = std::max(max_radius_, r);
+  if (spheres_.size() == 0) throw ConfigError("the scene has no bodies");
+  for (Wall& w : walls_) w.grid = MeshGrid(w.mesh, 2.0 * max_radius_, max_radius_);
+  choose_timestep(true);
   const int n = spheres_.size();
   wall_slots_.assign(static_cast<std::size_t>(n) * kMaxWallContacts, WallContact{});
   wall_count_.assign(n, 0);

@@ -45,8 +45,10 @@ class Simulation {
   // Where initialize() reports the timestep it chose (nothing is printed without one).
   void set_logger(std::function<void(const std::string&)> log) { log_ = std::move(log); }
 
-  // Call after all bodies and walls are added. Fixes the timestep: the configured one, which
-  // must not exceed the critical one (ConfigError otherwise), or the critical one.
+  // Call after the bodies and walls present at the start are added. Fixes the timestep: the
+  // configured one, which must not exceed the critical one (ConfigError otherwise), or the
+  // configured fraction of the critical one. Bodies and body surfaces added later join the
+  // running simulation (they must not lower the critical timestep below the chosen one).
   void initialize();
   TimestepLimit critical_timestep() const;
   double timestep() const { return dt_; }
@@ -83,6 +85,8 @@ class Simulation {
   static constexpr int kMaxWallContacts = 6;
 
  private:
+  void choose_timestep(bool at_start);
+  void join_running(int body);
   void update_sphere_positions();
   void compute_forces();
   void sphere_sphere_forces();
