@@ -29,6 +29,7 @@ add_library(vf_dem
   src/dem/mass_properties.cpp
   src/dem/materials.cpp
   src/dem/mesh.cpp
+  src/dem/mesh_body.cpp
   src/dem/mesh_grid.cpp
   src/dem/neighbor_list.cpp
   src/dem/scene.cpp
@@ -71,6 +72,7 @@ if(CATKIN_ENABLE_TESTING)
     test_contact_law
     test_mesh_contact
     test_mass_properties
+    test_mesh_body
     test_conservation
     test_pile_and_disc
     test_timestep_and_stability
