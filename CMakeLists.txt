@@ -73,6 +73,7 @@ if(CATKIN_ENABLE_TESTING)
     test_mesh_contact
     test_mass_properties
     test_mesh_body
+    test_state_file
     test_conservation
     test_pile_and_disc
     test_timestep_and_stability
