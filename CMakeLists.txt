@@ -24,10 +24,13 @@ catkin_package(
 # ---- ROS-free core: Eigen, assimp, yaml-cpp, OpenMP; never roscpp ----
 add_library(vf_dem
   src/dem/bodies.cpp
+  src/dem/clump_builder.cpp
   src/dem/contact_forces.cpp
   src/dem/integrator.cpp
   src/dem/mass_properties.cpp
   src/dem/materials.cpp
+  src/dem/media_config.cpp
+  src/dem/media_shape.cpp
   src/dem/mesh.cpp
   src/dem/mesh_body.cpp
   src/dem/mesh_grid.cpp
@@ -73,6 +76,7 @@ if(CATKIN_ENABLE_TESTING)
     test_mesh_contact
     test_mass_properties
     test_mesh_body
+    test_media_shapes
     test_state_file
     test_conservation
     test_pile_and_disc

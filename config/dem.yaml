@@ -5,6 +5,6 @@ timestep_fraction: 1.0       # -, (0.001, 1]: share of the critical timestep use
 gravity: [0.0, 0.0, -9.81]   # m/s^2, world frame (z up, REP 103)
 skin: 0.25                   # -, [0.01, 2]: neighbour-list skin as a fraction of the largest sphere diameter
 max_speed: 50.0              # m/s, > 0: a faster body stops the run as unstable
-max_overlap_fraction: 0.5    # -, [0.01, 1]: an overlap above this share of a sphere diameter stops the run
+max_overlap_fraction: 0.5    # -, [0.01, 1]: an overlap above this share of the smaller body size L stops the run
 mesh_merge_angle_deg: 15.0   # deg, [0, 60]: wall contacts of one sphere whose normals differ less are one contact
 threads: 0                   # -, [0, 256]: OpenMP threads, 0 = all cores (results are identical for a fixed count)

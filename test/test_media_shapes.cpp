@@ -160,11 +160,11 @@ TEST(MediaShapes, StraightPrismIsAnalytic) {
 TEST(MediaShapes, ParallelEndCutsKeepVolumeAndCentre) {
   for (MediaKind kind : {MediaKind::AngleCutCylinder, MediaKind::AngleCutPrism}) {
     const double size = kind == MediaKind::AngleCutCylinder ? 0.007 : 0.010;
-    const MassProperties straight = mass_properties(params(kind, size, 0.015, 0.0, 1).solid);
+    const ShapeMassProperties straight = shape_mass_properties(params(kind, size, 0.015, 0.0, 1).solid);
     for (double cut : {15.0, 30.0, 60.0}) {
       SCOPED_TRACE(std::string(media_kind_name(kind)) + " cut " + std::to_string(cut));
       const SolidShape solid = params(kind, size, 0.015, cut, 1).solid;
-      const MassProperties m = mass_properties(solid);
+      const ShapeMassProperties m = shape_mass_properties(solid);
       // Cavalieri: every slice along the axis has the same area, so V = A L for every cut.
       EXPECT_NEAR(m.volume / straight.volume, 1.0, 1e-14);
       EXPECT_EQ(m.centre_of_mass, Vec3::Zero());
@@ -173,8 +173,8 @@ TEST(MediaShapes, ParallelEndCutsKeepVolumeAndCentre) {
       EXPECT_NEAR(mc.volume / m.volume, 1.0, 5e-3);
       EXPECT_LT(mc.com.norm(), 0.01 * size);
       EXPECT_LT((mc.inertia - m.inertia).norm() / m.inertia.norm(), 5e-3);
-      // The cut tilts the long axis: a product of inertia -int xz dV > 0, the y axis stays principal.
-      EXPECT_GT(m.inertia(0, 2), 0.0);
+      // The cut tilts the long axis: a product of inertia -int xz dV < 0, the y axis stays principal.
+      EXPECT_LT(m.inertia(0, 2), 0.0);
       EXPECT_EQ(m.inertia(0, 1), 0.0);
       EXPECT_EQ(m.inertia(1, 2), 0.0);
     }
@@ -184,7 +184,7 @@ TEST(MediaShapes, ParallelEndCutsKeepVolumeAndCentre) {
 TEST(MediaShapes, PrincipalFrameIsRightHandedAndInertiaPositiveDefinite) {
   for (const MediaType& t : media()) {
     SCOPED_TRACE(t.name);
-    const MassProperties& m = t.shape.mass;
+    const ShapeMassProperties& m = t.shape.mass;
     const Eigen::Matrix3d R = m.principal_to_shape.toRotationMatrix();
     EXPECT_NEAR(R.determinant(), 1.0, 1e-12);
     EXPECT_LT((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(), 1e-12);
@@ -211,23 +211,24 @@ TEST(MediaShapes, DistanceToTheSolidIsExact) {
   // their distance to the solid is the distance moved.
   const SolidShape prism = params(MediaKind::AngleCutPrism, 0.010, 0.015, 30.0, 1).solid;
   const double r_in = 0.010 / (2.0 * kSqrt3), t = std::tan(kPi / 6.0), d = 0.5e-3;
-  const Vec3 n_bottom(-std::sin(kPi / 6.0), 0.0, -std::cos(kPi / 6.0));
+  const Vec3 n_top(-std::sin(kPi / 6.0), 0.0, std::cos(kPi / 6.0));
   const Vec3 n_side(0.5, 0.5 * kSqrt3, 0.0), n_side2(0.5, -0.5 * kSqrt3, 0.0);
-  const Vec3 apex_mid(2.0 * r_in, 0.0, -t * 2.0 * r_in);             // on the apex edge, mid-length
-  const Vec3 apex_bottom(2.0 * r_in, 0.0, -0.0075 - t * 2.0 * r_in);  // the sharpest corner
-  const Vec3 face_mid(-r_in, 0.0, t * r_in);                          // centre of the base face
+  const Vec3 apex_mid(2.0 * r_in, 0.0, t * 2.0 * r_in);            // on the apex edge, mid-length
+  const Vec3 apex_top(2.0 * r_in, 0.0, 0.0075 + t * 2.0 * r_in);   // the sharpest corner
+  const Vec3 face_mid(-r_in, 0.0, -t * r_in);                      // centre of the base face
+  EXPECT_TRUE(prism.contains(apex_top - Vec3(1e-9, 0, 1e-9)));
+  EXPECT_FALSE(prism.contains(apex_top + Vec3(0, 0, 1e-9)));
   EXPECT_NEAR(prism.distance_outside(face_mid + d * Vec3(-1, 0, 0)), d, 1e-12);
   EXPECT_NEAR(prism.distance_outside(apex_mid + d * Vec3(1, 0, 0)), d, 1e-12);
-  const Vec3 corner_dir = (n_bottom + n_side + n_side2).normalized();
-  EXPECT_NEAR(prism.distance_outside(apex_bottom + d * corner_dir), d, 1e-10);
+  const Vec3 corner_dir = (n_top + n_side + n_side2).normalized();
+  EXPECT_NEAR(prism.distance_outside(apex_top + d * corner_dir), d, 1e-10);
   EXPECT_NEAR(prism.depth(Vec3::Zero()), std::min(r_in, 0.0075 * std::cos(kPi / 6.0)), 1e-15);
   EXPECT_EQ(prism.distance_outside(Vec3::Zero()), 0.0);
-  // Cylinder: out of the acute rim of the top cut along the bisector of its two normals.
+  // Cylinder: out of the acute rim of the top cut (at +x) along the bisector of its two normals.
   const SolidShape cyl = params(MediaKind::AngleCutCylinder, 0.007, 0.015, 30.0, 1).solid;
-  const Vec3 tip(-0.0035, 0.0, 0.0075 + t * 0.0035);
-  const Vec3 n_top(std::sin(kPi / 6.0), 0.0, std::cos(kPi / 6.0));
-  EXPECT_NEAR(cyl.distance_outside(tip + d * (n_top + Vec3(-1, 0, 0)).normalized()), d, 1e-10);
-  EXPECT_TRUE(cyl.contains(tip - 1e-9 * (n_top + Vec3(-1, 0, 0)).normalized()));
+  const Vec3 tip(0.0035, 0.0, 0.0075 + t * 0.0035);
+  EXPECT_NEAR(cyl.distance_outside(tip + d * (n_top + Vec3(1, 0, 0)).normalized()), d, 1e-10);
+  EXPECT_TRUE(cyl.contains(tip - 1e-9 * (n_top + Vec3(1, 0, 0)).normalized()));
   EXPECT_NEAR(cyl.depth(Vec3::Zero()), 0.0035, 1e-15);
 }
 
@@ -394,6 +395,8 @@ TEST(MediaShapes, BadParametersAreRefusedNamingFileAndKey) {
       {"sphere_count: 10", "sphere_count: 1000", "media[1].clump.sphere_count", "can be placed"},
       {"max_protrusion_mm: 0.25", "max_protrusion_mm: 2", "media[1].clump.max_protrusion_mm", "quarter"},
       {"shape: cylinder", "shape: cube", "media[1].shape", "sphere, cylinder or prism"},
+      {"length_mm: 15.0", "length_mm: 5000", "media[1].length_mm", "too long"},
+      {"sphere_count: 1}", "sphere_count: 1, max_protrusion_mm: 0.1}", "media[0].clump.max_protrusion_mm", "must be 0"},
       {"length_mm: 15.0", "lenght_mm: 15.0", "media[1].lenght_mm", "unknown key"},
       {"max_surface_distance_mm: 1.8", "max_surface_distance_mm: 0.2", "media[1].limits", "misses its quality limits"},
   };
@@ -412,6 +415,9 @@ TEST(MediaShapes, BadParametersAreRefusedNamingFileAndKey) {
   // Also from code (no file): the message names the media type and the key.
   const std::string code = error_of([] { make_media_shape(params(MediaKind::AngleCutPrism, 0.01, 0.0, 30.0, 5)); });
   EXPECT_NE(code.find("media 'prism'.length_mm"), std::string::npos) << code;
+  const std::string steep = error_of([] { make_media_shape(params(MediaKind::AngleCutCylinder, 0.007, 0.015, 89.99, 5)); });
+  EXPECT_NE(steep.find("media 'cylinder'.length_mm"), std::string::npos) << steep;
+  EXPECT_NE(steep.find("too steeply cut"), std::string::npos) << steep;
 }
 
 // ------------------------------------------------------------------ torque-free rotation

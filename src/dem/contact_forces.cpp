@@ -130,7 +130,8 @@ void Simulation::sphere_sphere_forces() {
       const double dist = std::sqrt(dist2);
       const Vec3 nrm = d / dist;
       const double overlap = reach - dist;
-      worst = std::max(worst, overlap / (2.0 * std::min(ri, rj)));
+      // Measured against the bodies' sizes: a clump's small spheres may sink further than their own size.
+      worst = std::max(worst, overlap / std::min(spheres_.stiffness_length[i], spheres_.stiffness_length[j]));
       const Vec3 p = pi - nrm * (ri - 0.5 * overlap);
       const int bj = spheres_.body[j];
       const Vec3 v = point_velocity(bodies_, bi, p) - point_velocity(bodies_, bj, p);
@@ -224,7 +225,7 @@ void Simulation::sphere_wall_forces() {
         wc.normal = hit.normal;
         wc.overlap = hit.overlap;
         wc.point = c - hit.normal * (r - 0.5 * hit.overlap);
-        worst = std::max(worst, hit.overlap / (2.0 * r));
+        worst = std::max(worst, hit.overlap / spheres_.stiffness_length[s]);
         const Vec3 v = point_velocity(bodies_, b, wc.point) - wall_poses_[w].surface_velocity(wc.point);
         wc.overlap_rate = -v.dot(hit.normal);
         wc.slip_velocity = v + wc.overlap_rate * hit.normal;

@@ -258,7 +258,7 @@ void Simulation::check_stability() {
     s << "body " << bad << " at (" << bodies_.position[bad].transpose() << ") m has speed "
       << bodies_.velocity[bad].norm() << " m/s (limit dem.max_speed = " << settings_.max_speed << " m/s)";
   } else {
-    s << "an overlap reached " << 100.0 * worst_overlap_ratio_ << " % of a sphere diameter (limit "
+    s << "an overlap reached " << 100.0 * worst_overlap_ratio_ << " % of the body size L (limit "
       << "dem.max_overlap_fraction = " << settings_.max_overlap_fraction << ")";
     // Name the bodies of the deepest contact (searched only here, on the error path).
     double deepest = -1.0;

@@ -14,7 +14,7 @@ struct Settings {
   Vec3 gravity = Vec3(0.0, 0.0, -9.81);  // m/s^2
   double skin = 0.25;                 // neighbour-list skin as a fraction of the largest sphere diameter
   double max_speed = 50.0;            // m/s; a faster body stops the run
-  double max_overlap_fraction = 0.5;  // of the smaller sphere diameter; more stops the run
+  double max_overlap_fraction = 0.5;  // of the smaller body size (stiffness length L); more stops the run
   double mesh_merge_angle_deg = 15.0; // wall contacts of one sphere closer in normal are one contact
   int threads = 0;                    // OpenMP threads, 0 = all cores
 };
