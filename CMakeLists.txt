@@ -52,6 +52,8 @@ add_library(vf_experiments
   src/experiments/drop_test.cpp
   src/experiments/experiment.cpp
   src/experiments/incline.cpp
+  src/experiments/machine.cpp
+  src/experiments/machine_setup.cpp
   src/experiments/pendulum.cpp
 )
 target_link_libraries(vf_experiments PUBLIC vf_dem)
@@ -82,6 +84,7 @@ if(CATKIN_ENABLE_TESTING)
     test_pile_and_disc
     test_timestep_and_stability
     test_determinism
+    test_machine_run
     test_calibration
   )
   foreach(t ${VF_TESTS})

@@ -294,6 +294,26 @@ void Simulation::check_stability() {
   throw InstabilityError(s.str());
 }
 
+void Simulation::set_wall_motion(int w, const MeshMotion& motion) {
+  Wall& wall = walls_.at(w);
+  if (wall.body >= 0) throw ConfigError("wall " + wall.mesh.name + ": the surface of a body moves with the body");
+  if ((WallPose::of_motion(wall.motion, time_).rotation - WallPose::of_motion(motion, time_).rotation).norm() > 1e-12)
+    throw ConfigError("wall " + wall.mesh.name + ": a new motion must start from the wall's present pose");
+  wall.motion = motion;
+  if (wall.motion.kind == MeshMotion::Kind::Rotation) wall.motion.axis.normalize();
+}
+
+double Simulation::largest_sphere_overlap() const {
+  double worst = 0.0;
+  for (int k = 0; k < neighbors_.pairs(); ++k) {
+    const PairHistory& h = neighbors_.history(k);
+    if (!h.touching) continue;
+    const double l = std::min(spheres_.stiffness_length[neighbors_.first_of(k)], spheres_.stiffness_length[neighbors_.partner(k)]);
+    worst = std::max(worst, h.overlap / l);
+  }
+  return worst;
+}
+
 int Simulation::sphere_contact_count() const {
   int n = 0;
   for (int k = 0; k < neighbors_.pairs(); ++k) n += neighbors_.history(k).touching ? 1 : 0;

@@ -15,7 +15,7 @@ ExperimentResult run_experiment(const std::string& config_path, const std::strin
                                 std::function<void(const std::string&)> log) {
   const YamlReader root = YamlReader::open(config_path);
   root.only_keys({"experiment", "materials", "dem", "dem_overrides", "output_period", "drop_test", "incline",
-                  "pendulum", "bowl_fill"});
+                  "pendulum", "bowl_fill", "machine"});
   const std::string type = root.text("experiment");
   ExperimentInput in{root.has(type) ? root.child(type) : YamlReader(YAML::Node(YAML::NodeType::Map), config_path, type),
                      dem::load_materials(dem::resolve_path(config_path, root.text("materials"))),
@@ -29,7 +29,8 @@ ExperimentResult run_experiment(const std::string& config_path, const std::strin
   else if (type == "incline") r = run_incline(in);
   else if (type == "pendulum") r = run_pendulum(in);
   else if (type == "bowl_fill") r = run_bowl_fill(in);
-  else root.fail("experiment", "'" + type + "' is not an experiment (drop_test, incline, pendulum, bowl_fill)");
+  else if (type == "machine") r = run_machine(in);
+  else root.fail("experiment", "'" + type + "' is not an experiment (drop_test, incline, pendulum, bowl_fill, machine)");
 
   if (!output_dir.empty()) {
     const std::string csv = output_dir + "/results.csv";
@@ -56,6 +57,10 @@ std::string format_result(const ExperimentResult& r) {
   for (const Measurement& m : r.measurements) {
     std::snprintf(line, sizeof line, "%-44s %-12s %12.5g %12.5g %8.2f%%\n", m.label.c_str(), m.quantity.c_str(),
                   m.configured, m.measured, 100.0 * m.relative_error());
+    s << line;
+  }
+  for (const auto& [name, value] : r.figures) {
+    std::snprintf(line, sizeof line, "%-44s %.6g\n", name.c_str(), value);
     s << line;
   }
   for (const std::string& n : r.notes) s << n << '\n';

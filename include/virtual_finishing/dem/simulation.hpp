@@ -58,6 +58,9 @@ class Simulation {
   void step();
   void run_until(double t_end);
   void set_gravity(const Vec3& g) { settings_.gravity = g; }
+  // Changes a machine wall's motion from now on (e.g. start the disc when the fill has settled);
+  // the motion must leave the wall where it is at this moment.
+  void set_wall_motion(int w, const MeshMotion& motion);
 
   double time() const { return time_; }
   long steps() const { return steps_; }
@@ -76,6 +79,8 @@ class Simulation {
   Vec3 wall_load(int w) const;
   // Number of sphere-sphere pairs in contact this step.
   int sphere_contact_count() const;
+  // Largest sphere-sphere overlap this step as a share of the smaller body size L.
+  double largest_sphere_overlap() const;
 
   // Kinetic energy (J): translational + rotational.
   double kinetic_energy() const;

@@ -26,6 +26,7 @@ struct Measurement {
 struct ExperimentResult {
   std::string experiment;               // type, e.g. "drop_test"
   std::vector<Measurement> measurements;
+  std::vector<std::pair<std::string, double>> figures;  // named results, e.g. {"fill_mass_kg", 30.0}
   std::vector<std::string> files;       // what was written
   std::vector<std::string> notes;       // lines for the person reading the result
 };
@@ -58,6 +59,7 @@ ExperimentResult run_drop_test(const ExperimentInput& in);
 ExperimentResult run_incline(const ExperimentInput& in);
 ExperimentResult run_pendulum(const ExperimentInput& in);
 ExperimentResult run_bowl_fill(const ExperimentInput& in);
+ExperimentResult run_machine(const ExperimentInput& in);
 
 // "label  quantity  configured  measured  error" lines, for the terminal and summary.txt.
 std::string format_result(const ExperimentResult& r);

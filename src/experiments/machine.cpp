@@ -1,0 +1,205 @@
+// The machine run (issue 3): fill the bowl with a mass of one media type (or reuse the settled
+// fill saved by an earlier run), start the disc, drop workpieces or the force sensor in, run,
+// and record the flow, the workpiece paths and the contacts on their surface regions.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+
+#include "virtual_finishing/dem/config_error.hpp"
+#include "virtual_finishing/dem/media_config.hpp"
+#include "virtual_finishing/dem/mesh_body.hpp"
+#include "virtual_finishing/dem/scene.hpp"
+#include "virtual_finishing/dem/state_file.hpp"
+#include "virtual_finishing/experiments/experiment.hpp"
+#include "virtual_finishing/experiments/machine_setup.hpp"
+
+namespace vf::experiments {
+
+using namespace vf::dem;
+
+namespace {
+
+// Contacts on the workpieces' surface regions, summed over the run (contacts that ended).
+class RegionTally : public ContactObserver {
+ public:
+  struct Totals {
+    long contacts = 0;
+    double peak_force_sum = 0.0;   // N
+    double work_sum = 0.0;         // J, loading work
+    double duration_sum = 0.0;     // s
+  };
+  explicit RegionTally(const Simulation& sim) : sim_(sim) {}
+  void on_contact_ended(const ContactRecord& r) override {
+    if (r.last.mesh < 0 || r.last.body_b < 0) return;
+    const TriangleMesh& m = sim_.walls()[r.last.mesh].mesh;
+    Totals& t = totals[{r.last.body_b, m.region_names[m.region[r.last.triangle]]}];
+    ++t.contacts;
+    t.peak_force_sum += r.last.peak_normal_force;
+    t.work_sum += r.last.work_loading;
+    t.duration_sum += r.duration();
+  }
+  std::map<std::pair<int, std::string>, Totals> totals;
+
+ private:
+  const Simulation& sim_;
+};
+
+// Mean tangential and vertical media speed in radial bins, and bed height at wall and centre.
+struct FlowProfile {
+  std::vector<double> tangential, vertical, top;  // m/s, m/s, m (per radial bin)
+  std::vector<long> count;
+};
+
+void accumulate_flow(const Simulation& sim, int media_count, double bowl_radius, FlowProfile& f) {
+  const int bins = static_cast<int>(f.count.size());
+  const BodyStore& b = sim.bodies();
+  for (int i = 0; i < media_count; ++i) {
+    const Vec3& x = b.position[i];
+    const double r = x.head<2>().norm();
+    const int k = std::min(bins - 1, static_cast<int>(r / bowl_radius * bins));
+    const Vec3 t = r > 0.0 ? Vec3(-x.y() / r, x.x() / r, 0.0) : Vec3::Zero();
+    f.tangential[k] += b.velocity[i].dot(t);
+    f.vertical[k] += b.velocity[i].z();
+    f.top[k] = std::max(f.top[k], x.z());
+    ++f.count[k];
+  }
+}
+
+}  // namespace
+
+ExperimentResult run_machine(const ExperimentInput& in) {
+  const MachineSetup setup = parse_machine_setup(in.params);
+  ExperimentResult r;
+  r.experiment = "machine";
+  const MediaType media = load_media_type(setup.media_file, setup.media, [&](const std::string& line) {
+    if (in.log) in.log(line);
+    r.notes.push_back(line);
+  });
+  const int media_mat = in.materials.id(media.material);
+  const double density = in.materials.material(media_mat).density;
+  const long count = media_count_for_mass(media.shape, density, setup.media_mass);
+  const double media_mass = density * media.shape.mass.volume;
+
+  Simulation sim(in.materials, in.settings);
+  sim.set_logger(in.log);
+  add_wall(sim, setup.bowl);
+  const int disc = add_wall(sim, setup.disc);
+  const std::string fill_key = fill_cache_key(setup, media.name, count);
+  const std::string fill_file = setup.fill_cache.empty() ? "" : setup.fill_cache + "/" + fill_file_name(fill_key);
+
+  // The fill: from the cache, or poured in layers and settled with the disc at rest.
+  bool reused = false;
+  if (!fill_file.empty() && std::filesystem::exists(fill_file)) {
+    for (const BodyState& s : load_states(fill_file, fill_key)) {
+      BodySpec b = make_media_body(media.shape, media_mat, density, Vec3::Zero());
+      b.position = s.position;
+      b.orientation = s.orientation;
+      b.velocity = s.velocity;
+      b.angular_velocity = s.angular_velocity;
+      sim.add_body(b);
+    }
+    sim.initialize();
+    reused = true;
+    r.notes.push_back("fill reused from " + fill_file);
+  } else {
+    pour_fill(sim, media.shape, media_mat, density, static_cast<int>(count), setup, in.sink, in.sink_period);
+    sim.run_until(sim.time() + setup.settle_time);
+    if (!fill_file.empty()) {
+      save_states(fill_file, fill_key, sim.time(), body_states(sim, 0, static_cast<int>(count)));
+      r.notes.push_back("settled fill saved to " + fill_file);
+    }
+  }
+  r.figures.push_back({"media_bodies", static_cast<double>(count)});
+  r.figures.push_back({"fill_mass_kg", count * media_mass});
+  r.figures.push_back({"largest_media_overlap_fraction", sim.largest_sphere_overlap()});
+  r.figures.push_back({"fill_reused", reused ? 1.0 : 0.0});
+
+  // Start the disc, let the flow develop, drop the workpieces in.
+  MeshMotion spin = setup.disc.motion;
+  spin.kind = MeshMotion::Kind::Rotation;
+  spin.start_time = sim.time();
+  spin.speed_rpm = setup.disc_speed_rpm;
+  sim.set_wall_motion(disc, spin);
+  const double t_drop = sim.time() + setup.spin_up_time;
+  std::vector<int> pieces;
+  RegionTally tally(sim);
+  sim.add_observer(&tally);
+  std::ofstream path;
+  if (!in.output_dir.empty()) {
+    path.open(in.output_dir + "/workpiece_path.csv");
+    path << "time_s,workpiece,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,media_contacts\n";
+    r.files.push_back(in.output_dir + "/workpiece_path.csv");
+  }
+  FlowProfile flow{std::vector<double>(setup.profile_bins), std::vector<double>(setup.profile_bins),
+                   std::vector<double>(setup.profile_bins, -1.0), std::vector<long>(setup.profile_bins)};
+  const double t_end = t_drop + setup.duration;
+  const double t_profile = t_end - setup.profile_window;
+  double next_frame = sim.time();
+  while (sim.time() + 0.5 * sim.timestep() < t_end) {
+    if (pieces.size() < setup.workpieces.size() && sim.time() >= t_drop) {
+      for (const WorkpieceDrop& w : setup.workpieces) {
+        const int material = in.materials.id(w.material);
+        const int b = add_mesh_body(sim, make_mesh_body(load_stl(w.mesh_file, {}), material,
+                                                        in.materials.material(material).density, w.collision_radius,
+                                                        w.position, w.orientation));
+        sim.watch_body(b);
+        pieces.push_back(b);
+      }
+    }
+    sim.step();
+    if (sim.time() + 0.5 * sim.timestep() < next_frame) continue;
+    next_frame += in.sink_period;
+    if (in.sink) in.sink->write(sim);
+    if (sim.time() >= t_profile) accumulate_flow(sim, static_cast<int>(count), setup.bowl_radius, flow);
+    for (std::size_t k = 0; k < pieces.size() && path.is_open(); ++k) {
+      const int b = pieces[k];
+      int touching = 0;
+      for (int s = 0; s < sim.spheres().size(); ++s)
+        for (int c = 0; c < sim.wall_contact_count(s); ++c)
+          touching += sim.walls()[sim.wall_contact(s, c).mesh].body == b ? 1 : 0;
+      const Vec3& x = sim.bodies().position[b];
+      const Vec3& v = sim.bodies().velocity[b];
+      path << sim.time() << ',' << k << ',' << x.x() << ',' << x.y() << ',' << x.z() << ',' << v.x() << ','
+           << v.y() << ',' << v.z() << ',' << touching << '\n';
+    }
+  }
+
+  if (!in.output_dir.empty()) {
+    std::ofstream prof(in.output_dir + "/flow_profile.csv");
+    prof << "radius_m,mean_tangential_speed_m_s,mean_vertical_speed_m_s,bed_top_m,samples\n";
+    for (int k = 0; k < setup.profile_bins; ++k) {
+      const double rc = (k + 0.5) * setup.bowl_radius / setup.profile_bins;
+      const double n = std::max<long>(1, flow.count[k]);
+      prof << rc << ',' << flow.tangential[k] / n << ',' << flow.vertical[k] / n << ',' << flow.top[k] << ','
+           << flow.count[k] << '\n';
+    }
+    r.files.push_back(in.output_dir + "/flow_profile.csv");
+    std::ofstream regions(in.output_dir + "/region_contacts.csv");
+    regions << "workpiece,region,contacts,mean_peak_normal_force_N,loading_work_J,mean_duration_s\n";
+    for (const auto& [key, t] : tally.totals)
+      regions << key.first << ',' << key.second << ',' << t.contacts << ',' << t.peak_force_sum / std::max(1L, t.contacts)
+              << ',' << t.work_sum << ',' << t.duration_sum / std::max(1L, t.contacts) << '\n';
+    r.files.push_back(in.output_dir + "/region_contacts.csv");
+  }
+  r.figures.push_back({"bed_top_centre_m", flow.top.front()});
+  r.figures.push_back({"bed_top_wall_m", flow.top.back()});
+  for (const auto& [key, t] : tally.totals) {
+    r.figures.push_back({"contacts_" + std::to_string(key.first) + "_" + key.second, static_cast<double>(t.contacts)});
+    r.figures.push_back({"mean_peak_force_N_" + std::to_string(key.first) + "_" + key.second,
+                         t.peak_force_sum / std::max(1L, t.contacts)});
+  }
+  for (int b : pieces) {
+    const Vec3& x = sim.bodies().position[b];
+    r.figures.push_back({"final_height_m_" + std::to_string(b), x.z()});
+  }
+  char line[160];
+  std::snprintf(line, sizeof line, "%ld steps, %.3f s simulated, %d neighbour-list rebuilds", sim.steps(), sim.time(),
+                sim.neighbors().rebuild_count());
+  r.notes.push_back(line);
+  return r;
+}
+
+}  // namespace vf::experiments

@@ -1,0 +1,145 @@
+#include "virtual_finishing/experiments/machine_setup.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <random>
+#include <sstream>
+
+#include "virtual_finishing/dem/config_error.hpp"
+
+namespace vf::experiments {
+
+using namespace vf::dem;
+
+namespace {
+
+// Uniform in [0, 1) from the raw generator, identical on every standard library.
+double unit_uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+// A uniformly random rotation (Shoemake).
+Quat random_orientation(std::mt19937_64& rng) {
+  const double u1 = unit_uniform(rng), u2 = 2.0 * kPi * unit_uniform(rng), u3 = 2.0 * kPi * unit_uniform(rng);
+  const double a = std::sqrt(1.0 - u1), b = std::sqrt(u1);
+  return Quat(a * std::sin(u2), a * std::cos(u2), b * std::sin(u3), b * std::cos(u3)).normalized();
+}
+
+WorkpieceDrop parse_drop(const YamlReader& w, const YamlReader& pieces, const std::string& meshes_dir) {
+  w.only_keys({"type", "position", "rpy_deg", "collision_radius"});
+  WorkpieceDrop d;
+  d.type = w.text("type");
+  const char* section = d.type == "A" ? "variant_a" : d.type == "B" ? "variant_b" : d.type == "sensor" ? "force_sensor" : nullptr;
+  if (!section) w.fail("type", "'" + d.type + "' is not a workpiece (A, B, sensor)");
+  const YamlReader spec = d.type == "sensor" ? pieces.child("force_sensor") : pieces.child("workpiece").child(section);
+  d.mesh_file = meshes_dir + "/" + spec.text("mesh_file");
+  d.material = (d.type == "sensor" ? pieces.child("force_sensor") : pieces.child("workpiece")).text("material");
+  d.position = w.vec3("position");
+  const Vec3 rpy = w.vec3("rpy_deg", Vec3::Zero()) * (kPi / 180.0);
+  d.orientation = Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
+                  Eigen::AngleAxisd(rpy.x(), Vec3::UnitX());
+  d.collision_radius = w.in_range("collision_radius", 1e-4, 0.01, 0.002);
+  return d;
+}
+
+// The largest distance of a clump's surface from its centre of mass (m).
+double bounding_radius(const MediaShape& shape) {
+  double r = 0.0;
+  for (const SphereSpec& s : shape.spheres) r = std::max(r, s.offset.norm() + s.radius);
+  return r;
+}
+
+}  // namespace
+
+MachineSetup parse_machine_setup(const YamlReader& p) {
+  p.only_keys({"machine", "meshes_dir", "media_file", "media", "media_mass", "disc_speed_rpm", "workpieces_file",
+               "workpieces", "settle_time", "spin_up_time", "duration", "fill_cache", "seed", "layer_clearance",
+               "profile_bins", "profile_window"});
+  MachineSetup s;
+  const std::string machine_file = resolve_path(p.file(), p.text("machine"));
+  const std::string meshes_dir = resolve_path(p.file(), p.text("meshes_dir"));
+  const YamlReader machine = YamlReader::open(machine_file);
+  const YamlReader bowl = machine.child("bowl"), disc = machine.child("disc");
+  s.bowl.mesh_file = meshes_dir + "/" + bowl.text("mesh_file");
+  s.bowl.material = "polyurethane";
+  s.bowl_radius = 0.5 * bowl.positive("inner_diameter");
+  s.wall_height = bowl.positive("wall_height");
+  s.disc.mesh_file = meshes_dir + "/" + disc.text("mesh_file");
+  s.disc.material = "polyurethane";
+  s.disc.motion.axis = Vec3::UnitZ();
+
+  s.media_file = resolve_path(p.file(), p.text("media_file"));
+  s.media = p.text("media");
+  s.media_mass = p.in_range("media_mass", 1e-3, 100.0, 30.0);
+  s.disc_speed_rpm = p.in_range("disc_speed_rpm", 0.0, 400.0, 140.0);
+  if (p.has("workpieces")) {
+    const YamlReader pieces = YamlReader::open(resolve_path(p.file(), p.text("workpieces_file")));
+    const YamlReader list = p.child("workpieces");
+    for (std::size_t i = 0; i < list.size(); ++i) s.workpieces.push_back(parse_drop(list.item(i), pieces, meshes_dir));
+  }
+  s.settle_time = p.in_range("settle_time", 0.0, 100.0, 0.5);
+  s.spin_up_time = p.in_range("spin_up_time", 0.0, 100.0, 1.0);
+  s.duration = p.in_range("duration", 0.0, 1000.0, 1.0);
+  s.fill_cache = p.has("fill_cache") ? resolve_path(p.file(), p.text("fill_cache")) : "";
+  s.seed = static_cast<unsigned long>(p.in_range("seed", 0, 4e9, 1));
+  s.layer_clearance = p.in_range("layer_clearance", 0.0, 0.1, 0.002);
+  s.profile_bins = static_cast<int>(p.in_range("profile_bins", 1, 200, 10));
+  s.profile_window = p.in_range("profile_window", 0.0, 1000.0, 0.5);
+  return s;
+}
+
+std::string fill_cache_key(const MachineSetup& s, const std::string& media, long count) {
+  std::ostringstream k;
+  k << media << " x" << count << " in " << std::filesystem::path(s.bowl.mesh_file).filename().string() << "+"
+    << std::filesystem::path(s.disc.mesh_file).filename().string() << " (" << std::filesystem::file_size(s.bowl.mesh_file)
+    << "+" << std::filesystem::file_size(s.disc.mesh_file) << " bytes) seed " << s.seed;
+  return k.str();
+}
+
+std::string fill_file_name(const std::string& key) {
+  std::string name;
+  for (char c : key) name += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return name + ".fill";
+}
+
+void pour_fill(Simulation& sim, const MediaShape& shape, int material, double density, int count, const MachineSetup& s,
+               FrameSink* sink, double sink_period) {
+  // Layers on a square lattice of the clump's bounding diameter, inside the bowl.
+  const double rb = bounding_radius(shape);
+  const double spacing = 2.0 * rb + s.layer_clearance;
+  const double reach = s.bowl_radius - rb - s.layer_clearance;
+  std::vector<Eigen::Vector2d> sites;
+  const int n = static_cast<int>(reach / spacing);
+  for (int j = -n; j <= n; ++j)
+    for (int i = -n; i <= n; ++i)
+      if (std::hypot(i * spacing, j * spacing) <= reach) sites.emplace_back(i * spacing, j * spacing);
+  const double g = sim.settings().gravity.norm();
+  // A layer has fallen clear of the next one's place after dropping two spacings from rest.
+  const double layer_interval = std::sqrt(4.0 * spacing / g);
+  std::mt19937_64 rng(s.seed);
+  int added = 0;
+  double next_frame = sim.time();
+  while (added < count) {
+    double top = 0.0;
+    for (int b = 0; b < sim.bodies().size(); ++b) top = std::max(top, sim.bodies().position[b].z());
+    const double z = std::max(top + spacing, s.disc.transform.translation.z() + 0.05 + rb);
+    if (z + rb > s.wall_height)
+      throw ConfigError("machine: the bed reaches the top of the bowl wall (" + std::to_string(s.wall_height) +
+                        " m) before " + std::to_string(count) + " media bodies are in; reduce media_mass");
+    for (std::size_t k = 0; k < sites.size() && added < count; ++k, ++added) {
+      const Vec3 jitter(0.2 * s.layer_clearance * (unit_uniform(rng) - 0.5), 0.2 * s.layer_clearance * (unit_uniform(rng) - 0.5), 0.0);
+      sim.add_body(make_media_body(shape, material, density, Vec3(sites[k].x(), sites[k].y(), z) + jitter,
+                                   random_orientation(rng)));
+    }
+    sim.initialize();  // the first layer starts the run; later layers join it
+    const double t_next = sim.time() + layer_interval;
+    while (sim.time() < t_next) {
+      sim.step();
+      if (sink && sim.time() >= next_frame) {
+        sink->write(sim);
+        next_frame += sink_period;
+      }
+    }
+  }
+}
+
+}  // namespace vf::experiments
