@@ -9,15 +9,10 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$root/build"
 
-if [[ ! -d "$build" ]]; then
-  cat >&2 <<MSG
-run_bench.sh: no build directory $build.
-  Run the set-up first: install the packages of scripts/apt-packages.txt, then configure the
-  catkin package in Release, e.g.
-    cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release
-  and run this script again (it builds the target vf_bench_spheres itself).
-MSG
-  exit 1
+if [[ ! -f "$build/Makefile" ]]; then
+  # Not configured yet: install what is missing and configure the catkin build (Release).
+  "$root/scripts/setup.sh"
+  "$root/scripts/build.sh" vf_bench_spheres
 fi
 
 make -C "$build" vf_bench_spheres

@@ -1,6 +1,7 @@
 // The machine run (issue 3): fill the bowl with a mass of one media type (or reuse the settled
 // fill saved by an earlier run), start the disc, drop workpieces or the force sensor in, run,
 // and record the flow, the workpiece paths and the contacts on their surface regions.
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -138,6 +139,8 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   const double t_end = t_drop + setup.duration;
   const double t_profile = t_end - setup.profile_window;
   double next_frame = sim.time();
+  const auto wall_start = std::chrono::steady_clock::now();
+  const double sim_start = sim.time();
   while (sim.time() + 0.5 * sim.timestep() < t_end) {
     if (pieces.size() < setup.workpieces.size() && sim.time() >= t_drop) {
       for (const WorkpieceDrop& w : setup.workpieces) {
@@ -167,6 +170,10 @@ ExperimentResult run_machine(const ExperimentInput& in) {
     }
   }
 
+  const double wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  // Speed of the machine phase (disc turning, fill done): wall-clock, so it varies between runs.
+  r.figures.push_back({"compute_seconds_per_simulated_second", wall_seconds / std::max(1e-12, sim.time() - sim_start)});
+  r.figures.push_back({"spheres", static_cast<double>(sim.spheres().size())});
   if (!in.output_dir.empty()) {
     std::ofstream prof(in.output_dir + "/flow_profile.csv");
     prof << "radius_m,mean_tangential_speed_m_s,mean_vertical_speed_m_s,bed_top_m,samples\n";
