@@ -28,6 +28,7 @@
 #include <thread>
 #include <vector>
 
+#include "virtual_finishing/dem/random.hpp"
 #include "virtual_finishing/dem/bodies.hpp"
 #include "virtual_finishing/dem/config_error.hpp"
 #include "virtual_finishing/dem/materials.hpp"
@@ -78,35 +79,6 @@ const FlowRef* flow_ref(int n) {
   return nullptr;
 }
 
-// ---- Reproducible random numbers: mt19937_64 is fully specified by the standard; the
-// conversions to uniform and normal deviates are our own (the std:: distributions are not). ----
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) : g_(seed) {}
-  // Uniform in [0, 1) with 53 random bits.
-  double uniform() { return static_cast<double>(g_() >> 11) * 0x1.0p-53; }
-  double uniform(double a, double b) { return a + (b - a) * uniform(); }
-  // Standard normal by Box-Muller (both deviates of a pair are used).
-  double normal() {
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
-    }
-    double u1 = 0.0;
-    while (u1 <= 0.0) u1 = uniform();
-    const double u2 = uniform();
-    const double rho = std::sqrt(-2.0 * std::log(u1));
-    const double phi = 2.0 * vf::dem::kPi * u2;
-    spare_ = rho * std::sin(phi);
-    has_spare_ = true;
-    return rho * std::cos(phi);
-  }
-
- private:
-  std::mt19937_64 g_;
-  bool has_spare_ = false;
-  double spare_ = 0.0;
-};
 
 // Lowest N sites of the simple-cubic lattice inside r <= 0.194 m: layer by layer from the
 // bottom; within the (partial) top layer the sites nearest the axis first (ties by j, then i).
@@ -290,7 +262,7 @@ Result run_case(int n, int threads, const fs::path& mesh_dir, double scale) {
 
     vf::dem::Simulation sim(materials, settings);
 
-    Rng rng(kSeed);
+    vf::dem::Random rng(kSeed);
     const std::vector<Vec3> sites = lattice_sites(n);
     for (const Vec3& site : sites) {
       const Vec3 jitter(rng.uniform(-kJitter, kJitter), rng.uniform(-kJitter, kJitter), rng.uniform(-kJitter, kJitter));

@@ -4,6 +4,11 @@
 experiment: machine
 materials: ../materials.yaml
 dem: ../dem.yaml
+dem_overrides:
+  # -, default 0.5: the disc starts at full speed, and in that instant the soft polyurethane
+  # (f_k = 1e-3) lets a few media at the steep part of the rim sink past half their size
+  # (seen with 30 kg of RS 11 G); they come back out, so the run is allowed to go on.
+  max_overlap_fraction: 0.9
 output_period: 0.02                   # s, between recorded frames (default 0.02)
 machine:
   machine: ../machine.yaml            # bowl and disc geometry (their mesh_file names)

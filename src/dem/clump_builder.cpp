@@ -6,10 +6,10 @@
 #include <cmath>
 #include <cstdint>
 #include <iomanip>
-#include <random>
 #include <sstream>
 
 #include "virtual_finishing/dem/config_error.hpp"
+#include "virtual_finishing/dem/random.hpp"
 
 namespace vf::dem {
 
@@ -111,10 +111,6 @@ long coverage(Grid& g, int a, int b, int c, double radius, bool mark) {
 }
 
 // ---------------------------------------------------------------- quality
-
-// Doubles in [0, 1) from the raw 64-bit output (the same on every platform, unlike
-// std::uniform_real_distribution).
-inline double unit(std::mt19937_64& rng) { return double(rng() >> 11) * 0x1.0p-53; }
 
 void fibonacci_sphere(const Vec3& c, double r, int n, std::vector<Vec3>& out) {
   const double golden = kPi * (3.0 - std::sqrt(5.0));
@@ -348,10 +344,10 @@ ClumpQuality clump_quality(const MediaShape& shape) {
     hi = hi.cwiseMax(b.offset + Vec3::Constant(b.radius));
   }
   const Vec3 ext = hi - lo;
-  std::mt19937_64 rng(kSeed);
+  Random rng(kSeed);
   long only_clump = 0, only_true = 0;
   for (int i = 0; i < kVolumeSamples; ++i) {
-    const Vec3 p = lo + Vec3(unit(rng) * ext.x(), unit(rng) * ext.y(), unit(rng) * ext.z());
+    const Vec3 p = lo + Vec3(rng.uniform() * ext.x(), rng.uniform() * ext.y(), rng.uniform() * ext.z());
     const bool in_true = s.contains(p);
     bool in_clump = false;
     for (const SphereSpec& b : sp)

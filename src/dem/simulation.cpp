@@ -183,7 +183,7 @@ void Simulation::choose_timestep(bool at_start) {
     throw ConfigError(s.str());
   }
   dt_ = wanted;
-  if (log_) {
+  if (log_ && at_start) {
     std::ostringstream s;
     s << "timestep " << dt_ << " s (critical 2 pi sqrt(m*/k_n)/20 = " << limit_.timestep << " s, set by "
       << limit_.pair << ")";

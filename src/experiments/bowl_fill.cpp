@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
-#include <random>
 
+#include "virtual_finishing/dem/random.hpp"
 #include "virtual_finishing/dem/scene.hpp"
 #include "virtual_finishing/experiments/experiment.hpp"
 
@@ -15,11 +15,6 @@ using namespace vf::dem;
 
 namespace {
 
-// Uniform in [-1, 1) from the raw generator, identical on every standard library.
-double symmetric_uniform(std::mt19937_64& rng) {
-  return 2.0 * static_cast<double>(rng() >> 11) * 0x1.0p-53 - 1.0;
-}
-
 struct FillRegion {
   double radius;    // m, lattice sites inside this radius from the axis
   double z_min;     // m, height of the first layer
@@ -28,7 +23,7 @@ struct FillRegion {
   double speed;     // m/s, largest random initial speed component
 };
 
-std::vector<Vec3> lattice_sites(const FillRegion& f, int count, std::mt19937_64& rng) {
+std::vector<Vec3> lattice_sites(const FillRegion& f, int count, Random& rng) {
   std::vector<Vec3> sites;
   const int n = static_cast<int>(std::floor(f.radius / f.spacing));
   for (int layer = 0; static_cast<int>(sites.size()) < count; ++layer)
@@ -36,7 +31,7 @@ std::vector<Vec3> lattice_sites(const FillRegion& f, int count, std::mt19937_64&
       for (int i = -n; i <= n && static_cast<int>(sites.size()) < count; ++i) {
         const Vec3 p(i * f.spacing, j * f.spacing, f.z_min + layer * f.spacing);
         if (p.head<2>().norm() > f.radius) continue;
-        sites.push_back(p + f.jitter * Vec3(symmetric_uniform(rng), symmetric_uniform(rng), symmetric_uniform(rng)));
+        sites.push_back(p + f.jitter * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)));
       }
   return sites;
 }
@@ -90,10 +85,10 @@ ExperimentResult run_bowl_fill(const ExperimentInput& in) {
   if (fill.spacing < 2.0 * (radius + fill.jitter)) f.fail("spacing", "must exceed the media diameter plus twice the jitter");
   const double duration = p.positive("duration");
   const double bowl_radius = p.positive("bowl_radius", 0.2);
-  std::mt19937_64 rng(static_cast<std::uint64_t>(p.number("seed", 1)));
+  Random rng(static_cast<std::uint64_t>(p.number("seed", 1)));
   for (const Vec3& x : lattice_sites(fill, count, rng)) {
     BodySpec b = solid_sphere(radius, in.materials.material(mat).density, mat, x);
-    b.velocity = fill.speed * Vec3(symmetric_uniform(rng), symmetric_uniform(rng), symmetric_uniform(rng));
+    b.velocity = fill.speed * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
     sim.add_body(b);
   }
   sim.initialize();

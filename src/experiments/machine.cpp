@@ -64,7 +64,7 @@ void accumulate_flow(const Simulation& sim, int media_count, double bowl_radius,
     const Vec3 t = r > 0.0 ? Vec3(-x.y() / r, x.x() / r, 0.0) : Vec3::Zero();
     f.tangential[k] += b.velocity[i].dot(t);
     f.vertical[k] += b.velocity[i].z();
-    f.top[k] = std::max(f.top[k], x.z());
+    f.top[k] = std::isnan(f.top[k]) ? x.z() : std::max(f.top[k], x.z());  // NaN: no media in the bin yet
     ++f.count[k];
   }
 }
@@ -106,7 +106,8 @@ ExperimentResult run_machine(const ExperimentInput& in) {
     reused = true;
     r.notes.push_back("fill reused from " + fill_file);
   } else {
-    pour_fill(sim, media.shape, media_mat, density, static_cast<int>(count), setup, in.sink, in.sink_period);
+    pour_fill(sim, media.shape, media_mat, density, static_cast<int>(count), setup, in.sink, in.sink_period, in.log);
+    if (in.log) in.log("settling for " + std::to_string(setup.settle_time) + " s");
     sim.run_until(sim.time() + setup.settle_time);
     if (!fill_file.empty()) {
       save_states(fill_file, fill_key, sim.time(), body_states(sim, 0, static_cast<int>(count)));
@@ -124,6 +125,9 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   spin.start_time = sim.time();
   spin.speed_rpm = setup.disc_speed_rpm;
   sim.set_wall_motion(disc, spin);
+  if (in.log)
+    in.log("disc at " + std::to_string(setup.disc_speed_rpm) + " min^-1 from t = " + std::to_string(sim.time()) +
+           " s; workpieces drop at t = " + std::to_string(sim.time() + setup.spin_up_time) + " s");
   const double t_drop = sim.time() + setup.spin_up_time;
   std::vector<int> pieces;
   RegionTally tally(sim);
@@ -135,7 +139,7 @@ ExperimentResult run_machine(const ExperimentInput& in) {
     r.files.push_back(in.output_dir + "/workpiece_path.csv");
   }
   FlowProfile flow{std::vector<double>(setup.profile_bins), std::vector<double>(setup.profile_bins),
-                   std::vector<double>(setup.profile_bins, -1.0), std::vector<long>(setup.profile_bins)};
+                   std::vector<double>(setup.profile_bins, std::nan("")), std::vector<long>(setup.profile_bins)};
   const double t_end = t_drop + setup.duration;
   const double t_profile = t_end - setup.profile_window;
   double next_frame = sim.time();

@@ -1,28 +1,19 @@
 #include "virtual_finishing/experiments/machine_setup.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <filesystem>
-#include <random>
 #include <sstream>
 
 #include "virtual_finishing/dem/config_error.hpp"
+#include "virtual_finishing/dem/random.hpp"
 
 namespace vf::experiments {
 
 using namespace vf::dem;
 
 namespace {
-
-// Uniform in [0, 1) from the raw generator, identical on every standard library.
-double unit_uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-
-// A uniformly random rotation (Shoemake).
-Quat random_orientation(std::mt19937_64& rng) {
-  const double u1 = unit_uniform(rng), u2 = 2.0 * kPi * unit_uniform(rng), u3 = 2.0 * kPi * unit_uniform(rng);
-  const double a = std::sqrt(1.0 - u1), b = std::sqrt(u1);
-  return Quat(a * std::sin(u2), a * std::cos(u2), b * std::sin(u3), b * std::cos(u3)).normalized();
-}
 
 WorkpieceDrop parse_drop(const YamlReader& w, const YamlReader& pieces, const std::string& meshes_dir) {
   w.only_keys({"type", "position", "rpy_deg", "collision_radius"});
@@ -102,7 +93,7 @@ std::string fill_file_name(const std::string& key) {
 }
 
 void pour_fill(Simulation& sim, const MediaShape& shape, int material, double density, int count, const MachineSetup& s,
-               FrameSink* sink, double sink_period) {
+               FrameSink* sink, double sink_period, const std::function<void(const std::string&)>& log) {
   // Layers on a square lattice of the clump's bounding diameter, inside the bowl.
   const double rb = bounding_radius(shape);
   const double spacing = 2.0 * rb + s.layer_clearance;
@@ -115,7 +106,7 @@ void pour_fill(Simulation& sim, const MediaShape& shape, int material, double de
   const double g = sim.settings().gravity.norm();
   // A layer has fallen clear of the next one's place after dropping two spacings from rest.
   const double layer_interval = std::sqrt(4.0 * spacing / g);
-  std::mt19937_64 rng(s.seed);
+  Random rng(s.seed);
   int added = 0;
   double next_frame = sim.time();
   while (added < count) {
@@ -126,11 +117,17 @@ void pour_fill(Simulation& sim, const MediaShape& shape, int material, double de
       throw ConfigError("machine: the bed reaches the top of the bowl wall (" + std::to_string(s.wall_height) +
                         " m) before " + std::to_string(count) + " media bodies are in; reduce media_mass");
     for (std::size_t k = 0; k < sites.size() && added < count; ++k, ++added) {
-      const Vec3 jitter(0.2 * s.layer_clearance * (unit_uniform(rng) - 0.5), 0.2 * s.layer_clearance * (unit_uniform(rng) - 0.5), 0.0);
+      const Vec3 jitter(0.1 * s.layer_clearance * rng.uniform(-1, 1), 0.1 * s.layer_clearance * rng.uniform(-1, 1), 0.0);
       sim.add_body(make_media_body(shape, material, density, Vec3(sites[k].x(), sites[k].y(), z) + jitter,
-                                   random_orientation(rng)));
+                                   rng.orientation()));
     }
     sim.initialize();  // the first layer starts the run; later layers join it
+    if (log) {
+      char line[160];
+      std::snprintf(line, sizeof line, "pouring: %d of %d bodies in, layer at z = %.3f m, t = %.3f s", added, count, z,
+                    sim.time());
+      log(line);
+    }
     const double t_next = sim.time() + layer_interval;
     while (sim.time() < t_next) {
       sim.step();

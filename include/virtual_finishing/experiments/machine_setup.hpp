@@ -45,8 +45,10 @@ std::string fill_cache_key(const MachineSetup& s, const std::string& media, long
 std::string fill_file_name(const std::string& key);
 
 // Pours `count` media bodies in layers (random orientations, from a seed), each layer added when
-// the one before has fallen clear; initialises the simulation with the first layer.
+// the one before has fallen clear; initialises the simulation with the first layer. Reports
+// each layer through `log` (may be empty).
 void pour_fill(dem::Simulation& sim, const dem::MediaShape& shape, int material, double density, int count,
-               const MachineSetup& s, FrameSink* sink, double sink_period);
+               const MachineSetup& s, FrameSink* sink, double sink_period,
+               const std::function<void(const std::string&)>& log);
 
 }  // namespace vf::experiments
