@@ -4,6 +4,7 @@ the sensor's path and the contact forces against disc speed.
 
 usage: /usr/bin/python3 scripts/validation_report.py [--out DIR] [--media NAME ...]
                                                    [--speeds 120 140 160] [--mass KG] [--duration S]
+                                                   [--spin-up S]
 
 Long: the first run of each media type pours and settles its fill (saved under results/fills and
 reused); each run then simulates spin-up and the measurement window. Every run is an ordinary
@@ -37,6 +38,8 @@ def write_config(folder, media, speed, args):
         changes["media_mass"] = args.mass
     if args.duration is not None:
         changes["duration"] = args.duration
+    if args.spin_up is not None:
+        changes["spin_up_time"] = args.spin_up
     return write_machine_config(folder / "config.yaml", **changes)
 
 
@@ -121,6 +124,7 @@ def main():
     p.add_argument("--speeds", nargs="+", type=float, default=[120, 140, 160])
     p.add_argument("--mass", type=float, help="kg of media (default: the template's 30 kg)")
     p.add_argument("--duration", type=float, help="s measured after the drop (default: the template's)")
+    p.add_argument("--spin-up", type=float, help="s of disc before the drop (default: the template's)")
     args = p.parse_args()
     out = pathlib.Path(args.out)
     runs, forces = {}, {}
