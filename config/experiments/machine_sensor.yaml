@@ -18,8 +18,11 @@ machine:
   media_mass: 30.0                    # kg, (0.001, 100], default 30 (SPEC 1)
   disc_speed_rpm: 140                 # min^-1, [0, 400], default 140 (SPEC 1: 120, 140, 160)
   workpieces_file: ../workpieces.yaml # workpiece and sensor geometry
-  workpieces:                         # dropped in after spin_up_time
-    - {type: sensor, position: [0.10, 0.0, 0.22], rpy_deg: [0, 0, 0], collision_radius: 0.002}
+  workpieces:                         # dropped in after spin_up_time; position (m) of the cube centre,
+                                      # rpy_deg (deg) turns the body frame (+z = the contact body / measured face)
+    # The contact body faces upstream (-y at x > 0): dropped face-up it sees no media until the
+    # sensor first tumbles, which takes longer than a short run.
+    - {type: sensor, position: [0.10, 0.0, 0.22], rpy_deg: [90, 0, 0], collision_radius: 0.002}
   settle_time: 0.5                    # s, [0, 100], default 0.5: disc at rest after the last layer
   spin_up_time: 1.0                   # s, [0, 100], default 1.0: disc turning before the drop
   duration: 2.0                       # s, [0, 1000], default 1.0: after the drop
