@@ -4,7 +4,7 @@ the sensor's path and the contact forces against disc speed.
 
 usage: /usr/bin/python3 scripts/validation_report.py [--out DIR] [--media NAME ...]
                                                    [--speeds 120 140 160] [--mass KG] [--duration S]
-                                                   [--spin-up S]
+                                                   [--spin-up S] [--report-only]
 
 Long: the first run of each media type pours and settles its fill (saved under results/fills and
 reused); each run then simulates spin-up and the measurement window. Every run is an ordinary
@@ -61,11 +61,13 @@ def read_csv(path):
         return list(csv.DictReader(f))
 
 
-def contact_body_force(folder):
-    rows = [r for r in read_csv(folder / "region_contacts.csv") if r["region"] == "contact_body"]
-    if not rows:
+def region_force(folder, region=None):
+    """Mean peak normal force (N) and contact count on one region of the sensor, or on all of it."""
+    rows = [r for r in read_csv(folder / "region_contacts.csv") if region is None or r["region"] == region]
+    n = sum(int(r["contacts"]) for r in rows)
+    if n == 0:
         return 0.0, 0
-    return float(rows[0]["mean_peak_normal_force_N"]), int(rows[0]["contacts"])
+    return sum(float(r["mean_peak_normal_force_N"]) * int(r["contacts"]) for r in rows) / n, n
 
 
 def plot_flow(runs, out):
@@ -125,36 +127,46 @@ def main():
     p.add_argument("--mass", type=float, help="kg of media (default: the template's 30 kg)")
     p.add_argument("--duration", type=float, help="s measured after the drop (default: the template's)")
     p.add_argument("--spin-up", type=float, help="s of disc before the drop (default: the template's)")
+    p.add_argument("--report-only", action="store_true", help="reuse runs already in the output folder")
     args = p.parse_args()
     out = pathlib.Path(args.out)
-    runs, forces = {}, {}
+    runs, forces, whole = {}, {}, {}
     for media in args.media:
         for speed in args.speeds:
             folder = out / f"{slug(media)}-{speed:g}"
             folder.mkdir(parents=True, exist_ok=True)
-            cfg = write_config(folder, media, speed, args)
-            print(f"running {media} at {speed:g} min^-1 -> {folder}", flush=True)
-            subprocess.run([str(RUNNER), str(cfg), "--out", str(folder), "--no-bag"], check=True)
+            if args.report_only and (folder / "summary.txt").exists():
+                print(f"using the earlier run in {folder}", flush=True)
+            else:
+                cfg = write_config(folder, media, speed, args)
+                print(f"running {media} at {speed:g} min^-1 -> {folder}", flush=True)
+                subprocess.run([str(RUNNER), str(cfg), "--out", str(folder), "--no-bag"], check=True)
             runs[(media, speed)] = folder
-            forces.setdefault(media, {})[speed] = contact_body_force(folder)
+            forces.setdefault(media, {})[speed] = region_force(folder, "contact_body")
+            whole.setdefault(media, {})[speed] = region_force(folder)
     plot_flow(runs, out / "flow_field.png")
     plot_paths(runs, out / "sensor_path.png")
     plot_forces(forces, out / "forces_vs_speed.png")
 
     lines = ["# Validation report: machine model", "",
              f"Media {', '.join(args.media)}; disc speeds {', '.join(f'{s:g}' for s in args.speeds)} min^-1.", "",
-             "| media | speed [min^-1] | contacts on the contact body | mean peak F_n [N] | bed top at centre / wall [mm] |",
-             "|---|---|---|---|---|"]
+             "| media | speed [min^-1] | contacts on the contact body | mean peak F_n there [N] "
+             "| contacts on the whole sensor | mean peak F_n [N] | bed top at centre / wall [mm] |",
+             "|---|---|---|---|---|---|---|"]
     for (media, speed), folder in runs.items():
         f, n = forces[media][speed]
+        fw, nw = whole[media][speed]
         s = read_summary(folder)
-        lines.append(f"| {media} | {speed:g} | {n} | {f:.3f} | {1e3 * s.get('bed_top_centre_m', float('nan')):.0f} / "
-                     f"{1e3 * s.get('bed_top_wall_m', float('nan')):.0f} |")
-    lines += ["", "Forces grow with disc speed:"]
-    for media, by_speed in forces.items():
-        values = [by_speed[s][0] for s in sorted(by_speed)]
-        rising = all(b > a for a, b in zip(values, values[1:]))
-        lines.append(f"- {media}: {'yes' if rising else 'NO'} ({', '.join(f'{v:.3f}' for v in values)} N)")
+        lines.append(f"| {media} | {speed:g} | {n} | {f:.3f} | {nw} | {fw:.3f} | "
+                     f"{1e3 * s.get('bed_top_centre_m', float('nan')):.0f} / {1e3 * s.get('bed_top_wall_m', float('nan')):.0f} |")
+    for title, table in (("on the contact body", forces), ("on the whole sensor", whole)):
+        lines += ["", f"Forces {title} grow with disc speed:"]
+        for media, by_speed in table.items():
+            values = [by_speed[s][0] for s in sorted(by_speed)]
+            counts = [by_speed[s][1] for s in sorted(by_speed)]
+            rising = all(b > a for a, b in zip(values, values[1:]))
+            verdict = "no contacts" if 0 in counts else "yes" if rising else "NO"
+            lines.append(f"- {media}: {verdict} ({', '.join(f'{v:.3f}' for v in values)} N)")
     mean = {m: sum(v[0] for v in by.values()) / len(by) for m, by in forces.items()}
     order = " > ".join(sorted(mean, key=mean.get, reverse=True))
     lines += ["", f"Order of the mean contact normal force across media types (as found, not tuned): {order}", "",
