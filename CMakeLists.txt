@@ -9,16 +9,33 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED COMPONENTS roscpp rosbag std_msgs geometry_msgs visualization_msgs rosgraph_msgs tf2_ros)
+find_package(catkin REQUIRED COMPONENTS roscpp rosbag std_msgs std_srvs geometry_msgs visualization_msgs rosgraph_msgs
+  tf2_ros tf2_msgs message_generation)
 find_package(Eigen3 REQUIRED)
 find_package(assimp REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(OpenMP REQUIRED)
 
+add_message_files(FILES
+  ContactEvent.msg
+  ContactEvents.msg
+  MapLayer.msg
+  MediaState.msg
+  SensorContact.msg
+  SensorContacts.msg
+  SensorSamples.msg
+  SensorSummary.msg
+  SceneLayout.msg
+  SurfaceLoad.msg
+  SurfaceMap.msg
+)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES vf_dem
-  CATKIN_DEPENDS roscpp rosbag std_msgs geometry_msgs visualization_msgs rosgraph_msgs tf2_ros
+  LIBRARIES vf_dem vf_sensor vf_predict
+  CATKIN_DEPENDS roscpp rosbag std_msgs std_srvs geometry_msgs visualization_msgs rosgraph_msgs tf2_ros
+    tf2_msgs message_runtime
 )
 
 # ---- ROS-free core: Eigen, assimp, yaml-cpp, OpenMP; never roscpp ----
@@ -49,6 +66,7 @@ target_compile_options(vf_dem PRIVATE -Wall -Wextra)
 # Virtual experiments (calibration tests, bowl fill), also ROS-free.
 add_library(vf_experiments
   src/experiments/bowl_fill.cpp
+  src/experiments/contact_stream.cpp
   src/experiments/drop_test.cpp
   src/experiments/experiment.cpp
   src/experiments/incline.cpp
@@ -59,10 +77,47 @@ add_library(vf_experiments
 target_link_libraries(vf_experiments PUBLIC vf_dem)
 target_compile_options(vf_experiments PRIVATE -Wall -Wextra)
 
-# ---- Offline runner: runs an experiment config, writes results and a bag ----
-add_executable(vf_run src/runner/run_experiment.cpp src/runner/bag_writer.cpp)
-target_include_directories(vf_run PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(vf_run vf_experiments ${catkin_LIBRARIES})
+# The emulated wireless force sensor (SPEC 7) and the roughness predictor (SPEC 9), ROS-free.
+foreach(core sensor predict)
+  file(GLOB sources CONFIGURE_DEPENDS src/${core}/*.cpp)
+  if(sources)
+    add_library(vf_${core} ${sources})
+    target_link_libraries(vf_${core} PUBLIC vf_dem)
+    target_compile_options(vf_${core} PRIVATE -Wall -Wextra)
+  endif()
+endforeach()
+
+# ROS-free command-line tools of the cores.
+if(EXISTS ${PROJECT_SOURCE_DIR}/src/tools/fit_power_law.cpp)
+  add_executable(vf_fit_power_law src/tools/fit_power_law.cpp)
+  target_link_libraries(vf_fit_power_law vf_predict)
+endif()
+
+# ---- ROS side: conversions and markers (one place), the nodes, the offline runner, bag tools ----
+add_library(vf_ros src/nodes/conversions.cpp src/nodes/markers.cpp)
+target_include_directories(vf_ros PUBLIC ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
+target_link_libraries(vf_ros PUBLIC vf_experiments vf_sensor vf_predict ${catkin_LIBRARIES})
+add_dependencies(vf_ros ${PROJECT_NAME}_generate_messages_cpp)
+target_compile_options(vf_ros PRIVATE -Wall -Wextra)
+
+foreach(node dem_simulator force_sensor roughness_predictor)
+  add_executable(${node} src/nodes/${node}_node.cpp)
+  target_link_libraries(${node} vf_ros)
+endforeach()
+add_executable(session_markers src/nodes/marker_node.cpp)
+target_link_libraries(session_markers vf_ros)
+
+# Offline runner: the whole session in one process, writes results and the session bag.
+add_executable(vf_run src/runner/run_experiment.cpp)
+target_link_libraries(vf_run vf_ros)
+target_compile_definitions(vf_run PRIVATE VF_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+foreach(tool predict_bag import_sensor_log)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/src/runner/${tool}.cpp)
+    add_executable(vf_${tool} src/runner/${tool}.cpp)
+    target_link_libraries(vf_${tool} vf_ros)
+    target_compile_definitions(vf_${tool} PRIVATE VF_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  endif()
+endforeach()
 
 # ---- Benchmark (bench/, not a test) ----
 if(EXISTS ${PROJECT_SOURCE_DIR}/bench/bench_spheres.cpp)
@@ -92,8 +147,21 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(${t} vf_experiments gtest_main)
     target_compile_definitions(${t} PRIVATE VF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endforeach()
+  foreach(core sensor predictor)
+    set(t test_${core})
+    if(EXISTS ${PROJECT_SOURCE_DIR}/test/${t}.cpp)
+      catkin_add_gtest(${t} test/${t}.cpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+      string(REPLACE predictor predict lib ${core})
+      target_link_libraries(${t} vf_${lib} gtest_main)
+      target_compile_definitions(${t} PRIVATE VF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    endif()
+  endforeach()
+  find_package(rostest REQUIRED)
+  add_rostest(test/sessions.test DEPENDENCIES dem_simulator force_sensor roughness_predictor session_markers vf_run
+              vf_predict_bag)
   catkin_add_gtest(test_runner_cli test/test_runner_cli.cpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  target_include_directories(test_runner_cli PRIVATE ${catkin_INCLUDE_DIRS})
+  target_include_directories(test_runner_cli PRIVATE ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
+  add_dependencies(test_runner_cli ${PROJECT_NAME}_generate_messages_cpp)
   target_link_libraries(test_runner_cli ${catkin_LIBRARIES} gtest_main)
   target_compile_definitions(test_runner_cli PRIVATE VF_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VF_RUN="$<TARGET_FILE:vf_run>")
   add_dependencies(test_runner_cli vf_run)

@@ -20,6 +20,8 @@
   <depend>visualization_msgs</depend>
   <depend>rosgraph_msgs</depend>
   <depend>tf2_ros</depend>
+  <depend>std_srvs</depend>
+  <depend>tf2_msgs</depend>
   <depend>eigen</depend>
   <depend>assimp</depend>
   <depend>yaml-cpp</depend>

@@ -4,7 +4,8 @@
 #include <gtest/gtest.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
-#include <geometry_msgs/PoseArray.h>
+
+#include "virtual_finishing/MediaState.h"
 
 #include <array>
 #include <cstdio>
@@ -70,22 +71,23 @@ TEST_F(RunnerCli, BowlExperimentWritesABagThatRosbagReads) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("results in"), std::string::npos) << r.output;
 
-  rosbag::Bag bag(( dir_ / "out" / "experiment.bag").string(), rosbag::bagmode::Read);
-  rosbag::View view(bag, rosbag::TopicQuery("/media/poses"));
+  rosbag::Bag bag((dir_ / "out" / "session.bag").string(), rosbag::bagmode::Read);
+  rosbag::View view(bag, rosbag::TopicQuery("/dem/media"));
   int frames = 0;
   double last_stamp = -1.0, lowest = 1e9;
   for (const rosbag::MessageInstance& m : view) {
-    const auto poses = m.instantiate<geometry_msgs::PoseArray>();
+    const auto poses = m.instantiate<virtual_finishing::MediaState>();
     ASSERT_TRUE(poses);
     EXPECT_EQ(poses->header.frame_id, "world");
     EXPECT_EQ(poses->poses.size(), 40u);
+    EXPECT_EQ(poses->type.size(), 40u);
     EXPECT_GT(poses->header.stamp.toSec(), last_stamp);
     last_stamp = poses->header.stamp.toSec();
     for (const auto& p : poses->poses) lowest = std::min(lowest, p.position.z);
     ++frames;
   }
-  EXPECT_EQ(frames, 11);               // the first step, then every 0.01 s up to 0.1 s
-  EXPECT_NEAR(last_stamp, 0.1, 0.011);
+  EXPECT_EQ(frames, 6);                // media_period 0.02 s of config/session.yaml: 0 .. 0.1 s
+  EXPECT_NEAR(last_stamp, 0.1, 0.002);
   EXPECT_GT(lowest, -0.005);           // nobody fell through the disc
   EXPECT_TRUE(fs::exists(dir_ / "out" / "timeseries.csv"));
 }

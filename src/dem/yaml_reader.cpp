@@ -19,6 +19,53 @@ YamlReader YamlReader::open(const std::string& file) {
   }
 }
 
+YamlReader YamlReader::open(const std::string& file, const std::vector<std::string>& overrides) {
+  YamlReader r = open(file);
+  for (const std::string& o : overrides) {
+    const std::size_t eq = o.find('=');
+    if (eq == std::string::npos || eq == 0) throw ConfigError("override '" + o + "': must be key.path=value");
+    const std::string path = o.substr(0, eq);
+    YAML::Node value;
+    try {
+      value = YAML::Load(o.substr(eq + 1));
+    } catch (const YAML::Exception& e) {
+      throw ConfigError("override '" + o + "': the value is not valid YAML: " + e.what());
+    }
+    // Walk down the maps; yaml-cpp nodes are references, so assigning the last one edits the tree.
+    std::vector<YAML::Node> chain{r.node_};
+    std::size_t start = 0;
+    for (;;) {
+      const std::size_t dot = path.find('.', start);
+      const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+      // A number indexes a list ("machine.workpieces.0.type=B").
+      const bool index = !key.empty() && key.find_first_not_of("0123456789") == std::string::npos;
+      if (index && chain.back().IsSequence()) {
+        const std::size_t i = std::stoul(key);
+        if (i >= chain.back().size())
+          throw ConfigError(file + ": override '" + o + "': " + path.substr(0, start) + " has no item " + key);
+        if (dot == std::string::npos) {
+          chain.back()[i] = value;
+          break;
+        }
+        chain.push_back(chain.back()[i]);
+        start = dot + 1;
+        continue;
+      }
+      if (key.empty() || !chain.back().IsMap())
+        throw ConfigError(file + ": override '" + o + "': " + path.substr(0, start) + " is not a section");
+      if (dot == std::string::npos) {
+        chain.back()[key] = value;
+        break;
+      }
+      if (!chain.back()[key].IsDefined())
+        throw ConfigError(file + ": override '" + o + "': no section " + path.substr(0, dot));
+      chain.push_back(chain.back()[key]);
+      start = dot + 1;
+    }
+  }
+  return r;
+}
+
 std::string YamlReader::where(const std::string& key) const {
   return file_ + ": " + (path_.empty() ? key : path_ + "." + key);
 }

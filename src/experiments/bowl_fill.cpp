@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 #include "virtual_finishing/dem/random.hpp"
@@ -92,6 +93,15 @@ ExperimentResult run_bowl_fill(const ExperimentInput& in) {
     sim.add_body(b);
   }
   sim.initialize();
+  if (in.sink) {
+    RunLayout layout = calibration_layout(sim, p.text("media_material"));
+    for (std::size_t i = 0; i < walls.size(); ++i) {
+      const WallConfig w = parse_wall(walls.item(i));
+      const std::string stem = std::filesystem::path(w.mesh_file).stem().string();
+      layout.walls[i] = {w.motion.kind == MeshMotion::Kind::Rotation ? stem : "world", static_cast<int>(i), w.mesh_file};
+    }
+    in.sink->on_layout(sim, layout);
+  }
 
   ExperimentResult r;
   r.experiment = "bowl_fill";

@@ -20,6 +20,8 @@ double rebound_height(const ExperimentInput& in, int sphere_mat, int plate_mat, 
   sim.add_body(solid_sphere(radius, density, sphere_mat, Vec3(0.0, 0.0, h0 + radius)));
   sim.add_wall(make_plate("plate", 4.0 * radius, 4.0 * radius, 0.0, 4, 4), plate_mat);
   sim.initialize();
+  if (in.sink) in.sink->on_layout(sim, calibration_layout(sim, "sphere"));
+  FrameClock frames(in.sink, in.sink_period);
 
   const double g = in.settings.gravity.norm();
   const double t_limit = 4.0 * std::sqrt(2.0 * h0 / g) + 0.1;
@@ -27,6 +29,7 @@ double rebound_height(const ExperimentInput& in, int sphere_mat, int plate_mat, 
   double apex = 0.0;
   while (sim.time() < t_limit) {
     sim.step();
+    frames.tick(sim);
     const double z = sim.bodies().position[0].z() - radius;
     if (sim.wall_contact_count(0) > 0) {
       touched = true;

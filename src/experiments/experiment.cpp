@@ -12,8 +12,9 @@ namespace vf::experiments {
 using dem::YamlReader;
 
 ExperimentResult run_experiment(const std::string& config_path, const std::string& output_dir, FrameSink* sink,
-                                std::function<void(const std::string&)> log) {
-  const YamlReader root = YamlReader::open(config_path);
+                                std::function<void(const std::string&)> log,
+                                const std::vector<std::string>& overrides) {
+  const YamlReader root = YamlReader::open(config_path, overrides);
   root.only_keys({"experiment", "materials", "dem", "dem_overrides", "output_period", "drop_test", "incline",
                   "pendulum", "bowl_fill", "machine"});
   const std::string type = root.text("experiment");
@@ -23,6 +24,12 @@ ExperimentResult run_experiment(const std::string& config_path, const std::strin
   if (root.has("dem")) in.settings = dem::load_settings(dem::resolve_path(config_path, root.text("dem")));
   if (root.has("dem_overrides")) in.settings = dem::parse_settings(root.child("dem_overrides"), in.settings);
   if (!output_dir.empty()) std::filesystem::create_directories(output_dir);
+  if (!output_dir.empty() && !overrides.empty()) {
+    std::ofstream used(output_dir + "/config_used.yaml");
+    used << "# " << config_path << " with";
+    for (const std::string& o : overrides) used << ' ' << o;
+    used << "\n" << YAML::Dump(root.node()) << '\n';
+  }
 
   ExperimentResult r;
   if (type == "drop_test") r = run_drop_test(in);
@@ -45,6 +52,22 @@ ExperimentResult run_experiment(const std::string& config_path, const std::strin
     r.files.push_back(txt);
   }
   return r;
+}
+
+void FrameClock::tick(const dem::Simulation& sim) {
+  if (!sink_) return;
+  if (next_ < 0.0) next_ = sim.time();
+  if (sim.time() + 0.5 * sim.timestep() < next_) return;
+  sink_->write(sim);
+  next_ += period_;
+}
+
+RunLayout calibration_layout(const dem::Simulation& sim, const std::string& name) {
+  RunLayout layout;
+  const dem::SphereStore& s = sim.spheres();
+  layout.media.push_back({name, s.size() > 0 ? 2.0 * s.radius[0] : 0.0, 0, sim.bodies().size()});
+  for (int w = 0; w < static_cast<int>(sim.walls().size()); ++w) layout.walls.push_back({"world", w, ""});
+  return layout;
 }
 
 std::string format_result(const ExperimentResult& r) {

@@ -84,6 +84,8 @@ double onset_angle(const ExperimentInput& in, const InclineSetup& s, int counter
   }
   sim.set_gravity(Vec3(0.0, 0.0, -g));
   sim.initialize();
+  if (in.sink) in.sink->on_layout(sim, calibration_layout(sim, "sample"));
+  FrameClock frames(in.sink, in.sink_period);
 
   const double alpha_max = 80.0 * kPi / 180.0;
   while (true) {
@@ -91,6 +93,7 @@ double onset_angle(const ExperimentInput& in, const InclineSetup& s, int counter
     if (alpha > alpha_max) throw ConfigError("incline: no sliding up to 80 deg");
     sim.set_gravity(Vec3(0.0, g * std::sin(alpha), -g * std::cos(alpha)));
     sim.step();
+    frames.tick(sim);
     if (sim.bodies().velocity[0].y() > s.onset_speed) return alpha;
   }
 }

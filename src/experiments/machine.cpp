@@ -69,6 +69,14 @@ void accumulate_flow(const Simulation& sim, int media_count, double bowl_radius,
   }
 }
 
+// tf frame of the k-th dropped piece: "sensor" (then "sensor_1", ...), or "workpiece_<k>".
+std::string piece_frame(const std::vector<WorkpieceDrop>& drops, std::size_t k) {
+  if (drops[k].type != "sensor") return "workpiece_" + std::to_string(k);
+  int earlier = 0;
+  for (std::size_t i = 0; i < k; ++i) earlier += drops[i].type == "sensor" ? 1 : 0;
+  return earlier == 0 ? "sensor" : "sensor_" + std::to_string(earlier);
+}
+
 }  // namespace
 
 ExperimentResult run_machine(const ExperimentInput& in) {
@@ -90,6 +98,12 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   const int disc = add_wall(sim, setup.disc);
   const std::string fill_key = fill_cache_key(setup, media.name, count);
   const std::string fill_file = setup.fill_cache.empty() ? "" : setup.fill_cache + "/" + fill_file_name(fill_key);
+
+  RunLayout layout;
+  layout.media.push_back({media.name, media.shape.mass.equivalent_diameter, 0, static_cast<int>(count)});
+  layout.walls.push_back({"world", 0, setup.bowl.mesh_file});
+  layout.walls.push_back({"disc", disc, setup.disc.mesh_file});
+  if (in.sink) in.sink->on_layout(sim, layout);
 
   // The fill: from the cache, or poured in layers and settled with the disc at rest.
   bool reused = false;
@@ -149,12 +163,18 @@ ExperimentResult run_machine(const ExperimentInput& in) {
     if (pieces.size() < setup.workpieces.size() && sim.time() >= t_drop) {
       for (const WorkpieceDrop& w : setup.workpieces) {
         const int material = in.materials.id(w.material);
-        const int b = add_mesh_body(sim, make_mesh_body(load_stl(w.mesh_file, {}), material,
-                                                        in.materials.material(material).density, w.collision_radius,
-                                                        w.position, w.orientation));
+        const MeshBody body = make_mesh_body(load_stl(w.mesh_file, {}), material,
+                                             in.materials.material(material).density, w.collision_radius,
+                                             w.position, w.orientation);
+        const int b = add_mesh_body(sim, body);
         sim.watch_body(b);
         pieces.push_back(b);
+        const Quat to_principal = body.mass.principal_to_shape.conjugate();
+        layout.pieces.push_back({piece_frame(setup.workpieces, pieces.size() - 1), w.type, b,
+                                 static_cast<int>(sim.walls().size()) - 1, w.mesh_file,
+                                 -(to_principal * body.mass.center), to_principal});
       }
+      if (in.sink) in.sink->on_layout(sim, layout);
     }
     sim.step();
     if (sim.time() + 0.5 * sim.timestep() < next_frame) continue;
@@ -174,6 +194,7 @@ ExperimentResult run_machine(const ExperimentInput& in) {
     }
   }
 
+  if (in.sink) in.sink->on_end(sim);
   const double wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   // Speed of the machine phase (disc turning, fill done): wall-clock, so it varies between runs.
   r.figures.push_back({"compute_seconds_per_simulated_second", wall_seconds / std::max(1e-12, sim.time() - sim_start)});

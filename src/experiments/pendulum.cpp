@@ -30,6 +30,8 @@ Swing swing(const ExperimentInput& in, int mat1, int mat2, double radius, double
   sim.add_constraint({0, pivot1, length});
   sim.add_constraint({1, pivot2, length});
   sim.initialize();
+  if (in.sink) in.sink->on_layout(sim, calibration_layout(sim, "sphere"));
+  FrameClock frames(in.sink, in.sink_period);
 
   const double g = in.settings.gravity.norm();
   const double quarter_period = 0.5 * kPi * std::sqrt(length / g);
@@ -38,6 +40,7 @@ Swing swing(const ExperimentInput& in, int mat1, int mat2, double radius, double
   bool rebounded = false;
   while (true) {
     sim.step();
+    frames.tick(sim);
     const bool touching = sim.sphere_contact_count() > 0;
     if (touching) hit = true;
     if (hit && !touching && !apart) {

@@ -1,34 +1,56 @@
-// vf_run: runs one experiment config offline and says where its results are.
-//   vf_run CONFIG.yaml [--out DIR] [--no-bag]
+// vf_run: runs one experiment config offline, with the force sensor and the roughness predictor
+// in the same process, and writes the session's bag (the same topics as a live session).
+//   vf_run CONFIG.yaml [--out DIR] [--no-bag] [--set KEY=VALUE ...] [--sensor-set KEY=VALUE ...] [--session FILE] [--sensor FILE] [--predictor FILE]
 #include <csignal>
 #include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <string>
 
-#include "bag_writer.hpp"
+#include "../nodes/node_params.hpp"
+#include "session_pipeline.hpp"
 #include "virtual_finishing/dem/config_error.hpp"
+#include "virtual_finishing/dem/yaml_reader.hpp"
 #include "virtual_finishing/experiments/experiment.hpp"
+#include "virtual_finishing/predict/predictor_config.hpp"
+#include "virtual_finishing/sensor/sensor_config.hpp"
 
 namespace {
+
+using vf::dem::YamlReader;
 
 volatile std::sig_atomic_t g_interrupted = 0;
 
 struct Interrupted {};
 
-// Passes frames to the bag and stops the run (through an exception) after Ctrl-C, so that
+// Stops the run (through an exception) after Ctrl-C, having put out the last slice, so that
 // everything recorded so far is closed cleanly.
-class StoppableSink : public vf::experiments::FrameSink {
+class StoppableRecorder : public vf::nodes::SimRecorder<vf::runner::SessionOut> {
  public:
-  explicit StoppableSink(vf::runner::BagWriter* bag) : bag_(bag) {}
+  using SimRecorder::SimRecorder;
   void write(const vf::dem::Simulation& sim) override {
-    if (bag_) bag_->write(sim);
-    if (g_interrupted) throw Interrupted{};
+    SimRecorder::write(sim);
+    if (g_interrupted) {
+      finish(sim);
+      throw Interrupted{};
+    }
   }
-
- private:
-  vf::runner::BagWriter* bag_;
 };
+
+// The node parameters of config/session.yaml that shape the messages.
+vf::nodes::RecorderPeriods read_periods(const std::string& session_file, const vf::sensor::SensorConfig& sensor,
+                                        double& publish_period) {
+  const YamlReader root = YamlReader::open(session_file);
+  const YamlReader sim = root.child("dem_simulator");
+  vf::nodes::RecorderPeriods p;
+  p.clock = sim.in_range("clock_period", 1e-6, 1.0, p.clock);
+  p.media = sim.in_range("media_period", 1e-6, 10.0, p.media);
+  p.contact_slice = sim.in_range("contact_slice", 1e-6, 10.0, p.contact_slice);
+  p.load_sample = 1.0 / sensor.sample_rate_hz;
+  p.load_region = sensor.contact_region;
+  publish_period = root.child("roughness_predictor").in_range("publish_period", 1e-6, 1000.0, 0.1);
+  return p;
+}
 
 std::string default_out_dir(const std::string& config) {
   char stamp[32];
@@ -38,10 +60,14 @@ std::string default_out_dir(const std::string& config) {
 }
 
 int usage() {
-  std::cerr << "usage: vf_run CONFIG.yaml [--out DIR] [--no-bag]\n"
-               "  runs the experiment in CONFIG (config/experiments/*.yaml) and writes\n"
-               "  results.csv, summary.txt (and for bowl_fill: timeseries.csv, final_state.csv,\n"
-               "  experiment.bag) into DIR (default results/<config>-<time>/)\n";
+  std::cerr << "usage: vf_run CONFIG.yaml [--out DIR] [--no-bag] [--set KEY=VALUE ...] [--sensor-set KEY=VALUE ...] [--session FILE] [--sensor FILE] [--predictor FILE]\n"
+               "  runs the experiment in CONFIG (config/experiments/*.yaml) with the force sensor and the\n"
+               "  roughness predictor, and writes results.csv, summary.txt, session.bag (the topics of a live\n"
+               "  session), and where a sensor or workpiece ran: sensor.log, sensor_summary.csv, profile_*.csv\n"
+               "  into DIR (default results/<config>-<time>/). Node parameters come from --session (default\n"
+               "  config/session.yaml), the sensor and predictor models from config/sensor.yaml, predictor.yaml.\n"
+               "  --set machine.disc_speed_rpm=160 changes one key of CONFIG (repeatable), --sensor-set one of\n"
+               "  the sensor file (e.g. sensor.repetitions=2)\n";
   return 2;
 }
 
@@ -49,11 +75,19 @@ int usage() {
 
 int main(int argc, char** argv) {
   std::string config, out;
+  std::string session = VF_CONFIG_DIR "/session.yaml", sensor_file = VF_CONFIG_DIR "/sensor.yaml",
+              predictor_file = VF_CONFIG_DIR "/predictor.yaml";
+  std::vector<std::string> overrides, sensor_overrides;
   bool bag = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--out" && i + 1 < argc) out = argv[++i];
     else if (a == "--no-bag") bag = false;
+    else if (a == "--set" && i + 1 < argc) overrides.push_back(argv[++i]);
+    else if (a == "--sensor-set" && i + 1 < argc) sensor_overrides.push_back(argv[++i]);
+    else if (a == "--session" && i + 1 < argc) session = argv[++i];
+    else if (a == "--sensor" && i + 1 < argc) sensor_file = argv[++i];
+    else if (a == "--predictor" && i + 1 < argc) predictor_file = argv[++i];
     else if (a == "-h" || a == "--help") return usage();
     else if (config.empty() && a[0] != '-') config = a;
     else return usage();
@@ -64,31 +98,52 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, [](int) { g_interrupted = 1; });
 
   try {
+    const vf::sensor::SensorConfig sensor = vf::nodes::sensor_config(sensor_file, sensor_overrides);
+    const vf::predict::PredictorConfig predictor = vf::predict::load_predictor_config(predictor_file);
+    double publish_period = 0.1;
+    const vf::nodes::RecorderPeriods periods = read_periods(session, sensor, publish_period);
+    // The experiment calls the recorder once per clock period.
+    overrides.push_back("output_period=" + std::to_string(periods.clock));
     std::filesystem::create_directories(out);
-    std::unique_ptr<vf::runner::BagWriter> writer;
-    if (bag) writer = std::make_unique<vf::runner::BagWriter>(out + "/experiment.bag");
-    StoppableSink sink(writer.get());
+    const std::string bag_file = out + "/session.bag";
+    rosbag::Bag session_bag;
+    if (bag) {
+      session_bag.open(bag_file, rosbag::bagmode::Write);
+      session_bag.setCompression(rosbag::compression::LZ4);
+    }
+    vf::nodes::SensorPipeline sensor_chain(sensor, out);
+    vf::nodes::PredictorPipeline predictor_chain(predictor, out, publish_period);
+    vf::runner::SessionOut outlet(bag ? &session_bag : nullptr, sensor_chain, predictor_chain);
+    StoppableRecorder recorder(outlet, periods);
+    recorder.set_experiment(YamlReader::open(config, overrides).text("experiment"));
+
     vf::experiments::ExperimentResult r;
     try {
       std::string last;
-      r = vf::experiments::run_experiment(config, out, &sink, [&last](const std::string& line) {
+      r = vf::experiments::run_experiment(config, out, &recorder, [&last](const std::string& line) {
         if (line != last) std::cout << "dem: " << line << std::endl;
         last = line;
-      });
+      }, overrides);
     } catch (const Interrupted&) {
-      if (writer) writer->close();
-      std::cerr << "interrupted: the bag recorded so far is closed at " << out << "/experiment.bag\n";
+      sensor_chain.finish(outlet);
+      predictor_chain.publish(outlet);
+      if (bag) session_bag.close();
+      std::cerr << "interrupted: the bag recorded so far is closed at " << bag_file << "\n";
       return 130;
     }
+    sensor_chain.finish(outlet);
+    predictor_chain.publish(outlet);
     std::cout << "experiment " << r.experiment << " (" << config << ")\n" << vf::experiments::format_result(r);
-    if (writer && writer->frames() > 0) {
-      writer->close();
-      r.files.push_back(out + "/experiment.bag");
-      std::cout << "bag: " << writer->frames() << " frames of /media/poses and /clock\n";
-    } else if (writer) {
-      writer->close();
-      std::filesystem::remove(out + "/experiment.bag");
+    if (bag) {
+      session_bag.close();
+      r.files.push_back(bag_file);
+      std::cout << "bag: " << outlet.messages() << " messages\n";
     }
+    if (!sensor_chain.summaries().empty() || std::filesystem::exists(sensor_chain.log_file())) {
+      r.files.push_back(sensor_chain.log_file());
+      r.files.push_back(sensor_chain.summary_file());
+    }
+    for (const std::string& f : predictor_chain.profile_files()) r.files.push_back(f);
     std::cout << "results in " << out << ":\n";
     for (const std::string& f : r.files) std::cout << "  " << f << '\n';
     return 0;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 #include <yaml-cpp/yaml.h>
 
 #include "virtual_finishing/dem/types.hpp"
@@ -16,6 +17,9 @@ class YamlReader {
       : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
   // Opens a file; throws ConfigError when it cannot be read or parsed.
   static YamlReader open(const std::string& file);
+  // The same with values replaced: each override is "dotted.key=value" (value in YAML), e.g.
+  // "machine.disc_speed_rpm=160"; the key's parent maps must exist. Errors name the override.
+  static YamlReader open(const std::string& file, const std::vector<std::string>& overrides);
 
   bool has(const std::string& key) const { return node_.IsMap() && node_[key].IsDefined(); }
   YamlReader child(const std::string& key) const;   // required map or sequence

@@ -11,6 +11,7 @@
 #include "virtual_finishing/dem/settings.hpp"
 #include "virtual_finishing/dem/simulation.hpp"
 #include "virtual_finishing/dem/yaml_reader.hpp"
+#include "virtual_finishing/experiments/run_layout.hpp"
 
 namespace vf::experiments {
 
@@ -32,12 +33,33 @@ struct ExperimentResult {
 };
 
 // Receives the state of a running simulation at a fixed period of simulated time
-// (the offline runner writes it to a bag; the core knows nothing of ROS).
+// (the offline runner writes it to a bag, the simulator node publishes it; the core knows
+// nothing of ROS). Throwing from a call stops the run there.
 class FrameSink {
  public:
   virtual ~FrameSink() = default;
+  // Before the first frame, and again whenever a workpiece joins (bodies listed in the layout
+  // may still be on their way in, as while pouring); the sink may attach contact observers here.
+  virtual void on_layout(dem::Simulation& /*sim*/, const RunLayout& /*layout*/) {}
   virtual void write(const dem::Simulation& sim) = 0;
+  // After the last step, while the simulation still exists.
+  virtual void on_end(const dem::Simulation& /*sim*/) {}
 };
+
+// Calls a sink every `period` of simulated time, from the first tick on.
+class FrameClock {
+ public:
+  FrameClock(FrameSink* sink, double period) : sink_(sink), period_(period) {}
+  void tick(const dem::Simulation& sim);
+
+ private:
+  FrameSink* sink_;
+  double period_;
+  double next_ = -1.0;
+};
+
+// The layout of a calibration run: every body a sphere of `name`, every wall a plate at rest.
+RunLayout calibration_layout(const dem::Simulation& sim, const std::string& name);
 
 // What every experiment gets: its own config section, materials, settings, output folder.
 struct ExperimentInput {
@@ -50,10 +72,12 @@ struct ExperimentInput {
   std::function<void(const std::string&)> log;  // progress lines (the chosen timestep, ...)
 };
 
-// Reads the config, runs the experiment it names, writes results.csv and summary.txt.
+// Reads the config (with `overrides`, see YamlReader::open), runs the experiment it names,
+// writes results.csv and summary.txt (and config_used.yaml when there are overrides).
 ExperimentResult run_experiment(const std::string& config_path, const std::string& output_dir,
                                 FrameSink* sink = nullptr,
-                                std::function<void(const std::string&)> log = nullptr);
+                                std::function<void(const std::string&)> log = nullptr,
+                                const std::vector<std::string>& overrides = {});
 
 ExperimentResult run_drop_test(const ExperimentInput& in);
 ExperimentResult run_incline(const ExperimentInput& in);

@@ -1,0 +1,33 @@
+# Finishing run: 30 kg of one media type, disc at n_d, workpiece A (or B) dropped in; the
+# roughness predictor maps I_c and dRa on its measured face (launch/finishing.launch).
+# Long: a 30 kg fill takes several minutes on 2 cores the first time; it is saved under
+# fill_cache and reused by every later run with the same media, mass, meshes and seed.
+experiment: machine
+materials: ../materials.yaml
+dem: ../dem.yaml
+dem_overrides:
+  # -, default 0.5: the disc starts at full speed, and in that instant the soft polyurethane
+  # (f_k = 1e-3) lets a few media at the steep part of the rim sink past half their size
+  # (seen with 30 kg of RS 11 G); they come back out, so the run is allowed to go on.
+  max_overlap_fraction: 0.9
+output_period: 0.02                   # s, between recorded frames (default 0.02)
+machine:
+  machine: ../machine.yaml            # bowl and disc geometry (their mesh_file names)
+  meshes_dir: ../../meshes            # folder of the STL files
+  media_file: ../media.yaml           # media types
+  media: RS 11 G                      # name of a media type in media_file
+  media_mass: 30.0                    # kg, (0.001, 100], default 30 (SPEC 1)
+  disc_speed_rpm: 140                 # min^-1, [0, 400], default 140 (SPEC 1: 120, 140, 160)
+  workpieces_file: ../workpieces.yaml # workpiece and sensor geometry
+  workpieces:                         # dropped in after spin_up_time; position (m) of the cube centre,
+                                      # rpy_deg (deg) turns the body frame (+z = the contact body / measured face)
+    # type A or B; the measured face (+z) faces upstream (-y at x > 0), as the sensor's contact body.
+    - {type: A, position: [0.10, 0.0, 0.22], rpy_deg: [90, 0, 0], collision_radius: 0.002}
+  settle_time: 0.5                    # s, [0, 100], default 0.5: disc at rest after the last layer
+  spin_up_time: 1.0                   # s, [0, 100], default 1.0: disc turning before the drop
+  duration: 2.0                       # s, [0, 1000], default 1.0: after the drop
+  fill_cache: ../../results/fills     # folder for settled fills (default: none, never saved)
+  seed: 1                             # -, default 1: lattice jitter and orientations of the fill
+  layer_clearance: 0.002              # m, [0, 0.1], default 0.002: gap between poured bodies
+  profile_bins: 10                    # -, [1, 200], default 10: radial bins of flow_profile.csv
+  profile_window: 0.5                 # s, default 0.5: time at the end averaged in flow_profile.csv

@@ -1,0 +1,58 @@
+// The sensor's front end (SPEC 7): contact body + load cell + amplifier + ADC, from the force on
+// the contact body to ADC counts, one sample at a time.
+//
+// Model, per sample k at the sample rate f_s (h = 1/f_s):
+//  1. Input: the summed normal force of all media on the contact body (one load cell, so
+//     simultaneous contacts are already one force; SPEC 7), held over the sample interval that
+//     ends at sample k: an instantaneous sample, or better the mean over the interval when
+//     the source is sampled finer.
+//  2. The contact body's own oscillation: white noise w_k ~ N(0, 1) scaled by s is added to the
+//     load before the resonance, so it rings at the same natural frequency as after an impact;
+//     s = oscillation_rms_n / sqrt(P00) with P00 the stationary variance of the resonance for
+//     unit white input (Resonator::stationary), so the oscillation reads oscillation_rms_n rms.
+//     The oscillator starts in that stationary state (drawn from its covariance), so there is no
+//     warm-up transient.
+//  3. Contact body dynamics: u_k = F_k + s w_k through the damped second-order Resonator
+//     (natural frequency, damping ratio from the config; exact discretisation; static gain 1).
+//  4. Amplifier: white electrical noise of noise_rms_n is added to the resonator output.
+//  5. ADC: counts = round(F / newton_per_count) clamped to [0, 2^bits - 1]: the load cell reads
+//     compression, so a negative reading clips at 0 and an overload at full scale.
+// The two noise sources have their own generators (seeded from `seed`), so each is the same
+// whatever the other's rms, and the whole chain is deterministic for a seed. All state carries over
+// between convert() calls: one call or many pieces give the same counts.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "virtual_finishing/dem/random.hpp"
+#include "virtual_finishing/sensor/resonator.hpp"
+#include "virtual_finishing/sensor/sensor_config.hpp"
+
+namespace vf::sensor {
+
+class FrontEnd {
+ public:
+  // Throws ConfigError for an invalid config (see validate()).
+  explicit FrontEnd(const SensorConfig& c);
+
+  // Appends the counts of n consecutive samples of the summed normal force (N) on the contact
+  // body. Throws std::invalid_argument (state untouched) if a force is not finite.
+  void convert(const double* force_n, std::size_t n, std::vector<std::uint16_t>& counts);
+
+  double newton_per_count() const { return newton_per_count_; }  // range / (2^bits - 1)
+  std::uint16_t full_scale_count() const { return full_scale_; }  // 2^bits - 1
+  // The ADC alone: round(force / newton_per_count) clamped to [0, full scale].
+  std::uint16_t quantise(double force_n) const;
+
+ private:
+  double newton_per_count_;
+  std::uint16_t full_scale_;
+  double oscillation_scale_;  // N per unit white input of the resonance
+  double noise_rms_;
+  Resonator resonator_;
+  vf::dem::Random oscillation_random_, noise_random_;
+};
+
+}  // namespace vf::sensor

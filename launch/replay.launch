@@ -1,0 +1,15 @@
+<!-- Replays a recorded session bag with its clock and shows it in rviz: machine and piece meshes,
+     media (one list marker per type), contacts, the sensor force and the dRa map.
+       roslaunch virtual_finishing replay.launch bag:=/path/to/session.bag -->
+<launch>
+  <arg name="bag"/>
+  <arg name="rate" default="1.0"/>          <!-- playback speed (1 = simulated time as recorded) -->
+  <arg name="rviz" default="true"/>
+  <arg name="loop" default="false"/>
+  <param name="/use_sim_time" value="true"/>
+  <rosparam command="load" file="$(find virtual_finishing)/config/session.yaml"/>
+  <node pkg="virtual_finishing" type="session_markers" name="session_markers" output="screen"/>
+  <node pkg="rosbag" type="play" name="player" required="true"
+        args="--clock -d 1 -r $(arg rate) $(eval '-l' if arg('loop') else '') $(arg bag)"/>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find virtual_finishing)/config/session.rviz"/>
+</launch>

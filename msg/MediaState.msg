@@ -1,0 +1,6 @@
+# The pose of every media body at one instant, in one message (REP 103: m, rad; REP 105 frames).
+Header header                 # stamp: simulated time; frame_id: world (the bowl, z up, origin on the disc axis at the disc's centre)
+string[] type_names           # media type names (e.g. "RS 11 G"); type[i] indexes this list
+float64[] type_sizes          # m, per type: diameter of the volume-equivalent sphere (for display)
+uint8[] type                  # per body: index into type_names
+geometry_msgs/Pose[] poses    # per body: centre of mass (m, world) and orientation (principal frame -> world)

@@ -1,0 +1,165 @@
+#!/usr/bin/python3
+"""Sessions as a user runs them: roslaunch a short force measurement and a finishing session,
+check their bags (every documented topic, sim-time stamps, tf of every frame), that the offline
+runner and the offline predictor give the same results, that a replay regenerates the markers,
+and that Ctrl-C during a session leaves a bag that opens."""
+import csv
+import glob
+import os
+import pathlib
+import signal
+import subprocess
+import tempfile
+import time
+import unittest
+
+import rosbag
+import rospy
+import rostest
+from visualization_msgs.msg import MarkerArray
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+DEVEL = pathlib.Path(os.environ.get("VF_DEVEL_LIB", ROOT / "build/devel/lib/virtual_finishing"))
+SHORT = ["media_mass:=1", "spin_up:=0.2", "sensor_position:=[0.1, 0.0, 0.08]"]
+SENSOR_TOPICS = ["/clock", "/tf", "/dem/layout", "/dem/media", "/dem/contacts", "/dem/surface_load",
+                 "/sensor/samples", "/sensor/contacts", "/sensor/summary"]
+FINISHING_TOPICS = ["/clock", "/tf", "/dem/layout", "/dem/media", "/dem/contacts", "/predictor/maps"]
+
+
+def roslaunch(args, timeout=600):
+    return subprocess.run(["roslaunch", "virtual_finishing"] + args, stdout=subprocess.PIPE,
+                          stderr=subprocess.STDOUT, timeout=timeout, text=True)
+
+
+def session_bag(folder, name):
+    bags = glob.glob(os.path.join(folder, name + "_*.bag"))
+    assert len(bags) == 1, "expected one %s bag in %s, found %s" % (name, folder, os.listdir(folder))
+    return bags[0]
+
+
+def check_bag(test, path, topics, frames):
+    with rosbag.Bag(path) as bag:
+        info = bag.get_type_and_topic_info().topics
+        for t in topics:
+            test.assertIn(t, info, "%s: topic %s missing" % (path, t))
+            test.assertGreater(info[t].message_count, 0, "%s: %s is empty" % (path, t))
+        clocks = [m.clock.to_sec() for _, m, _ in bag.read_messages(topics=["/clock"])]
+        test.assertEqual(clocks, sorted(clocks), "/clock runs backwards")
+        test.assertLess(clocks[-1], 1e5, "/clock is not simulated time")
+        for topic in topics:
+            if topic in ("/clock", "/tf", "/dem/layout"):
+                continue
+            stamps = [m.header.stamp.to_sec() for _, m, _ in bag.read_messages(topics=[topic])]
+            test.assertEqual(stamps, sorted(stamps), "%s: stamps run backwards" % topic)
+            test.assertGreaterEqual(stamps[0], 0.0)
+            test.assertLessEqual(stamps[-1], clocks[-1] + 0.05, "%s: stamp beyond the simulated end" % topic)
+        seen = set()
+        for _, m, _ in bag.read_messages(topics=["/tf"]):
+            for tf in m.transforms:
+                test.assertEqual(tf.header.frame_id, "world")
+                test.assertLessEqual(tf.header.stamp.to_sec(), clocks[-1] + 1e-6)
+                seen.add(tf.child_frame_id)
+        test.assertTrue(set(frames) <= seen, "tf frames %s, expected %s" % (sorted(seen), frames))
+
+
+class Sessions(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="vf_sessions_")
+
+    def test_force_measurement_session_and_offline_runner_agree(self):
+        out = os.path.join(self.tmp, "force")
+        r = roslaunch(["force_measurement.launch", "measurement_duration:=0.2", "repetitions:=2",
+                       "out:=" + out] + SHORT)
+        self.assertEqual(r.returncode, 0, r.stdout[-3000:])
+        bag = session_bag(out, "force_measurement")
+        check_bag(self, bag, SENSOR_TOPICS, ["disc", "sensor"])
+        with rosbag.Bag(bag) as b:
+            summaries = [m for _, m, _ in b.read_messages(topics=["/sensor/summary"])]
+        self.assertEqual([s.measurement for s in summaries], [1, 2])
+        self.assertTrue(summaries[-1].complete)
+        # The same session offline, in one process: the same sensor log and summaries.
+        offline = os.path.join(self.tmp, "force_offline")
+        cmd = [str(DEVEL / "vf_run"), str(ROOT / "config/experiments/machine_sensor.yaml"), "--out", offline,
+               "--set", "machine.media_mass=1", "--set", "machine.spin_up_time=0.2", "--set", "machine.duration=0.4",
+               "--set", "machine.workpieces.0.position=[0.1, 0.0, 0.08]",
+               "--sensor-set", "sensor.measurement_duration_s=0.2", "--sensor-set", "sensor.repetitions=2"]
+        r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=600)
+        self.assertEqual(r.returncode, 0, r.stdout[-3000:])
+        live_rows = list(csv.reader(open(os.path.join(out, "sensor_summary.csv"))))
+        offline_rows = list(csv.reader(open(os.path.join(offline, "sensor_summary.csv"))))
+        self.assertEqual(live_rows, offline_rows)
+        self.assertEqual(open(os.path.join(out, "sensor.log"), "rb").read(),
+                         open(os.path.join(offline, "sensor.log"), "rb").read())
+
+    def test_finishing_session_and_offline_predictor_agree(self):
+        out = os.path.join(self.tmp, "finishing")
+        r = roslaunch(["finishing.launch", "workpiece:=A", "media_mass:=1", "spin_up:=0.2", "duration:=0.4",
+                       "position:=[0.1, 0.0, 0.08]", "out:=" + out])
+        self.assertEqual(r.returncode, 0, r.stdout[-3000:])
+        bag = session_bag(out, "finishing_A")
+        check_bag(self, bag, FINISHING_TOPICS, ["disc", "workpiece_0"])
+        with rosbag.Bag(bag) as b:
+            maps = [m for _, m, _ in b.read_messages(topics=["/predictor/maps"])]
+        work = [v for l in maps[-1].layers if l.name == "work" for v in l.values]
+        self.assertEqual(maps[-1].columns * maps[-1].rows, 400)
+        self.assertGreater(sum(work), 0.0, "no contact work on the measured face")
+        self.assertTrue(os.path.exists(os.path.join(out, "profile_workpiece_0.csv")))
+        r = subprocess.run([str(DEVEL / "vf_predict_bag"), bag, "--out", os.path.join(self.tmp, "predicted"),
+                            "--compare"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=300)
+        self.assertEqual(r.returncode, 0, r.stdout)
+        Sessions.finishing_bag = bag
+
+    def test_replay_regenerates_markers(self):
+        if not hasattr(Sessions, "finishing_bag"):
+            self.test_finishing_session_and_offline_predictor_agree()
+        got = {}
+
+        def keep(topic):
+            return lambda m: got.setdefault(topic, []).append(m)
+
+        subs = [rospy.Subscriber(t, MarkerArray, keep(t)) for t in ("/markers", "/markers/scene", "/markers/maps")]
+        replay = subprocess.Popen(["roslaunch", "virtual_finishing", "replay.launch", "bag:=" + Sessions.finishing_bag,
+                                   "rviz:=false", "rate:=5"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+        try:
+            replay.wait(timeout=120)
+        finally:
+            if replay.poll() is None:
+                replay.send_signal(signal.SIGINT)
+                replay.wait(timeout=30)
+        for s in subs:
+            s.unregister()
+        for topic in ("/markers", "/markers/scene", "/markers/maps"):
+            self.assertIn(topic, got, "no %s during the replay" % topic)
+        media = [m for a in got["/markers"] for m in a.markers if m.ns == "media"]
+        self.assertTrue(media, "no media markers")
+        self.assertGreater(max(len(m.points) for m in media), 700, "media list marker lacks bodies")
+        scene = {m.ns for a in got["/markers/scene"] for m in a.markers}
+        self.assertTrue({"machine", "pieces"} <= scene, scene)
+        cells = [m for a in got["/markers/maps"] for m in a.markers if m.ns.startswith("dRa/workpiece_0")]
+        self.assertTrue(cells and len(cells[-1].points) == 400, "dRa map markers missing")
+
+    def test_ctrl_c_leaves_a_readable_bag(self):
+        out = os.path.join(self.tmp, "interrupted")
+        session = subprocess.Popen(["roslaunch", "virtual_finishing", "force_measurement.launch",
+                                    "measurement_duration:=5", "repetitions:=2", "out:=" + out] + SHORT,
+                                   stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+        # Wait until the sensor is in and its samples are being recorded, then press Ctrl-C.
+        deadline = time.time() + 300
+        while time.time() < deadline and not os.path.exists(os.path.join(out, "sensor.log")):
+            time.sleep(0.5)
+        time.sleep(3.0)
+        session.send_signal(signal.SIGINT)
+        session.wait(timeout=120)
+        bag = session_bag(out, "force_measurement")
+        with rosbag.Bag(bag) as b:
+            info = b.get_type_and_topic_info().topics
+            for t in ("/clock", "/dem/media", "/dem/surface_load", "/sensor/samples"):
+                self.assertIn(t, info)
+            end = b.get_end_time()
+        self.assertLess(end, 0.2 + 0.5 + 2 * 5.0, "the session ran to its end: Ctrl-C came too late")
+
+
+if __name__ == "__main__":
+    rospy.init_node("test_sessions", anonymous=True)
+    rostest.rosrun("virtual_finishing", "sessions", Sessions)
