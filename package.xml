@@ -22,6 +22,7 @@
   <depend>tf2_ros</depend>
   <depend>std_srvs</depend>
   <depend>tf2_msgs</depend>
+  <exec_depend>rviz</exec_depend>
   <depend>eigen</depend>
   <depend>assimp</depend>
   <depend>yaml-cpp</depend>
