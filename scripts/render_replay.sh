@@ -17,8 +17,12 @@
 #   4. stops roslaunch (SIGINT: rviz, player, marker node and the master it started) and the X
 #      server it started. On failure it keeps the logs and prints where they are.
 #
-# Environment (optional): RENDER_PLAY_S (40), RENDER_AT (0.9, fraction of the bag's length),
-# RENDER_TIMEOUT (240 s of wall time), RENDER_FRAMES (3 changed grabs before the capture).
+# Environment (optional): RENDER_VIEW="FRAME DISTANCE [YAW PITCH]" starts rviz from a copy of
+# config/session.rviz whose orbit camera looks at the origin of FRAME (e.g. "workpiece_0 0.12" for a close-up of
+# the dRa map; replay.launch is then run with rviz:=false and rviz started by this script),
+# RENDER_PLAY_S (40), RENDER_AT (0.75, fraction of the bag's length),
+# RENDER_TIMEOUT (240 s of wall time), RENDER_FRAMES (3 changed grabs before the capture),
+# RENDER_KEEP (set: keep the logs and grabs).
 # Needs the package on ROS_PACKAGE_PATH (source devel/setup.bash), xvfb, x11-apps (xwd),
 # x11-utils (xdpyinfo) and imagemagick (/usr/bin/convert, compare).
 set -euo pipefail
@@ -31,7 +35,7 @@ here="$(cd "$(dirname "$0")/.." && pwd)"
 bag="$(realpath -e "$1" 2>/dev/null)" || die "$1: no such bag"
 out="$(realpath -m "${2:-$here/docs/session.png}")"
 play_s="${RENDER_PLAY_S:-40}"
-render_at="${RENDER_AT:-0.9}"
+render_at="${RENDER_AT:-0.75}"
 timeout_s="${RENDER_TIMEOUT:-240}"
 frames="${RENDER_FRAMES:-3}"
 convert=/usr/bin/convert
@@ -44,20 +48,24 @@ rospack find virtual_finishing >/dev/null 2>&1 ||
 mkdir -p "$(dirname "$out")"
 
 work="$(mktemp -d /tmp/render_replay.XXXXXX)"
-xvfb_pid="" launch_pid="" ok=0
+xvfb_pid="" launch_pid="" rviz_pid="" ok=0
+
+stop() {  # SIGINT, then SIGTERM after 15 s
+  [[ -n "$1" ]] && kill -0 "$1" 2>/dev/null || return 0
+  kill -INT "$1" 2>/dev/null || true
+  for _ in $(seq 1 30); do kill -0 "$1" 2>/dev/null || break; sleep 0.5; done
+  kill -0 "$1" 2>/dev/null && kill -TERM "$1" 2>/dev/null || true
+  wait "$1" 2>/dev/null || true
+}
 
 cleanup() {
-  if [[ -n "$launch_pid" ]] && kill -0 "$launch_pid" 2>/dev/null; then
-    kill -INT "$launch_pid" 2>/dev/null || true
-    for _ in $(seq 1 30); do kill -0 "$launch_pid" 2>/dev/null || break; sleep 0.5; done
-    kill -0 "$launch_pid" 2>/dev/null && kill -TERM "$launch_pid" 2>/dev/null || true
-    wait "$launch_pid" 2>/dev/null || true
-  fi
+  stop "$rviz_pid"
+  stop "$launch_pid"
   if [[ -n "$xvfb_pid" ]]; then
     kill -TERM "$xvfb_pid" 2>/dev/null || true
     wait "$xvfb_pid" 2>/dev/null || true
   fi
-  if [[ $ok == 1 ]]; then rm -rf "$work"; else echo "render_replay: logs kept in $work" >&2; fi
+  if [[ $ok == 1 && -z "${RENDER_KEEP:-}" ]]; then rm -rf "$work"; else echo "render_replay: logs kept in $work" >&2; fi
 }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
@@ -87,8 +95,22 @@ d, s, p, a = float('$length'), float('$start'), float('$play_s'), float('$render
 print('%.4f %.6f' % (min(1.0, max(1e-3, d / p)), s + a * d))")
 echo "render_replay: $bag: ${length} s, played at rate $rate; capture after t = $target s on $DISPLAY"
 
-roslaunch virtual_finishing replay.launch bag:="$bag" rate:="$rate" >"$work/launch.log" 2>&1 &
-launch_pid=$!
+if [[ -z "${RENDER_VIEW:-}" ]]; then
+  roslaunch virtual_finishing replay.launch bag:="$bag" rate:="$rate" >"$work/launch.log" 2>&1 &
+  launch_pid=$!
+else
+  read -r frame distance yaw pitch <<<"$RENDER_VIEW"
+  [[ -n "$distance" ]] || die "RENDER_VIEW=\"$RENDER_VIEW\": want FRAME DISTANCE [YAW PITCH]"
+  sed -e "s|^      Target Frame: .*|      Target Frame: $frame|" -e "s|^      Distance: .*|      Distance: $distance|" \
+    -e "s|^        Z: .*|        Z: 0|" \
+    ${yaw:+-e "s|^      Yaw: .*|      Yaw: $yaw|"} ${pitch:+-e "s|^      Pitch: .*|      Pitch: $pitch|"} \
+    "$(rospack find virtual_finishing)/config/session.rviz" >"$work/session.rviz"
+  roslaunch virtual_finishing replay.launch bag:="$bag" rate:="$rate" rviz:=false >"$work/launch.log" 2>&1 &
+  launch_pid=$!
+  for _ in $(seq 1 60); do rosparam get /use_sim_time >/dev/null 2>&1 && break; sleep 0.5; done
+  rviz -d "$work/session.rviz" >"$work/rviz.log" 2>&1 &
+  rviz_pid=$!
+fi
 
 # --- 3. wait for the bag time and the media, then for rviz to draw -------------------------
 /usr/bin/python3 - "$target" "$timeout_s" "$launch_pid" <<'EOF' || die "no media markers by t = $target (see $work/launch.log)"
@@ -131,6 +153,9 @@ while [[ $changed -lt $frames ]]; do
     changed=$((changed + 1))
   fi
 done
+kill -0 "$launch_pid" 2>/dev/null || die "roslaunch ended during the capture (see $work/launch.log)"
+[[ "$("$convert" "$work/grab$i.png" -format '%[fx:standard_deviation > 0.01]' info:)" == 1 ]] ||
+  die "the screen grab is blank (see $work/launch.log)"
 cp "$work/grab$i.png" "$out"
 ok=1
 echo "render_replay: wrote $out"
