@@ -158,7 +158,7 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   find_package(rostest REQUIRED)
   add_rostest(test/sessions.test DEPENDENCIES dem_simulator force_sensor roughness_predictor session_markers vf_run
-              vf_predict_bag)
+              vf_predict_bag vf_import_sensor_log)
   catkin_add_gtest(test_runner_cli test/test_runner_cli.cpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   target_include_directories(test_runner_cli PRIVATE ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
   add_dependencies(test_runner_cli ${PROJECT_NAME}_generate_messages_cpp)

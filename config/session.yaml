@@ -14,3 +14,5 @@ roughness_predictor:
 session_markers:
   contact_force_scale: 2.0  # N, default 2: peak normal force shown red on the contact markers
   sensor_threshold: 0.3     # N, default 0.3 (SPEC 7, as in config/sensor.yaml): sensor text turns red above
+  # mesh_root: set by the launch files to the package folder: where meshes of a bag recorded
+  #   elsewhere are looked for (as meshes/<file name>)

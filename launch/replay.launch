@@ -8,7 +8,9 @@
   <arg name="play_args" default=""/>      <!-- more rosbag play options, e.g. -l to loop -->
   <param name="/use_sim_time" value="true"/>
   <rosparam command="load" file="$(find virtual_finishing)/config/session.yaml"/>
-  <node pkg="virtual_finishing" type="session_markers" name="session_markers" output="screen"/>
+  <node pkg="virtual_finishing" type="session_markers" name="session_markers" output="screen">
+    <param name="mesh_root" value="$(find virtual_finishing)"/>
+  </node>
   <node pkg="rosbag" type="play" name="player" required="true"
         args="--clock -d 1 -r $(arg rate) $(arg play_args) $(arg bag)"/>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find virtual_finishing)/config/session.rviz"/>

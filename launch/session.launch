@@ -34,7 +34,9 @@
   <node if="$(arg record)" pkg="rosbag" type="record" name="session_recorder"
         args="--lz4 -a -x '/markers(/.*)?|/rosout(_agg)?' -o $(arg out)/$(arg name)"/>
   <group if="$(arg rviz)">
-    <node pkg="virtual_finishing" type="session_markers" name="session_markers"/>
+    <node pkg="virtual_finishing" type="session_markers" name="session_markers">
+      <param name="mesh_root" value="$(find virtual_finishing)"/>
+    </node>
     <node pkg="rviz" type="rviz" name="rviz" args="-d $(find virtual_finishing)/config/session.rviz"/>
   </group>
 </launch>

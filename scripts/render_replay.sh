@@ -12,16 +12,17 @@
 #      R slows the playback so the bag lasts about RENDER_PLAY_S wall seconds: rviz on the software
 #      renderer takes seconds to start and draws a 17,000-body media list at about 7 frames/s;
 #   3. waits until the bag clock has reached RENDER_AT of the bag and media markers were published,
-#      then until rviz has drawn a few frames (successive screen grabs differ), and saves the last
+#      then until rviz has drawn a few frames (successive grabs of the 3D view differ), saves the last
 #      grab (xwd -root | convert) as OUT.png;
 #   4. stops roslaunch (SIGINT: rviz, player, marker node and the master it started) and the X
 #      server it started. On failure it keeps the logs and prints where they are.
 #
 # Environment (optional): RENDER_VIEW="FRAME DISTANCE [YAW PITCH]" starts rviz from a copy of
-# config/session.rviz whose orbit camera looks at the origin of FRAME (e.g. "workpiece_0 0.12" for a close-up of
-# the dRa map; replay.launch is then run with rviz:=false and rviz started by this script),
+# config/session.rviz whose orbit camera looks at the origin of FRAME (e.g. "workpiece_0 0.15 3.14
+# 0.6" for a close-up of the dRa map; replay.launch then runs with rviz:=false, this script starts
+# rviz),
 # RENDER_PLAY_S (40), RENDER_AT (0.75, fraction of the bag's length),
-# RENDER_TIMEOUT (240 s of wall time), RENDER_FRAMES (3 changed grabs before the capture),
+# RENDER_TIMEOUT (RENDER_PLAY_S + 120 s of wall time), RENDER_FRAMES (3 changed grabs, 1 s apart),
 # RENDER_KEEP (set: keep the logs and grabs).
 # Needs the package on ROS_PACKAGE_PATH (source devel/setup.bash), xvfb, x11-apps (xwd),
 # x11-utils (xdpyinfo) and imagemagick (/usr/bin/convert, compare).
@@ -36,7 +37,6 @@ bag="$(realpath -e "$1" 2>/dev/null)" || die "$1: no such bag"
 out="$(realpath -m "${2:-$here/docs/session.png}")"
 play_s="${RENDER_PLAY_S:-40}"
 render_at="${RENDER_AT:-0.75}"
-timeout_s="${RENDER_TIMEOUT:-240}"
 frames="${RENDER_FRAMES:-3}"
 convert=/usr/bin/convert
 
@@ -46,9 +46,15 @@ done
 rospack find virtual_finishing >/dev/null 2>&1 ||
   die "package virtual_finishing not found: source devel/setup.bash of a build first"
 mkdir -p "$(dirname "$out")"
+start="$(rosbag info -y -k start "$bag" 2>/dev/null)" || die "$bag: not a readable bag (rosbag info fails)"
+length="$(rosbag info -y -k duration "$bag")"
+read -r rate target timeout_s < <(/usr/bin/python3 -c "
+d, s, p, a = float('$length'), float('$start'), float('$play_s'), float('$render_at')
+print('%.4f %.6f %.0f' % (min(1.0, max(1e-3, d / p)), s + a * d, float('${RENDER_TIMEOUT:-0}') or p + 120))" 2>/dev/null) ||
+  die "RENDER_PLAY_S, RENDER_AT and RENDER_TIMEOUT must be numbers"
 
 work="$(mktemp -d /tmp/render_replay.XXXXXX)"
-xvfb_pid="" launch_pid="" rviz_pid="" ok=0
+xvfb_pid="" launch_pid="" rviz_pid="" waiter_pid="" ok=0
 
 stop() {  # SIGINT, then SIGTERM after 15 s
   [[ -n "$1" ]] && kill -0 "$1" 2>/dev/null || return 0
@@ -59,12 +65,14 @@ stop() {  # SIGINT, then SIGTERM after 15 s
 }
 
 cleanup() {
+  if [[ -n "$waiter_pid" ]]; then kill -TERM "$waiter_pid" 2>/dev/null || true; wait "$waiter_pid" 2>/dev/null || true; fi
   stop "$rviz_pid"
   stop "$launch_pid"
   if [[ -n "$xvfb_pid" ]]; then
     kill -TERM "$xvfb_pid" 2>/dev/null || true
     wait "$xvfb_pid" 2>/dev/null || true
   fi
+  rm -f "$work"/view*.png
   if [[ $ok == 1 && -z "${RENDER_KEEP:-}" ]]; then rm -rf "$work"; else echo "render_replay: logs kept in $work" >&2; fi
 }
 trap cleanup EXIT
@@ -88,11 +96,6 @@ export ROS_MASTER_URI="http://127.0.0.1:$port" ROS_LOG_DIR="$work/log"
 unset ROS_IP
 export ROS_HOSTNAME=localhost
 
-start="$(rosbag info -y -k start "$bag")" || die "$bag: not a readable bag"
-length="$(rosbag info -y -k duration "$bag")"
-read -r rate target < <(/usr/bin/python3 -c "
-d, s, p, a = float('$length'), float('$start'), float('$play_s'), float('$render_at')
-print('%.4f %.6f' % (min(1.0, max(1e-3, d / p)), s + a * d))")
 echo "render_replay: $bag: ${length} s, played at rate $rate; capture after t = $target s on $DISPLAY"
 
 if [[ -z "${RENDER_VIEW:-}" ]]; then
@@ -113,7 +116,8 @@ else
 fi
 
 # --- 3. wait for the bag time and the media, then for rviz to draw -------------------------
-/usr/bin/python3 - "$target" "$timeout_s" "$launch_pid" <<'EOF' || die "no media markers by t = $target (see $work/launch.log)"
+# (in the background: `wait` lets a signal to this script through at once)
+/usr/bin/python3 - "$target" "$timeout_s" "$launch_pid" <<'EOF' &
 import os, sys, time
 import rosgraph, rospy
 from rosgraph_msgs.msg import Clock
@@ -139,23 +143,29 @@ while time.time() < deadline:
 print("render_replay: timeout at t = %.3f, media marker arrays %d" % (state["t"], state["media"]), file=sys.stderr)
 sys.exit(1)
 EOF
+waiter_pid=$!
+wait "$waiter_pid" || die "gave up waiting for t = $target s and media markers (see $work/launch.log)"
 
-grab() { xwd -root -silent | "$convert" xwd:- "$1"; }
+# A grab of the screen, and of the middle of rviz's 3D view (right of the Displays panel, above the
+# Time panel): only there do moving media change the picture (the Time panel changes anyway).
+grab() {
+  xwd -root -silent | "$convert" xwd:- "$work/grab$1.png"
+  "$convert" "$work/grab$1.png" -gravity center -crop 50%x50%+100+0 +repage "$work/view$1.png"
+}
+alive() { kill -0 "$launch_pid" 2>/dev/null && { [[ -z "$rviz_pid" ]] || kill -0 "$rviz_pid" 2>/dev/null; }; }
 changed=0 i=0
-grab "$work/grab0.png"
+grab 0
 while [[ $changed -lt $frames ]]; do
-  kill -0 "$launch_pid" 2>/dev/null || die "roslaunch ended before rviz drew $frames frames (see $work/launch.log)"
-  [[ $i -lt $((frames * 10)) ]] || die "the picture did not change: rviz is not drawing (see $work/launch.log)"
+  alive || die "the replay ended before rviz drew $frames frames (see $work/launch.log)"
+  [[ $i -lt $((frames * 10)) ]] || die "the 3D view did not change: rviz is not drawing (see $work/launch.log)"
   sleep 1
   i=$((i + 1))
-  grab "$work/grab$i.png"
-  if ! /usr/bin/compare -metric AE "$work/grab$((i - 1)).png" "$work/grab$i.png" null: 2>/dev/null; then
-    changed=$((changed + 1))
-  fi
+  grab "$i"
+  /usr/bin/compare -metric AE "$work/view$((i - 1)).png" "$work/view$i.png" null: 2>/dev/null || changed=$((changed + 1))
 done
-kill -0 "$launch_pid" 2>/dev/null || die "roslaunch ended during the capture (see $work/launch.log)"
-[[ "$("$convert" "$work/grab$i.png" -format '%[fx:standard_deviation > 0.01]' info:)" == 1 ]] ||
-  die "the screen grab is blank (see $work/launch.log)"
+alive || die "the replay ended during the capture (see $work/launch.log)"
+[[ "$("$convert" "$work/view$i.png" -format '%[fx:standard_deviation > 0.02]' info:)" == 1 ]] ||
+  die "the 3D view is blank (see $work/launch.log)"
 cp "$work/grab$i.png" "$out"
 ok=1
 echo "render_replay: wrote $out"

@@ -91,6 +91,16 @@ class Sessions(unittest.TestCase):
         self.assertEqual(live_rows, offline_rows)
         self.assertEqual(open(os.path.join(out, "sensor.log"), "rb").read(),
                          open(os.path.join(offline, "sensor.log"), "rb").read())
+        # The SD-card log, imported as a real device's would be, gives the session's summaries.
+        imported = os.path.join(self.tmp, "imported.bag")
+        r = subprocess.run([str(DEVEL / "vf_import_sensor_log"), os.path.join(out, "sensor.log"), "--out", imported,
+                            "--sensor-set", "sensor.measurement_duration_s=0.2", "--sensor-set", "sensor.repetitions=2"],
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=120)
+        self.assertEqual(r.returncode, 0, r.stdout)
+        with rosbag.Bag(imported) as b:
+            again = [m for _, m, _ in b.read_messages(topics=["/sensor/summary"])]
+            self.assertGreater(b.get_message_count("/sensor/samples"), 0)
+        self.assertEqual([(s.contacts, s.mean_force) for s in again], [(s.contacts, s.mean_force) for s in summaries])
 
     def test_finishing_session_and_offline_predictor_agree(self):
         out = os.path.join(self.tmp, "finishing")

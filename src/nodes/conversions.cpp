@@ -1,5 +1,7 @@
 #include "conversions.hpp"
 
+#include <filesystem>
+
 #include <geometry_msgs/TransformStamped.h>
 
 namespace vf::nodes {
@@ -51,6 +53,15 @@ geometry_msgs::TransformStamped transform(const std::string& child, const Vec3& 
 
 }  // namespace
 
+namespace {
+
+// Bags are read by other processes (nodes started in ~/.ros, replays elsewhere): absolute paths.
+std::string absolute(const std::string& file) {
+  return file.empty() ? file : std::filesystem::absolute(file).lexically_normal().string();
+}
+
+}  // namespace
+
 virtual_finishing::SceneLayout to_msg(const RunLayout& layout, const std::string& experiment, double t) {
   virtual_finishing::SceneLayout m;
   m.header.stamp = sim_stamp(t);
@@ -60,11 +71,11 @@ virtual_finishing::SceneLayout to_msg(const RunLayout& layout, const std::string
   for (const auto& p : layout.pieces) {
     m.piece_frames.push_back(p.frame);
     m.piece_types.push_back(p.type);
-    m.piece_meshes.push_back(p.mesh_file);
+    m.piece_meshes.push_back(absolute(p.mesh_file));
   }
   for (const auto& w : layout.walls) {
     m.wall_frames.push_back(w.frame);
-    m.wall_meshes.push_back(w.mesh_file);
+    m.wall_meshes.push_back(absolute(w.mesh_file));
   }
   return m;
 }

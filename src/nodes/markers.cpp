@@ -110,8 +110,8 @@ visualization_msgs::MarkerArray sensor_markers(const virtual_finishing::SensorSa
   char line[64];
   std::snprintf(line, sizeof line, "F = %.2f N", force);
   text.text = line;
-  text.pose.position.z = 0.05;
-  text.scale.z = 0.012;
+  text.pose.position.z = 0.07;  // above the 54 mm sensor cube however it lies (session_markers lifts it along world z)
+  text.scale.z = 0.015;
   text.color = force >= threshold ? rgba(1.0f, 0.3f, 0.2f) : rgba(0.9f, 0.9f, 0.9f);
   a.markers.push_back(text);
   // A bar standing on the contact body (+z face), 10 mm per N.
@@ -149,7 +149,8 @@ visualization_msgs::MarkerArray map_markers(const virtual_finishing::SurfaceMap&
       p.y = (r + 0.5) * map.cell_size;
       p.z = 0.0003;  // just above the face
       m.points.push_back(p);
-      m.colors.push_back(heat(dra->values[i] / 100.0));
+      // Cells no media reached stay grey, so the worked ones stand out.
+      m.colors.push_back(dra->values[i] > 0.0 ? heat(dra->values[i] / 100.0) : rgba(0.45f, 0.45f, 0.45f, 0.6f));
     }
   a.markers.push_back(std::move(m));
   return a;
