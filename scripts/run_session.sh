@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The README's first command: set up, build, and run a short force-measurement session through
-# roslaunch (the emulated wireless sensor in 2 kg of RS 11 G at 140 min^-1, two measurements of
+# roslaunch (the emulated wireless sensor in 2 kg of RS 11 G at 140 min^-1, f_k = 0.01, two measurements of
 # 0.5 s), which records its bag; then plot it and say where the bag, the sensor summary and the
 # plots are. Arguments are passed to roslaunch (e.g. speed:=160 media:="RS 10/15 S").
 set -euo pipefail
@@ -12,13 +12,20 @@ set +u
 source build/devel/setup.bash
 set -u
 out="$root/results/sessions/force_measurement-$(date +%Y%m%d-%H%M%S)"
-roslaunch virtual_finishing force_measurement.launch media_mass:=2 measurement_duration:=0.5 repetitions:=2 \
-  spin_up:=0.3 "sensor_position:=[0.1, 0.0, 0.09]" out:="$out" "$@"
+# f_k = 0.01 instead of the study's 0.001: in a reduced fill the 562 g sensor rests on a few media
+# on the disc, and with the soft polyurethane of f_k = 0.001 it presses one of them through most of
+# the disc's surface, which stops the run as unstable (in 30 kg the bed carries it).
+roslaunch virtual_finishing force_measurement.launch media_mass:=2 f_k:=0.01 measurement_duration:=0.5 \
+  repetitions:=2 spin_up:=0.3 "sensor_position:=[0.1, 0.0, 0.09]" out:="$out" "$@"
+if [ ! -f "$out/summary.txt" ]; then
+  echo "error: the simulation did not finish (see the dem_simulator lines above); what was recorded is in $out" >&2
+  exit 1
+fi
 bag=$(ls "$out"/force_measurement_*.bag)
 plots=$(/usr/bin/python3 scripts/plot_session.py "$bag" --out "$out" || true)
 cat <<TXT
 
-Force measurement session done (simulated: 2 kg of media, sensor dropped at 0.3 s, 2 x 0.5 s measured).
+Force measurement session done (simulated: 2 kg of media, f_k = 0.01, sensor dropped at 0.3 s, 2 x 0.5 s measured).
   bag:            $bag
                   (rosbag info it; replay in rviz: roslaunch virtual_finishing replay.launch bag:=$bag)
   sensor summary: $out/sensor_summary.csv  (mean contact force and contact frequency per measurement)
