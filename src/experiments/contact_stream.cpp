@@ -51,16 +51,17 @@ const std::string& ContactStream::region_of(const ContactState& c) const {
 void ContactStream::on_step(double time, const std::vector<ContactState>& active) {
   if (!sim_) return;
   const std::size_t n = layout_.pieces.size();
+  // The load cell reads along the piece's +z axis; contact normals point out of the surface.
+  axis_now_.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     load_now_[k] = 0.0;
     touching_now_[k] = 0;
+    axis_now_[k] = piece_orientation(*sim_, layout_.pieces[k]) * Vec3::UnitZ();
   }
   for (const ContactState& c : active) {
     const int k = piece_of_contact(c);
     if (k < 0 || loads_[k].piece < 0 || region_of(c) != load_region_) continue;
-    // The load cell reads along the piece's +z axis; the normal points out of the surface.
-    const Vec3 axis = piece_orientation(*sim_, layout_.pieces[k]) * Vec3::UnitZ();
-    load_now_[k] += c.normal_force * c.normal.dot(axis);
+    load_now_[k] += c.normal_force * c.normal.dot(axis_now_[k]);
     ++touching_now_[k];
   }
   // Each sample takes the load of the first step at or after its time.

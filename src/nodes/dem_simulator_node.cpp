@@ -25,7 +25,6 @@ class ControlledRecorder : public vf::nodes::SimRecorder<LiveOut> {
   using SimRecorder::SimRecorder;
   std::atomic<bool> paused{false}, stop{false};
   std::atomic<int> steps{0};
-  double media_period = 0.02;
 
   void write(const vf::dem::Simulation& sim) override {
     SimRecorder::write(sim);
@@ -35,7 +34,7 @@ class ControlledRecorder : public vf::nodes::SimRecorder<LiveOut> {
       while (paused && steps == 0 && !stop && ros::ok()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
       if (paused && steps > 0) {
         --steps;
-        step_until_ = t + media_period;
+        step_until_ = t + periods().media;
       }
     }
     if (stop || !ros::ok()) {
@@ -66,8 +65,7 @@ int main(int argc, char** argv) {
                                                                      vf::nodes::param_overrides(pnh, "sensor_set"));
     periods.load_sample = 1.0 / sensor.sample_rate_hz;
     periods.load_region = sensor.contact_region;
-    // The experiment calls the recorder once per clock period.
-    overrides.push_back("output_period=" + std::to_string(periods.clock));
+    overrides.push_back(periods.frame_period_override());
     const double wait = vf::nodes::param_positive(pnh, "subscriber_wait", 5.0);
 
     LiveOut out(nh, 100000);
@@ -78,7 +76,6 @@ int main(int argc, char** argv) {
     out.advertise<virtual_finishing::ContactEvents>("/dem/contacts");
     out.advertise<virtual_finishing::SurfaceLoad>("/dem/surface_load");
     ControlledRecorder recorder(out, periods);
-    recorder.media_period = periods.media;
     recorder.set_experiment(vf::dem::YamlReader::open(config, overrides).text("experiment"));
     recorder.paused = vf::nodes::param_flag(pnh, "start_paused", false);
 

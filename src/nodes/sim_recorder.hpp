@@ -17,6 +17,8 @@ struct RecorderPeriods {
   double contact_slice = 0.01; // s, between contact and load batches
   double load_sample = 5e-5;   // s, between load samples (the sensor's sample period)
   std::string load_region = "contact_body";
+  // The experiment config override that makes the experiment call the recorder once per clock period.
+  std::string frame_period_override() const { return "output_period=" + std::to_string(clock); }
 };
 
 template <class Out>
@@ -65,6 +67,7 @@ class SimRecorder : public experiments::FrameSink {
   }
 
   void set_experiment(const std::string& name) { experiment_ = name; }
+  const RecorderPeriods& periods() const { return p_; }
   double session_time(const dem::Simulation& sim) const { return offset_ + sim.time(); }
 
  private:

@@ -13,6 +13,7 @@
 
 #include "../nodes/outlets.hpp"
 #include "../nodes/predictor_pipeline.hpp"
+#include "session_params.hpp"
 #include "virtual_finishing/dem/config_error.hpp"
 #include "virtual_finishing/dem/yaml_reader.hpp"
 
@@ -77,8 +78,7 @@ int main(int argc, char** argv) {
   if (out.empty()) out = std::filesystem::path(input).parent_path().string() + "/predicted";
   try {
     const vf::predict::PredictorConfig config = vf::predict::load_predictor_config(predictor_file);
-    const double period = vf::dem::YamlReader::open(session).child("roughness_predictor").in_range(
-        "publish_period", 1e-6, 1000.0, 0.1);
+    const double period = vf::runner::read_publish_period(session);
     std::filesystem::create_directories(out);
     rosbag::Bag in;
     try {

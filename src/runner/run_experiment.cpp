@@ -8,6 +8,7 @@
 #include <string>
 
 #include "../nodes/node_params.hpp"
+#include "session_params.hpp"
 #include "session_pipeline.hpp"
 #include "virtual_finishing/dem/config_error.hpp"
 #include "virtual_finishing/dem/yaml_reader.hpp"
@@ -36,21 +37,6 @@ class StoppableRecorder : public vf::nodes::SimRecorder<vf::runner::SessionOut> 
     }
   }
 };
-
-// The node parameters of config/session.yaml that shape the messages.
-vf::nodes::RecorderPeriods read_periods(const std::string& session_file, const vf::sensor::SensorConfig& sensor,
-                                        double& publish_period) {
-  const YamlReader root = YamlReader::open(session_file);
-  const YamlReader sim = root.child("dem_simulator");
-  vf::nodes::RecorderPeriods p;
-  p.clock = sim.in_range("clock_period", 1e-6, 1.0, p.clock);
-  p.media = sim.in_range("media_period", 1e-6, 10.0, p.media);
-  p.contact_slice = sim.in_range("contact_slice", 1e-6, 10.0, p.contact_slice);
-  p.load_sample = 1.0 / sensor.sample_rate_hz;
-  p.load_region = sensor.contact_region;
-  publish_period = root.child("roughness_predictor").in_range("publish_period", 1e-6, 1000.0, 0.1);
-  return p;
-}
 
 std::string default_out_dir(const std::string& config) {
   char stamp[32];
@@ -100,10 +86,8 @@ int main(int argc, char** argv) {
   try {
     const vf::sensor::SensorConfig sensor = vf::nodes::sensor_config(sensor_file, sensor_overrides);
     const vf::predict::PredictorConfig predictor = vf::predict::load_predictor_config(predictor_file);
-    double publish_period = 0.1;
-    const vf::nodes::RecorderPeriods periods = read_periods(session, sensor, publish_period);
-    // The experiment calls the recorder once per clock period.
-    overrides.push_back("output_period=" + std::to_string(periods.clock));
+    const vf::nodes::RecorderPeriods periods = vf::runner::read_recorder_periods(session, sensor);
+    overrides.push_back(periods.frame_period_override());
     std::filesystem::create_directories(out);
     const std::string bag_file = out + "/session.bag";
     rosbag::Bag session_bag;
@@ -112,7 +96,7 @@ int main(int argc, char** argv) {
       session_bag.setCompression(rosbag::compression::LZ4);
     }
     vf::nodes::SensorPipeline sensor_chain(sensor, out);
-    vf::nodes::PredictorPipeline predictor_chain(predictor, out, publish_period);
+    vf::nodes::PredictorPipeline predictor_chain(predictor, out, vf::runner::read_publish_period(session));
     vf::runner::SessionOut outlet(bag ? &session_bag : nullptr, sensor_chain, predictor_chain);
     StoppableRecorder recorder(outlet, periods);
     recorder.set_experiment(YamlReader::open(config, overrides).text("experiment"));
