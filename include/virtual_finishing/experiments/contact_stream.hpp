@@ -65,6 +65,7 @@ class ContactStream : public dem::ContactObserver {
   std::vector<double> next_sample_;
   std::vector<double> load_now_;
   std::vector<std::uint16_t> touching_now_;
+  std::vector<dem::Vec3> axis_now_;   // each piece's +z in world this step
 };
 
 // The pose of a piece's own frame in world: rotation and origin.
