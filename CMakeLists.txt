@@ -57,6 +57,7 @@ add_library(vf_dem
   src/dem/state_file.cpp
   src/dem/simulation.cpp
   src/dem/wall_contacts.cpp
+  src/dem/wall_proximity.cpp
   src/dem/yaml_reader.cpp
 )
 target_include_directories(vf_dem PUBLIC include ${EIGEN3_INCLUDE_DIR})
@@ -139,6 +140,7 @@ if(CATKIN_ENABLE_TESTING)
     test_pile_and_disc
     test_timestep_and_stability
     test_determinism
+    test_wall_lists
     test_machine_run
     test_calibration
   )

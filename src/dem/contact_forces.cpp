@@ -1,6 +1,9 @@
 // The force loops: sphere-sphere pairs from the neighbour list, sphere-wall contacts from
 // the wall grids, and the gathering onto spheres and bodies. Each loop writes only what its
-// own index owns, so the result does not depend on the thread schedule (no atomics).
+// own index owns, so the result does not depend on the thread schedule (no atomics). The
+// loops over spheres visit them in the neighbour list's spatial order: consecutive spheres are
+// neighbours, so their partners' data and the wall triangles they touch are still in cache
+// (the result does not depend on the order either).
 #include <algorithm>
 #include <cmath>
 
@@ -63,7 +66,7 @@ ContactState Simulation::pair_state(int k) const {
   c.normal_force = h.normal_force;
   // F_t = -k_t s_t holds before and after truncation, and does not depend on per-pair force
   // arrays that a neighbour-list rebuild has renumbered.
-  c.tangential_force = -pair_coefficients(a, b).k_n * h.spring;
+  c.tangential_force = -h.coefficients.k_n * h.spring;
   const Vec3 v = point_velocity(bodies_, c.body_a, c.point) - point_velocity(bodies_, c.body_b, c.point);
   c.overlap_rate = -v.dot(c.normal);
   c.slip_velocity = v + c.overlap_rate * c.normal;
@@ -97,36 +100,38 @@ ContactState Simulation::wall_state(int s, const WallContact& w) const {
 
 void Simulation::sphere_sphere_forces() {
   const int n = spheres_.size();
+  const int* order = neighbors_.spatial_order();
   pair_force_.resize(neighbors_.pairs());
   pair_point_.resize(neighbors_.pairs());
   const double dt = dt_;
   const double t = time_;
   double worst = 0.0;
 #pragma omp parallel for schedule(dynamic, 256) reduction(max : worst) if (n >= kMinParallelItems)
-  for (int i = 0; i < n; ++i) {
+  for (int idx = 0; idx < n; ++idx) {
+    const int i = order[idx];
     ended_per_sphere_[i].clear();
     const Vec3 pi = spheres_.position[i];
     const double ri = spheres_.radius[i];
     const int bi = spheres_.body[i];
     for (int k = neighbors_.row_start(i); k < neighbors_.row_start(i + 1); ++k) {
       const int j = neighbors_.partner(k);
-      PairHistory& h = neighbors_.history(k);
       const Vec3 d = pi - spheres_.position[j];
       const double rj = spheres_.radius[j];
       const double dist2 = d.squaredNorm();
       const double reach = ri + rj;
       if (dist2 >= reach * reach) {
-        if (h.touching) {
+        if (neighbors_.touching(k)) {
           if (watching_ && watched_pair(i, j)) {
             ContactRecord rec{pair_state(k), t};
             rec.last.overlap = 0.0;
             ended_per_sphere_[i].push_back(rec);
           }
-          h = PairHistory();
+          neighbors_.history(k) = PairHistory();
+          neighbors_.set_touching(k, false);
         }
-        pair_force_[k].setZero();
         continue;
       }
+      PairHistory& h = neighbors_.history(k);
       const double dist = std::sqrt(dist2);
       const Vec3 nrm = d / dist;
       const double overlap = reach - dist;
@@ -137,11 +142,12 @@ void Simulation::sphere_sphere_forces() {
       const Vec3 v = point_velocity(bodies_, bi, p) - point_velocity(bodies_, bj, p);
       const double rate = -v.dot(nrm);
       const Vec3 slip = v + rate * nrm;
-      if (!h.touching) {
-        h.touching = true;
+      if (!neighbors_.touching(k)) {
+        neighbors_.set_touching(k, true);
+        h.coefficients = pair_coefficients(i, j);
         h.start_time = t;
       }
-      const ContactForce f = LinearSpringDashpot::apply(pair_coefficients(i, j), overlap, rate, nrm, slip, dt, h.spring);
+      const ContactForce f = LinearSpringDashpot::apply(h.coefficients, overlap, rate, nrm, slip, dt, h.spring);
       add_work(h.normal_force, f.normal, overlap - h.overlap, h.work_loading, h.work_total);
       h.overlap = overlap;
       h.normal_force = f.normal;
@@ -154,17 +160,18 @@ void Simulation::sphere_sphere_forces() {
 
   // Gather: +F for pairs where the sphere is first, -F where it is second, in pair order.
 #pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
-  for (int i = 0; i < n; ++i) {
+  for (int idx = 0; idx < n; ++idx) {
+    const int i = order[idx];
     const Vec3 xb = bodies_.position[spheres_.body[i]];
     Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
     for (int k = neighbors_.row_start(i); k < neighbors_.row_start(i + 1); ++k) {
-      if (!neighbors_.history(k).touching) continue;
+      if (!neighbors_.touching(k)) continue;
       f += pair_force_[k];
       tq += (pair_point_[k] - xb).cross(pair_force_[k]);
     }
     for (int r = neighbors_.reverse_start(i); r < neighbors_.reverse_start(i + 1); ++r) {
       const int k = neighbors_.reverse_pair(r);
-      if (!neighbors_.history(k).touching) continue;
+      if (!neighbors_.touching(k)) continue;
       f -= pair_force_[k];
       tq -= (pair_point_[k] - xb).cross(pair_force_[k]);
     }
@@ -176,17 +183,21 @@ void Simulation::sphere_sphere_forces() {
 void Simulation::sphere_wall_forces() {
   if (walls_.empty()) return;
   const int n = spheres_.size();
+  const int* order = neighbors_.spatial_order();
   const double dt = dt_;
   const double t = time_;
   const double cos_merge = std::cos(settings_.mesh_merge_angle_deg * kPi / 180.0);
   double worst = 0.0;
 #pragma omp parallel for schedule(dynamic, 256) reduction(max : worst) if (n >= kMinParallelItems)
-  for (int s = 0; s < n; ++s) {
+  for (int idx = 0; idx < n; ++idx) {
+    const int s = order[idx];
     const Vec3 c = spheres_.position[s];
     const double r = spheres_.radius[s];
     const int b = spheres_.body[s];
     WallContact* slots = &wall_slots_[static_cast<std::size_t>(s) * kMaxWallContacts];
     const int n_old = wall_count_[s];
+    // Far from every wall (most spheres of a bed): nothing to do.
+    if (n_old == 0 && !has_body_surfaces_ && !wall_proximity_.near_listed_wall(s)) continue;
     WallContact old[kMaxWallContacts];
     std::copy(slots, slots + n_old, old);
     bool old_used[kMaxWallContacts] = {};
@@ -196,8 +207,16 @@ void Simulation::sphere_wall_forces() {
       // A body's collision spheres meet machine walls only; nobody touches its own surface.
       const int wall_body = walls_[w].body;
       if (wall_body == b || (wall_body >= 0 && spheres_.walls_only[s])) continue;
+      if (wall_body >= 0) {
+        const double reach = wall_proximity_.surface_radius(w) + r;
+        if ((c - bodies_.position[wall_body]).squaredNorm() >= reach * reach) continue;
+      }
+      const MeshGrid::Range candidates = wall_proximity_.listed(w) ? wall_proximity_.triangles(s, w)
+                                                                   : walls_[w].grid.candidates(wall_poses_[w].to_reference(c));
+      if (candidates.begin == candidates.end) continue;
       WallHit hits[kMaxWallContacts];
-      const int n_hits = find_wall_hits(walls_[w], wall_poses_[w], c, r, cos_merge, hits, kMaxWallContacts - n_new);
+      const int n_hits =
+          find_wall_hits(walls_[w], wall_poses_[w], c, r, cos_merge, candidates, hits, kMaxWallContacts - n_new);
       for (int h = 0; h < n_hits; ++h) {
         const WallHit& hit = hits[h];
         // The same surface patch as a contact of the last step keeps that contact's history.
@@ -248,8 +267,10 @@ void Simulation::sphere_wall_forces() {
           ended_per_sphere_[s].push_back(rec);
         }
     wall_count_[s] = n_new;
-    spheres_.force[s] += f_sum;
-    spheres_.torque[s] += t_sum;
+    if (n_new > 0) {
+      spheres_.force[s] += f_sum;
+      spheres_.torque[s] += t_sum;
+    }
   }
   worst_overlap_ratio_ = std::max(worst_overlap_ratio_, worst);
 }
@@ -287,7 +308,7 @@ void Simulation::notify_observers() {
   if (observers_.empty() || !watching_) return;
   active_.clear();
   for (int k = 0; k < neighbors_.pairs(); ++k)
-    if (neighbors_.history(k).touching && watched_pair(neighbors_.first_of(k), neighbors_.partner(k)))
+    if (neighbors_.touching(k) && watched_pair(neighbors_.first_of(k), neighbors_.partner(k)))
       active_.push_back(pair_state(k));
   for (int s = 0; s < spheres_.size(); ++s)
     for (int k = 0; k < wall_count_[s]; ++k)

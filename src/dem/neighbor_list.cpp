@@ -80,6 +80,7 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
   std::vector<int> new_partner(new_start[n]);
   std::vector<int> new_first(new_start[n]);
   std::vector<PairHistory> new_history(new_start[n]);
+  std::vector<unsigned char> new_touching(new_start[n], 0);
   const bool had_rows = rows_match(n);
 
   // Carry the history of each pair still in the list over (both lists are sorted per row).
@@ -93,13 +94,17 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
       new_partner[k] = j;
       new_first[k] = i;
       while (k_old < k_old_end && partner_[k_old] < j) ++k_old;
-      if (k_old < k_old_end && partner_[k_old] == j) new_history[k] = history_[k_old];
+      if (k_old < k_old_end && partner_[k_old] == j && touching_[k_old]) {
+        new_history[k] = history_[k_old];
+        new_touching[k] = 1;
+      }
     }
   }
   row_start_ = std::move(new_start);
   partner_ = std::move(new_partner);
   first_ = std::move(new_first);
   history_ = std::move(new_history);
+  touching_ = std::move(new_touching);
 
   // Reverse index: for each sphere, the pairs in which it is the second member, in pair order.
   reverse_start_.assign(n + 1, 0);

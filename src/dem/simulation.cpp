@@ -97,10 +97,11 @@ int Simulation::add_wall(TriangleMesh mesh, int material, MeshMotion motion) {
   w.material = material;
   w.motion = motion;
   if (initialized_) {
-    w.grid = MeshGrid(w.mesh, 2.0 * max_radius_, max_radius_);
+    w.build_lookup(max_radius_);
     wall_poses_.emplace_back();
   }
   walls_.push_back(std::move(w));
+  wall_set_changed_ = true;
   if (initialized_) choose_timestep(false);
   return static_cast<int>(walls_.size()) - 1;
 }
@@ -196,7 +197,7 @@ void Simulation::initialize() {
   max_radius_ = 0.0;
   for (double r : spheres_.radius) max_radius_ = std::max(max_radius_, r);
   if (spheres_.size() == 0) throw ConfigError("the scene has no bodies");
-  for (Wall& w : walls_) w.grid = MeshGrid(w.mesh, 2.0 * max_radius_, max_radius_);
+  for (Wall& w : walls_) w.build_lookup(max_radius_);
   choose_timestep(true);
   const int n = spheres_.size();
   wall_slots_.assign(static_cast<std::size_t>(n) * kMaxWallContacts, WallContact{});
@@ -205,8 +206,19 @@ void Simulation::initialize() {
   wall_poses_.resize(walls_.size());
   initialized_ = true;
   update_sphere_positions();
-  neighbors_.build(spheres_, bodies_, settings_.skin * 2.0 * max_radius_);
+  rebuild_neighbors();
   compute_forces();
+}
+
+void Simulation::rebuild_neighbors() {
+  neighbors_.build(spheres_, bodies_, settings_.skin * 2.0 * max_radius_);
+  update_wall_proximity();
+}
+
+void Simulation::update_wall_proximity() {
+  if (wall_set_changed_) wall_proximity_.prepare(walls_, max_radius_, 0.5 * neighbors_.skin());
+  wall_set_changed_ = false;
+  wall_proximity_.update(walls_, time_, spheres_, neighbors_.built_at());
 }
 
 void Simulation::step() {
@@ -216,7 +228,10 @@ void Simulation::step() {
   apply_constraints_position();
   time_ += dt_;
   update_sphere_positions();
-  if (neighbors_.needs_rebuild(spheres_)) neighbors_.build(spheres_, bodies_, settings_.skin * 2.0 * max_radius_);
+  if (neighbors_.needs_rebuild(spheres_))
+    rebuild_neighbors();
+  else if (wall_set_changed_ || wall_proximity_.outdated(walls_, time_))
+    update_wall_proximity();
   compute_forces();
   kick(0.5 * dt_);
   apply_constraints_velocity();
@@ -265,8 +280,8 @@ void Simulation::check_stability() {
     int body = -1;
     std::string other;
     for (int k = 0; k < neighbors_.pairs(); ++k) {
+      if (!neighbors_.touching(k)) continue;
       const PairHistory& h = neighbors_.history(k);
-      if (!h.touching) continue;
       const int a = neighbors_.first_of(k), b = neighbors_.partner(k);
       const double ratio = h.overlap / (2.0 * std::min(spheres_.radius[a], spheres_.radius[b]));
       if (ratio > deepest) {
@@ -301,13 +316,14 @@ void Simulation::set_wall_motion(int w, const MeshMotion& motion) {
     throw ConfigError("wall " + wall.mesh.name + ": a new motion must start from the wall's present pose");
   wall.motion = motion;
   if (wall.motion.kind == MeshMotion::Kind::Rotation) wall.motion.axis.normalize();
+  wall_set_changed_ = true;
 }
 
 double Simulation::largest_sphere_overlap() const {
   double worst = 0.0;
   for (int k = 0; k < neighbors_.pairs(); ++k) {
+    if (!neighbors_.touching(k)) continue;
     const PairHistory& h = neighbors_.history(k);
-    if (!h.touching) continue;
     const double l = std::min(spheres_.stiffness_length[neighbors_.first_of(k)], spheres_.stiffness_length[neighbors_.partner(k)]);
     worst = std::max(worst, h.overlap / l);
   }
@@ -316,7 +332,7 @@ double Simulation::largest_sphere_overlap() const {
 
 int Simulation::sphere_contact_count() const {
   int n = 0;
-  for (int k = 0; k < neighbors_.pairs(); ++k) n += neighbors_.history(k).touching ? 1 : 0;
+  for (int k = 0; k < neighbors_.pairs(); ++k) n += neighbors_.touching(k) ? 1 : 0;
   return n;
 }
 
@@ -345,10 +361,9 @@ double Simulation::kinetic_energy() const {
 double Simulation::elastic_energy() const {
   double e = 0.0;
   for (int k = 0; k < neighbors_.pairs(); ++k) {
+    if (!neighbors_.touching(k)) continue;
     const PairHistory& h = neighbors_.history(k);
-    if (!h.touching) continue;
-    const ContactCoefficients c = pair_coefficients(neighbors_.first_of(k), neighbors_.partner(k));
-    e += 0.5 * c.k_n * (h.overlap * h.overlap + h.spring.squaredNorm());
+    e += 0.5 * h.coefficients.k_n * (h.overlap * h.overlap + h.spring.squaredNorm());
   }
   for (int s = 0; s < spheres_.size(); ++s)
     for (int k = 0; k < wall_count_[s]; ++k) {

@@ -1,6 +1,7 @@
 #include "virtual_finishing/dem/wall_contacts.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "virtual_finishing/dem/closest_point.hpp"
 
@@ -14,11 +15,17 @@ constexpr int kMaxCandidates = 32;
 // signed distance to the triangle's plane so that a sphere pressed deeper than its radius is
 // still pushed back to the front side (the walls are one-sided and must not be tunnelled);
 // edge and vertex contacts count only for a centre in front of the plane.
-bool touch(const Vec3& c, double r, const Vec3& a, const Vec3& b, const Vec3& cc, const Vec3& n,
-           WallHit& hit) {
+bool touch(const Vec3& c, double r, const PackedTriangle& t, WallHit& hit) {
+  const Vec3& a = t.a;
+  const Vec3& n = t.normal;
   const double height = (c - a).dot(n);
   if (height >= r || height <= -r) return false;
-  const ClosestPoint cp = closest_point_on_triangle(c, a, b, cc);
+  // More than r outside one edge's line (in the plane): every point of the triangle is farther
+  // than r. The margin keeps rounding from rejecting a triangle that is touched.
+  const double outside = -r * (1.0 + 1e-9);
+  if ((c - a).dot(t.in_ab) < outside || (c - t.b).dot(t.in_bc) < outside || (c - t.c).dot(t.in_ca) < outside)
+    return false;
+  const ClosestPoint cp = closest_point_on_triangle(c, a, t.b, t.c);
   if (cp.feature == TriangleFeature::Face) {
     hit.point = cp.point;
     hit.normal = n;
@@ -37,6 +44,26 @@ bool touch(const Vec3& c, double r, const Vec3& a, const Vec3& b, const Vec3& cc
 }
 
 }  // namespace
+
+void Wall::build_lookup(double r_max) {
+  grid = MeshGrid(mesh, 2.0 * r_max, r_max);
+  packed.resize(mesh.size());
+  for (int t = 0; t < mesh.size(); ++t) {
+    PackedTriangle& p = packed[t];
+    p.a = mesh.vertex(t, 0);
+    p.b = mesh.vertex(t, 1);
+    p.c = mesh.vertex(t, 2);
+    p.normal = mesh.normals[t];
+    const Vec3 plane = (p.b - p.a).cross(p.c - p.a).normalized();
+    auto inward = [&](const Vec3& from, const Vec3& to, const Vec3& opposite) {
+      Vec3 m = plane.cross(to - from).normalized();
+      return Vec3(m.dot(opposite - from) < 0.0 ? Vec3(-m) : m);
+    };
+    p.in_ab = inward(p.a, p.b, p.c);
+    p.in_bc = inward(p.b, p.c, p.a);
+    p.in_ca = inward(p.c, p.a, p.b);
+  }
+}
 
 WallPose WallPose::of_motion(const MeshMotion& motion, double t) {
   WallPose pose;
@@ -63,17 +90,15 @@ WallPose WallPose::of_body(const Vec3& position, const Quat& orientation, const 
 }
 
 int find_wall_hits(const Wall& wall, const WallPose& pose, const Vec3& c, double r, double cos_merge,
-                   WallHit* hits, int max_hits) {
+                   MeshGrid::Range candidates, WallHit* hits, int max_hits) {
   const Vec3 c_ref = pose.to_reference(c);
 
   WallHit found[kMaxCandidates];
   int n_found = 0;
-  const MeshGrid::Range range = wall.grid.candidates(c_ref);
-  for (const int* it = range.begin; it != range.end && n_found < kMaxCandidates; ++it) {
+  for (const int* it = candidates.begin; it != candidates.end && n_found < kMaxCandidates; ++it) {
     const int tri = *it;
     WallHit h;
-    if (touch(c_ref, r, wall.mesh.vertex(tri, 0), wall.mesh.vertex(tri, 1), wall.mesh.vertex(tri, 2),
-              wall.mesh.normals[tri], h)) {
+    if (touch(c_ref, r, wall.packed[tri], h)) {
       h.triangle = tri;
       found[n_found++] = h;
     }

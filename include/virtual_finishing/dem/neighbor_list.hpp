@@ -6,11 +6,15 @@
 #include <vector>
 
 #include "virtual_finishing/dem/bodies.hpp"
+#include "virtual_finishing/dem/contact_law.hpp"
 
 namespace vf::dem {
 
-// History of one sphere-sphere pair, kept while the spheres touch.
+// History of one sphere-sphere pair, kept while the spheres touch (whether they touch is
+// NeighborList::touching, kept apart so that the force loop reads one byte for a pair that
+// does not touch).
 struct PairHistory {
+  ContactCoefficients coefficients{};  // of this pair, set when the contact starts
   Vec3 spring = Vec3::Zero();   // m, accumulated tangential displacement
   double overlap = 0.0;         // m, overlap at the previous step (0: not touching)
   double normal_force = 0.0;    // N, F_n at the previous step
@@ -18,7 +22,6 @@ struct PairHistory {
   double work_loading = 0.0;    // J
   double work_total = 0.0;      // J
   double peak_force = 0.0;      // N
-  bool touching = false;
 };
 
 class NeighborList {
@@ -43,6 +46,13 @@ class NeighborList {
 
   PairHistory& history(int k) { return history_[k]; }
   const PairHistory& history(int k) const { return history_[k]; }
+  bool touching(int k) const { return touching_[k] != 0; }
+  void set_touching(int k, bool on) { touching_[k] = on ? 1 : 0; }
+  // All spheres, cell by cell of the last build's grid: neighbours in space are near in this order.
+  const int* spatial_order() const { return cell_items_.data(); }
+  // Where the spheres were at the last build: until the next one none is farther than half the skin from it.
+  const std::vector<Vec3>& built_at() const { return built_at_; }
+  double skin() const { return skin_; }
 
  private:
   bool rows_match(int n) const;
@@ -56,6 +66,7 @@ class NeighborList {
   std::vector<int> reverse_start_;
   std::vector<int> reverse_pair_;
   std::vector<PairHistory> history_;
+  std::vector<unsigned char> touching_;
   // Scratch reused between builds.
   std::vector<int> cell_of_, cell_start_, cell_items_;
 };

@@ -13,6 +13,7 @@
 #include "virtual_finishing/dem/neighbor_list.hpp"
 #include "virtual_finishing/dem/settings.hpp"
 #include "virtual_finishing/dem/wall_contacts.hpp"
+#include "virtual_finishing/dem/wall_proximity.hpp"
 
 namespace vf::dem {
 
@@ -93,6 +94,8 @@ class Simulation {
   void choose_timestep(bool at_start);
   void join_running(int body);
   void update_sphere_positions();
+  void rebuild_neighbors();
+  void update_wall_proximity();
   void compute_forces();
   void sphere_sphere_forces();
   void sphere_wall_forces();
@@ -128,6 +131,8 @@ class Simulation {
   std::vector<Vec3> pair_force_;    // on the first sphere
   std::vector<Vec3> pair_point_;
   std::vector<WallPose> wall_poses_;  // this step's pose of every wall
+  WallProximity wall_proximity_;
+  bool wall_set_changed_ = true;      // walls added or their motion changed since the last prepare
   TimestepLimit limit_;
   // Wall contacts: kMaxWallContacts slots per sphere.
   std::vector<WallContact> wall_slots_;

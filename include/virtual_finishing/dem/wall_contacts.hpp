@@ -9,16 +9,29 @@
 
 namespace vf::dem {
 
+// A triangle as the narrow phase reads it: corners, normal and the inward normals of its edges
+// side by side (no index indirection), so that a candidate the sphere cannot reach is rejected
+// after a few dot products, before the closest point is computed.
+struct PackedTriangle {
+  Vec3 a, b, c;
+  Vec3 normal;                 // unit
+  Vec3 in_ab, in_bc, in_ca;    // unit, in the triangle's plane, normal to each edge, pointing inwards
+};
+
 // A wall as the engine uses it: geometry in its reference frame, grid, material, motion.
 // A wall either follows a prescribed motion (body = -1: bowl, disc, plates) or is the surface
 // of a free body (workpiece, sensor) and moves with it; then `motion` is unused.
 struct Wall {
   TriangleMesh mesh;
   MeshGrid grid;
+  std::vector<PackedTriangle> packed;   // per triangle of mesh, built with the grid
   int material = 0;
   MeshMotion motion;
   int body = -1;                 // the free body whose surface this is, or -1
   bool watched = false;          // contacts with it go to the observers
+
+  // Builds the grid and the packed triangles for spheres of radius up to r_max.
+  void build_lookup(double r_max);
 };
 
 // One contact of a sphere with a wall, with the history that survives from step to step.
@@ -66,12 +79,13 @@ struct WallHit {
   double overlap;  // m
 };
 
-// Finds the contacts of a sphere (centre c, radius r, world) with one wall in its pose, one per
+// Finds the contacts of a sphere (centre c, radius r, world) with one wall in its pose among the
+// candidate triangles (those near c, from the wall's grid or the sphere's wall list), one per
 // surface patch: hits are taken deepest first, and a hit is dropped when its normal is within
 // the merge angle of an accepted one or its point does not stand out of an accepted contact's
 // tangent plane (a ghost contact at an edge or vertex of a flat or gently curved surface).
 // Writes at most `max_hits` hits and returns their number.
 int find_wall_hits(const Wall& wall, const WallPose& pose, const Vec3& c, double r, double cos_merge,
-                   WallHit* hits, int max_hits);
+                   MeshGrid::Range candidates, WallHit* hits, int max_hits);
 
 }  // namespace vf::dem

@@ -1,0 +1,64 @@
+// Wall neighbour lists: for every sphere, the triangles of each machine wall that it can touch
+// before the lists are rebuilt, so that the wall force loop tests a few triangles of its own
+// list instead of a grid cell's worth, and nothing at all for the spheres far from every wall
+// (most of a bed).
+//
+// The lists are conservative, so using them never changes a result. They are built at each
+// neighbour-list build from the spheres' positions then; until the next one no sphere is
+// farther than `travel` (half the skin) from there. A rotating wall also moves: its lists are
+// rebuilt as well when any point of it that a sphere can reach has turned by more than
+// `travel` since they were built. A triangle is listed when it is within r + 2 travel of the
+// sphere (in the wall's frame), so every triangle the sphere touches meanwhile is listed. The
+// surfaces of free bodies move with their bodies and have no lists: the force loop queries
+// their grids every step.
+#pragma once
+
+#include <vector>
+
+#include "virtual_finishing/dem/bodies.hpp"
+#include "virtual_finishing/dem/mesh_grid.hpp"
+#include "virtual_finishing/dem/wall_contacts.hpp"
+
+namespace vf::dem {
+
+class WallProximity {
+ public:
+  // Prepares the walls for spheres of radius up to r_max that move up to `travel` between builds.
+  void prepare(const std::vector<Wall>& walls, double r_max, double travel);
+  // Lists, for every sphere at `at` (the positions of the last neighbour-list build), the
+  // triangles of every listed wall in its pose at `time`.
+  void update(const std::vector<Wall>& walls, double time, const SphereStore& spheres, const std::vector<Vec3>& at);
+  // True when a rotating wall has turned so far since the last update that the lists must be rebuilt.
+  bool outdated(const std::vector<Wall>& walls, double time) const;
+
+  // Whether wall w has lists (machine walls) or must be queried on its grid (body surfaces).
+  bool listed(int w) const { return listed_[w] != 0; }
+  // Whether sphere s has listed triangles of any wall.
+  bool near_listed_wall(int s) const { return group_start_[s] != group_start_[s + 1]; }
+  // For a body surface: the radius (m) about the body's centre that contains it.
+  double surface_radius(int w) const { return surface_radius_[w]; }
+  // The triangles of listed wall w that sphere s may touch.
+  MeshGrid::Range triangles(int s, int w) const {
+    for (int g = group_start_[s]; g < group_start_[s + 1]; ++g)
+      if (groups_[g].wall == w) return {triangles_.data() + groups_[g].first, triangles_.data() + groups_[g].last};
+    return {nullptr, nullptr};
+  }
+
+ private:
+  struct Group { int wall, first, last; };   // a sphere's triangles of one wall: [first, last)
+
+  double r_max_ = 0.0, travel_ = 0.0;
+  std::vector<unsigned char> listed_;
+  std::vector<MeshGrid> grid_;               // per listed wall, reach r_max + 2 travel
+  std::vector<double> reach_radius_;         // per rotating wall: largest distance from its axis a touching sphere can have
+  std::vector<double> angle_at_update_;      // rad, per wall
+  std::vector<double> surface_radius_;       // m, per body surface
+  std::vector<int> group_start_;             // CSR over spheres
+  std::vector<Group> groups_;
+  std::vector<int> triangles_;
+  // Per-sphere scratch of the build, reused.
+  std::vector<std::vector<Group>> sphere_groups_;
+  std::vector<std::vector<int>> sphere_triangles_;
+};
+
+}  // namespace vf::dem

@@ -1,0 +1,103 @@
+#include "virtual_finishing/dem/wall_proximity.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "virtual_finishing/dem/closest_point.hpp"
+#include "virtual_finishing/dem/parallel.hpp"
+
+namespace vf::dem {
+
+void WallProximity::prepare(const std::vector<Wall>& walls, double r_max, double travel) {
+  r_max_ = r_max;
+  travel_ = travel;
+  const double reach = r_max + 2.0 * travel;
+  const int nw = static_cast<int>(walls.size());
+  listed_.assign(nw, 0);
+  grid_.assign(nw, MeshGrid());
+  reach_radius_.assign(nw, 0.0);
+  angle_at_update_.assign(nw, 0.0);
+  surface_radius_.assign(nw, 0.0);
+  for (int w = 0; w < nw; ++w) {
+    const Wall& wall = walls[w];
+    if (wall.body >= 0) {
+      // The mesh of a body surface is given about the body's centre of mass.
+      for (const Vec3& v : wall.mesh.vertices) surface_radius_[w] = std::max(surface_radius_[w], v.norm());
+      surface_radius_[w] *= 1.0 + 1e-9;
+      continue;
+    }
+    if (wall.mesh.size() == 0) continue;
+    listed_[w] = 1;
+    grid_[w] = MeshGrid(wall.mesh, reach, reach);
+    if (wall.motion.kind == MeshMotion::Kind::Rotation) {
+      double rho = 0.0;
+      for (const Vec3& v : wall.mesh.vertices) {
+        const Vec3 d = v - wall.motion.axis_point;
+        rho = std::max(rho, (d - d.dot(wall.motion.axis) * wall.motion.axis).norm());
+      }
+      reach_radius_[w] = rho + reach;
+    }
+  }
+}
+
+void WallProximity::update(const std::vector<Wall>& walls, double time, const SphereStore& spheres,
+                           const std::vector<Vec3>& at) {
+  const int n = static_cast<int>(at.size());
+  const int nw = static_cast<int>(walls.size());
+  std::vector<WallPose> poses(nw);
+  for (int w = 0; w < nw; ++w)
+    if (listed_[w]) {
+      poses[w] = WallPose::of_motion(walls[w].motion, time);
+      angle_at_update_[w] = walls[w].motion.angle(time);
+    }
+  sphere_groups_.resize(n);
+  sphere_triangles_.resize(n);
+#pragma omp parallel for schedule(dynamic, 256) if (n >= kMinParallelItems)
+  for (int s = 0; s < n; ++s) {
+    std::vector<Group>& groups = sphere_groups_[s];
+    std::vector<int>& tris = sphere_triangles_[s];
+    groups.clear();
+    tris.clear();
+    const double keep = spheres.radius[s] + 2.0 * travel_;
+    for (int w = 0; w < nw; ++w) {
+      if (!listed_[w]) continue;
+      const Vec3 p = poses[w].to_reference(at[s]);
+      const MeshGrid::Range range = grid_[w].candidates(p);
+      const int first = static_cast<int>(tris.size());
+      for (const int* it = range.begin; it != range.end; ++it) {
+        const PackedTriangle& t = walls[w].packed[*it];
+        // Grown a little so that rounding never drops a triangle that the sphere touches.
+        const double limit = keep * (1.0 + 1e-9);
+        if (std::abs((p - t.a).dot(t.normal)) >= limit) continue;
+        if ((closest_point_on_triangle(p, t.a, t.b, t.c).point - p).squaredNorm() < limit * limit) tris.push_back(*it);
+      }
+      if (static_cast<int>(tris.size()) > first) groups.push_back({w, first, static_cast<int>(tris.size())});
+    }
+  }
+  group_start_.assign(n + 1, 0);
+  for (int s = 0; s < n; ++s) group_start_[s + 1] = group_start_[s] + static_cast<int>(sphere_groups_[s].size());
+  groups_.resize(group_start_[n]);
+  std::vector<int> tri_start(n + 1, 0);
+  for (int s = 0; s < n; ++s) tri_start[s + 1] = tri_start[s] + static_cast<int>(sphere_triangles_[s].size());
+  triangles_.resize(tri_start[n]);
+#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
+  for (int s = 0; s < n; ++s) {
+    int g = group_start_[s];
+    for (Group x : sphere_groups_[s]) {
+      x.first += tri_start[s];
+      x.last += tri_start[s];
+      groups_[g++] = x;
+    }
+    std::copy(sphere_triangles_[s].begin(), sphere_triangles_[s].end(), triangles_.begin() + tri_start[s]);
+  }
+}
+
+bool WallProximity::outdated(const std::vector<Wall>& walls, double time) const {
+  for (std::size_t w = 0; w < walls.size(); ++w)
+    if (listed_[w] && reach_radius_[w] > 0.0 &&
+        reach_radius_[w] * std::abs(walls[w].motion.angle(time) - angle_at_update_[w]) > travel_)
+      return true;
+  return false;
+}
+
+}  // namespace vf::dem
