@@ -102,17 +102,22 @@ void Simulation::sphere_sphere_forces() {
   const int n = spheres_.size();
   const int* order = neighbors_.spatial_order();
   pair_force_.resize(neighbors_.pairs());
-  pair_point_.resize(neighbors_.pairs());
+  pair_torque_.resize(neighbors_.pairs());
   const double dt = dt_;
   const double t = time_;
   double worst = 0.0;
 #pragma omp parallel for schedule(dynamic, 256) reduction(max : worst) if (n >= kMinParallelItems)
   for (int idx = 0; idx < n; ++idx) {
     const int i = order[idx];
-    ended_per_sphere_[i].clear();
+    // Filled only while someone watches (clearing costs a cache miss per sphere otherwise).
+    if (watching_) ended_per_sphere_[i].clear();
     const Vec3 pi = spheres_.position[i];
     const double ri = spheres_.radius[i];
     const int bi = spheres_.body[i];
+    const Vec3 xi = bodies_.position[bi];
+    // The forces of the pairs where i is first are summed here, in pair order; those where it
+    // is second are added by the gather below.
+    Vec3 f_i = Vec3::Zero(), tq_i = Vec3::Zero();
     for (int k = neighbors_.row_start(i); k < neighbors_.row_start(i + 1); ++k) {
       const int j = neighbors_.partner(k);
       const Vec3 d = pi - spheres_.position[j];
@@ -152,28 +157,28 @@ void Simulation::sphere_sphere_forces() {
       h.overlap = overlap;
       h.normal_force = f.normal;
       h.peak_force = std::max(h.peak_force, f.normal);
+      f_i += f.force;
+      tq_i += (p - xi).cross(f.force);
       pair_force_[k] = f.force;
-      pair_point_[k] = p;
+      pair_torque_[k] = (p - bodies_.position[bj]).cross(f.force);
     }
+    spheres_.force[i] = f_i;
+    spheres_.torque[i] = tq_i;
   }
   worst_overlap_ratio_ = std::max(worst_overlap_ratio_, worst);
 
-  // Gather: +F for pairs where the sphere is first, -F where it is second, in pair order.
+  // Gather: -F (and its torque) of the pairs where the sphere is second, in pair order.
 #pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
   for (int idx = 0; idx < n; ++idx) {
     const int i = order[idx];
-    const Vec3 xb = bodies_.position[spheres_.body[i]];
-    Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
-    for (int k = neighbors_.row_start(i); k < neighbors_.row_start(i + 1); ++k) {
-      if (!neighbors_.touching(k)) continue;
-      f += pair_force_[k];
-      tq += (pair_point_[k] - xb).cross(pair_force_[k]);
-    }
-    for (int r = neighbors_.reverse_start(i); r < neighbors_.reverse_start(i + 1); ++r) {
+    const int r0 = neighbors_.reverse_start(i), r1 = neighbors_.reverse_start(i + 1);
+    if (r0 == r1) continue;
+    Vec3 f = spheres_.force[i], tq = spheres_.torque[i];
+    for (int r = r0; r < r1; ++r) {
       const int k = neighbors_.reverse_pair(r);
       if (!neighbors_.touching(k)) continue;
       f -= pair_force_[k];
-      tq -= (pair_point_[k] - xb).cross(pair_force_[k]);
+      tq -= pair_torque_[k];
     }
     spheres_.force[i] = f;
     spheres_.torque[i] = tq;

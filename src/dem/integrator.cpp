@@ -32,47 +32,69 @@ inline Vec3 momentum_from_omega(const Quat& q, const Vec3& inertia, const Vec3& 
 
 }  // namespace
 
-void Simulation::kick(double h) {
-  const int nb = bodies_.size();
-#pragma omp parallel for schedule(static) if (nb >= kMinParallelItems)
-  for (int b = 0; b < nb; ++b) {
-    if (bodies_.inv_mass[b] == 0.0) continue;
-    bodies_.velocity[b] += bodies_.force[b] * (bodies_.inv_mass[b] * h);
-    const Quat& q = bodies_.orientation[b];
-    if (isotropic(bodies_.inertia[b])) {
-      bodies_.angular_velocity[b] += bodies_.torque[b] * (bodies_.inv_inertia[b].x() * h);
-    } else {
-      const Vec3 L = momentum_from_omega(q, bodies_.inertia[b], bodies_.angular_velocity[b]) + bodies_.torque[b] * h;
-      bodies_.angular_velocity[b] = omega_from_momentum(q, bodies_.inv_inertia[b], L);
-    }
+// The half kick of body b: momentum from this step's force and torque over h.
+inline void Simulation::kick_body(int b, double h) {
+  bodies_.velocity[b] += bodies_.force[b] * (bodies_.inv_mass[b] * h);
+  const Quat& q = bodies_.orientation[b];
+  if (isotropic(bodies_.inertia[b])) {
+    bodies_.angular_velocity[b] += bodies_.torque[b] * (bodies_.inv_inertia[b].x() * h);
+  } else {
+    const Vec3 L = momentum_from_omega(q, bodies_.inertia[b], bodies_.angular_velocity[b]) + bodies_.torque[b] * h;
+    bodies_.angular_velocity[b] = omega_from_momentum(q, bodies_.inv_inertia[b], L);
   }
 }
 
-void Simulation::drift() {
-  const int nb = bodies_.size();
-  const double dt = dt_;
-#pragma omp parallel for schedule(static) if (nb >= kMinParallelItems)
-  for (int b = 0; b < nb; ++b) {
-    if (bodies_.inv_mass[b] == 0.0) continue;
-    bodies_.position[b] += bodies_.velocity[b] * dt;
-    const Quat q0 = bodies_.orientation[b];
-    const Vec3 w0 = bodies_.angular_velocity[b];
-    if (isotropic(bodies_.inertia[b])) {
-      bodies_.orientation[b] = (rotation_quaternion(w0, dt) * q0).normalized();
-      continue;
-    }
-    // Free rotation over the step: L is constant, the orientation turns at the angular velocity
-    // of the mid-step orientation (two fixed-point passes make it second order).
-    const Vec3 L = momentum_from_omega(q0, bodies_.inertia[b], w0);
-    Vec3 w_mid = w0;
-    for (int pass = 0; pass < 2; ++pass) {
-      const Quat q_mid = (rotation_quaternion(w_mid, 0.5 * dt) * q0).normalized();
-      w_mid = omega_from_momentum(q_mid, bodies_.inv_inertia[b], L);
-    }
-    const Quat q1 = (rotation_quaternion(w_mid, dt) * q0).normalized();
-    bodies_.orientation[b] = q1;
-    bodies_.angular_velocity[b] = omega_from_momentum(q1, bodies_.inv_inertia[b], L);
+inline void Simulation::drift_body(int b, double dt) {
+  bodies_.position[b] += bodies_.velocity[b] * dt;
+  const Quat q0 = bodies_.orientation[b];
+  const Vec3 w0 = bodies_.angular_velocity[b];
+  if (isotropic(bodies_.inertia[b])) {
+    bodies_.orientation[b] = (rotation_quaternion(w0, dt) * q0).normalized();
+    return;
   }
+  // Free rotation over the step: L is constant, the orientation turns at the angular velocity
+  // of the mid-step orientation (two fixed-point passes make it second order).
+  const Vec3 L = momentum_from_omega(q0, bodies_.inertia[b], w0);
+  Vec3 w_mid = w0;
+  for (int pass = 0; pass < 2; ++pass) {
+    const Quat q_mid = (rotation_quaternion(w_mid, 0.5 * dt) * q0).normalized();
+    w_mid = omega_from_momentum(q_mid, bodies_.inv_inertia[b], L);
+  }
+  const Quat q1 = (rotation_quaternion(w_mid, dt) * q0).normalized();
+  bodies_.orientation[b] = q1;
+  bodies_.angular_velocity[b] = omega_from_momentum(q1, bodies_.inv_inertia[b], L);
+}
+
+void Simulation::kick(double h) {
+  const int nb = bodies_.size();
+#pragma omp parallel for schedule(static) if (nb >= kMinParallelItems)
+  for (int b = 0; b < nb; ++b)
+    if (bodies_.inv_mass[b] != 0.0) kick_body(b, h);
+}
+
+// The first half of a step in one pass over the bodies (each body's data is read once):
+// half kick, drift, the world positions of the body's spheres, and whether one of them has
+// moved so far that the neighbour list must be rebuilt.
+bool Simulation::kick_drift_place(double h, double dt) {
+  const int nb = bodies_.size();
+  const bool check = neighbors_.built_for(spheres_.size());
+  int moved = check ? 0 : 1;
+#pragma omp parallel for schedule(static) reduction(max : moved) if (nb >= kMinParallelItems)
+  for (int b = 0; b < nb; ++b) {
+    if (bodies_.inv_mass[b] != 0.0) {
+      kick_body(b, h);
+      drift_body(b, dt);
+    }
+    const int s0 = bodies_.first_sphere[b], s1 = s0 + bodies_.sphere_count[b];
+    for (int s = s0; s < s1; ++s)
+      // A sphere body's only sphere sits at its centre: no rotation needed (the result is the same).
+      spheres_.position[s] = spheres_.offset[s].isZero(0.0) ? bodies_.position[b]
+                                                           : Vec3(bodies_.position[b] + bodies_.orientation[b] * spheres_.offset[s]);
+    if (check)
+      for (int s = s0; s < s1; ++s)
+        if (neighbors_.moved_too_far(s, spheres_.position[s])) moved = 1;
+  }
+  return moved != 0;
 }
 
 void Simulation::apply_constraints_position() {

@@ -120,11 +120,10 @@ bool NeighborList::rows_match(int n) const { return static_cast<int>(row_start_.
 bool NeighborList::needs_rebuild(const SphereStore& spheres) const {
   const int n = spheres.size();
   if (static_cast<int>(built_at_.size()) != n) return true;
-  const double limit2 = 0.25 * skin_ * skin_;
   int moved = 0;
 #pragma omp parallel for schedule(static) reduction(max : moved) if (n >= kMinParallelItems)
   for (int i = 0; i < n; ++i)
-    if ((spheres.position[i] - built_at_[i]).squaredNorm() > limit2) moved = 1;
+    if (moved_too_far(i, spheres.position[i])) moved = 1;
   return moved != 0;
 }
 

@@ -223,12 +223,14 @@ void Simulation::update_wall_proximity() {
 
 void Simulation::step() {
   if (!initialized_) initialize();
-  kick(0.5 * dt_);
-  drift();
-  apply_constraints_position();
+  bool moved = kick_drift_place(0.5 * dt_, dt_);
   time_ += dt_;
-  update_sphere_positions();
-  if (neighbors_.needs_rebuild(spheres_))
+  if (!constraints_.empty()) {
+    apply_constraints_position();
+    update_sphere_positions();
+    moved = neighbors_.needs_rebuild(spheres_);
+  }
+  if (moved)
     rebuild_neighbors();
   else if (wall_set_changed_ || wall_proximity_.outdated(walls_, time_))
     update_wall_proximity();

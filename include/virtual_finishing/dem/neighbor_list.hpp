@@ -31,6 +31,9 @@ class NeighborList {
   void build(const SphereStore& spheres, const BodyStore& bodies, double skin);
   // True when some sphere moved more than half the skin since the last build.
   bool needs_rebuild(const SphereStore& spheres) const;
+  // The same test for one sphere s now at p (the list must have been built for this many spheres).
+  bool built_for(int n_spheres) const { return static_cast<int>(built_at_.size()) == n_spheres; }
+  bool moved_too_far(int s, const Vec3& p) const { return (p - built_at_[s]).squaredNorm() > 0.25 * skin_ * skin_; }
 
   int rows() const { return static_cast<int>(row_start_.size()) - 1; }
   int pairs() const { return static_cast<int>(partner_.size()); }

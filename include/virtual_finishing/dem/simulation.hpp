@@ -102,7 +102,9 @@ class Simulation {
   void gather_body_forces();
   void add_surface_reactions();
   void kick(double half_dt);
-  void drift();
+  void kick_body(int b, double half_dt);
+  void drift_body(int b, double dt);
+  bool kick_drift_place(double half_dt, double dt);
   void apply_constraints_position();
   void apply_constraints_velocity();
   void check_stability();
@@ -128,8 +130,8 @@ class Simulation {
   bool has_body_surfaces_ = false;
 
   // Per-pair results of the force loop, gathered onto spheres without atomics.
-  std::vector<Vec3> pair_force_;    // on the first sphere
-  std::vector<Vec3> pair_point_;
+  std::vector<Vec3> pair_force_;    // N, on the first sphere
+  std::vector<Vec3> pair_torque_;   // N m, of -F on the second sphere's body, about its centre
   std::vector<WallPose> wall_poses_;  // this step's pose of every wall
   WallProximity wall_proximity_;
   bool wall_set_changed_ = true;      // walls added or their motion changed since the last prepare
