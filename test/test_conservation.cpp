@@ -212,3 +212,29 @@ TEST(Conservation, MomentaInFrictionalClusterCollapse) {
 }
 
 }  // namespace
+
+// A free sphere spinning about a tilted axis: its orientation (integrated with the cheaper
+// rotation of spin-only bodies) follows the exact rotation exp(w t / 2) to rounding over many
+// steps, and stays a unit quaternion.
+TEST(Conservation, SpinningSphereOrientationFollowsTheExactRotation) {
+  MaterialTable t;
+  const int c = t.add({"ceramic", kDensity, 77e9, 0.19});
+  Settings s;
+  s.gravity = Vec3::Zero();
+  s.timestep = 1e-5;
+  s.threads = 1;
+  Simulation sim(t, s);
+  BodySpec spec = solid_sphere(kRadius, kDensity, c, Vec3::Zero());
+  const Vec3 w = Vec3(30.0, -55.0, 80.0);   // rad/s
+  spec.angular_velocity = w;
+  sim.add_body(spec);
+  sim.initialize();
+  const int steps = 20000;
+  for (int k = 0; k < steps; ++k) sim.step();
+  const double angle = w.norm() * steps * sim.timestep();
+  const Quat exact(Eigen::AngleAxisd(angle, w.normalized()));
+  const Quat q = sim.bodies().orientation[0];
+  EXPECT_NEAR(std::abs(q.dot(exact)), 1.0, 1e-12) << "after " << angle << " rad";
+  EXPECT_NEAR(q.norm(), 1.0, 1e-14);
+  EXPECT_LT(q.angularDistance(exact), 1e-9);
+}

@@ -17,6 +17,20 @@ inline Quat rotation_quaternion(const Vec3& w, double dt) {
   return Quat(Eigen::AngleAxisd(angle, w / w.norm()));
 }
 
+// The same rotation from the series of cos(x) and sin(x)/x (x = |w| dt / 2) to x^8, which
+// are exact to rounding for x < 0.01 (a step turns a body by far less) and need neither sincos
+// nor a square root. Not bit-identical to the above, so used only where the orientation acts
+// on nothing (Simulation::spin_only_).
+inline Quat small_rotation_quaternion(const Vec3& w, double dt) {
+  const double half_dt = 0.5 * dt;
+  const double x2 = w.squaredNorm() * half_dt * half_dt;
+  if (!(x2 < 1e-4)) return rotation_quaternion(w, dt);
+  const double c = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0)));
+  const double sinc = 1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0)));
+  const Vec3 v = w * (sinc * half_dt);
+  return Quat(c, v.x(), v.y(), v.z());
+}
+
 inline bool isotropic(const Vec3& inertia) {
   return inertia.x() == inertia.y() && inertia.y() == inertia.z();
 }
@@ -48,6 +62,10 @@ inline void Simulation::drift_body(int b, double dt) {
   bodies_.position[b] += bodies_.velocity[b] * dt;
   const Quat q0 = bodies_.orientation[b];
   const Vec3 w0 = bodies_.angular_velocity[b];
+  if (spin_only_[b]) {
+    bodies_.orientation[b] = (small_rotation_quaternion(w0, dt) * q0).normalized();
+    return;
+  }
   if (isotropic(bodies_.inertia[b])) {
     bodies_.orientation[b] = (rotation_quaternion(w0, dt) * q0).normalized();
     return;

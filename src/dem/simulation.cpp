@@ -43,6 +43,9 @@ int Simulation::add_body(const BodySpec& spec) {
   bodies_.sphere_count.push_back(static_cast<int>(spec.spheres.size()));
   body_length_.push_back(spec.stiffness_length > 0.0 ? spec.stiffness_length : 2.0 * spec.spheres.front().radius);
   body_watched_.push_back(0);
+  // A centred single sphere with isotropic inertia: its orientation acts on nothing.
+  spin_only_.push_back(spec.spheres.size() == 1 && spec.spheres.front().offset.isZero(0.0) &&
+                       spec.inertia.x() == spec.inertia.y() && spec.inertia.y() == spec.inertia.z());
   for (const SphereSpec& s : spec.spheres) {
     if (!(s.radius > 0.0)) throw ConfigError(what + ": sphere radius must be > 0");
     spheres_.body.push_back(b);
@@ -83,6 +86,7 @@ int Simulation::add_body_surface(int body, TriangleMesh mesh, int material) {
   const int w = add_wall(std::move(mesh), material);
   walls_[w].body = body;
   has_body_surfaces_ = true;
+  spin_only_[body] = 0;   // its surface turns with it
   return w;
 }
 

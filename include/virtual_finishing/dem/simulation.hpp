@@ -126,6 +126,9 @@ class Simulation {
   std::vector<ContactObserver*> observers_;
   std::vector<unsigned char> body_watched_;
   std::vector<double> body_length_;   // m, L of a body's surface in k = f_k E L
+  // Bodies whose orientation does not act on the dynamics (a centred sphere without a surface):
+  // it is integrated with a cheaper rotation that agrees with the exact one to rounding.
+  std::vector<unsigned char> spin_only_;
   bool watching_ = false;
   bool has_body_surfaces_ = false;
 
