@@ -49,8 +49,10 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
     for (int i = 0; i < n; ++i) cell_items_[fill[cell_of_[i]]++] = i;
   }
 
-  // New rows: partners j > i within the cutoff, sorted by j.
-  std::vector<std::vector<int>> rows(n);
+  // New rows: partners j > i within the cutoff, sorted by j (the row buffers keep their
+  // capacity from build to build).
+  std::vector<std::vector<int>>& rows = rows_;
+  rows.resize(n);
 #pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
   for (int i = 0; i < n; ++i) {
     const Vec3 pi = spheres.position[i];
@@ -58,6 +60,7 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
     const int bi = spheres.body[i];
     const bool fixed_i = bodies.is_fixed(bi);
     std::vector<int>& row = rows[i];
+    row.clear();
     for (int z = std::max(0, c.z() - 1); z <= std::min(nz - 1, c.z() + 1); ++z)
       for (int y = std::max(0, c.y() - 1); y <= std::min(ny - 1, c.y() + 1); ++y)
         for (int x = std::max(0, c.x() - 1); x <= std::min(nx - 1, c.x() + 1); ++x) {

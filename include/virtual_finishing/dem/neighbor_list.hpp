@@ -72,6 +72,7 @@ class NeighborList {
   std::vector<unsigned char> touching_;
   // Scratch reused between builds.
   std::vector<int> cell_of_, cell_start_, cell_items_;
+  std::vector<std::vector<int>> rows_;
 };
 
 }  // namespace vf::dem
