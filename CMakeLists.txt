@@ -54,6 +54,7 @@ add_library(vf_dem
   src/dem/neighbor_list.cpp
   src/dem/scene.cpp
   src/dem/settings.cpp
+  src/dem/space_filling_order.cpp
   src/dem/state_file.cpp
   src/dem/simulation.cpp
   src/dem/wall_contacts.cpp

@@ -1,10 +1,15 @@
-// Saved body states: exact round trip, and refusal of files that belong elsewhere or are broken.
+// Saved body states: exact round trip, and refusal of files that belong elsewhere or are broken;
+// the space-filling order in which a fill is added back.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <numeric>
+#include <random>
 
 #include "virtual_finishing/dem/config_error.hpp"
+#include "virtual_finishing/dem/space_filling_order.hpp"
 #include "virtual_finishing/dem/state_file.hpp"
 
 using namespace vf::dem;
@@ -66,4 +71,29 @@ TEST(StateFile, TruncatedOrCorruptFilesAreRefused) {
   EXPECT_THROW(load_states(f, "k"), ConfigError);
   EXPECT_THROW(load_states(f + ".missing", "k"), ConfigError);
   std::filesystem::remove(f);
+}
+
+// A fill is added along a space-filling curve: the order is a permutation, deterministic, and
+// puts neighbours in space near each other in the order (unlike the shuffled input).
+TEST(SpaceFillingOrder, NeighboursInSpaceComeNearInOrder) {
+  std::vector<Vec3> lattice;
+  for (int z = 0; z < 16; ++z)
+    for (int y = 0; y < 16; ++y)
+      for (int x = 0; x < 16; ++x) lattice.push_back(0.01 * Vec3(x, y, z));
+  std::mt19937 rng(3);
+  std::shuffle(lattice.begin(), lattice.end(), rng);
+  const std::vector<int> order = space_filling_order(lattice, 0.01);
+  std::vector<int> sorted = order;
+  std::sort(sorted.begin(), sorted.end());
+  for (int i = 0; i < static_cast<int>(sorted.size()); ++i) ASSERT_EQ(sorted[i], i);
+  EXPECT_EQ(order, space_filling_order(lattice, 0.01));
+  auto mean_step = [&](const std::vector<int>& idx) {
+    double sum = 0.0;
+    for (std::size_t k = 1; k < idx.size(); ++k) sum += (lattice[idx[k]] - lattice[idx[k - 1]]).norm();
+    return sum / (idx.size() - 1);
+  };
+  std::vector<int> input(lattice.size());
+  std::iota(input.begin(), input.end(), 0);
+  EXPECT_LT(mean_step(order), 0.02);          // mostly one lattice step of 0.01 m
+  EXPECT_GT(mean_step(input), 0.05);          // the shuffled input jumps across the block
 }

@@ -13,6 +13,7 @@
 #include "virtual_finishing/dem/media_config.hpp"
 #include "virtual_finishing/dem/mesh_body.hpp"
 #include "virtual_finishing/dem/scene.hpp"
+#include "virtual_finishing/dem/space_filling_order.hpp"
 #include "virtual_finishing/dem/state_file.hpp"
 #include "virtual_finishing/experiments/experiment.hpp"
 #include "virtual_finishing/experiments/machine_setup.hpp"
@@ -108,7 +109,13 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   // The fill: from the cache, or poured in layers and settled with the disc at rest.
   bool reused = false;
   if (!fill_file.empty() && std::filesystem::exists(fill_file)) {
-    for (const BodyState& s : load_states(fill_file, fill_key)) {
+    // Added along a space-filling curve: the saved order is the order of pouring, and the
+    // force loops run much faster when neighbours in the bed are neighbours in memory.
+    const std::vector<BodyState> states = load_states(fill_file, fill_key);
+    std::vector<Vec3> at;
+    for (const BodyState& s : states) at.push_back(s.position);
+    for (int k : space_filling_order(at, media.shape.mass.equivalent_diameter)) {
+      const BodyState& s = states[k];
       BodySpec b = make_media_body(media.shape, media_mat, density, Vec3::Zero());
       b.position = s.position;
       b.orientation = s.orientation;
