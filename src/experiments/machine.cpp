@@ -9,6 +9,8 @@
 #include <map>
 #include <random>
 
+#include <sys/resource.h>
+
 #include "virtual_finishing/dem/config_error.hpp"
 #include "virtual_finishing/dem/media_config.hpp"
 #include "virtual_finishing/dem/mesh_body.hpp"
@@ -206,6 +208,9 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   // Speed of the machine phase (disc turning, fill done): wall-clock, so it varies between runs.
   r.figures.push_back({"compute_seconds_per_simulated_second", wall_seconds / std::max(1e-12, sim.time() - sim_start)});
   r.figures.push_back({"spheres", static_cast<double>(sim.spheres().size())});
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);   // ru_maxrss: KiB on Linux
+  r.figures.push_back({"peak_resident_memory_MB", usage.ru_maxrss / 1024.0});
   if (!in.output_dir.empty()) {
     std::ofstream prof(in.output_dir + "/flow_profile.csv");
     prof << "radius_m,mean_tangential_speed_m_s,mean_vertical_speed_m_s,bed_top_m,samples\n";
