@@ -103,16 +103,20 @@ bool Simulation::kick_drift_place(double h, double dt) {
       kick_body(b, h);
       drift_body(b, dt);
     }
-    const int s0 = bodies_.first_sphere[b], s1 = s0 + bodies_.sphere_count[b];
-    for (int s = s0; s < s1; ++s)
-      // A sphere body's only sphere sits at its centre: no rotation needed (the result is the same).
-      spheres_.position[s] = spheres_.offset[s].isZero(0.0) ? bodies_.position[b]
-                                                           : Vec3(bodies_.position[b] + bodies_.orientation[b] * spheres_.offset[s]);
+    place_spheres(b);
     if (check)
-      for (int s = s0; s < s1; ++s)
+      for (int s = bodies_.first_sphere[b], s1 = s + bodies_.sphere_count[b]; s < s1; ++s)
         if (neighbors_.moved_too_far(s, spheres_.position[s])) moved = 1;
   }
   return moved != 0;
+}
+
+void Simulation::place_spheres(int b) {
+  const int s0 = bodies_.first_sphere[b], s1 = s0 + bodies_.sphere_count[b];
+  for (int s = s0; s < s1; ++s)
+    // A sphere body's only sphere sits at its centre: no rotation needed (the result is the same).
+    spheres_.position[s] = spheres_.offset[s].isZero(0.0) ? bodies_.position[b]
+                                                         : Vec3(bodies_.position[b] + bodies_.orientation[b] * spheres_.offset[s]);
 }
 
 void Simulation::apply_constraints_position() {

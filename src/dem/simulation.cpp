@@ -252,12 +252,9 @@ void Simulation::run_until(double t_end) {
 }
 
 void Simulation::update_sphere_positions() {
-  const int n = spheres_.size();
-#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
-  for (int s = 0; s < n; ++s) {
-    const int b = spheres_.body[s];
-    spheres_.position[s] = bodies_.position[b] + bodies_.orientation[b] * spheres_.offset[s];
-  }
+  const int nb = bodies_.size();
+#pragma omp parallel for schedule(static) if (nb >= kMinParallelItems)
+  for (int b = 0; b < nb; ++b) place_spheres(b);
 }
 
 void Simulation::check_stability() {

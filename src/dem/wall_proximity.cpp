@@ -58,7 +58,8 @@ void WallProximity::update(const std::vector<Wall>& walls, double time, const Sp
     std::vector<int>& tris = sphere_triangles_[s];
     groups.clear();
     tris.clear();
-    const double keep = spheres.radius[s] + 2.0 * travel_;
+    // Grown a little so that rounding never drops a triangle that the sphere touches.
+    const double limit = (spheres.radius[s] + 2.0 * travel_) * (1.0 + 1e-9);
     for (int w = 0; w < nw; ++w) {
       if (!listed_[w]) continue;
       const Vec3 p = poses[w].to_reference(at[s]);
@@ -66,8 +67,6 @@ void WallProximity::update(const std::vector<Wall>& walls, double time, const Sp
       const int first = static_cast<int>(tris.size());
       for (const int* it = range.begin; it != range.end; ++it) {
         const PackedTriangle& t = walls[w].packed[*it];
-        // Grown a little so that rounding never drops a triangle that the sphere touches.
-        const double limit = keep * (1.0 + 1e-9);
         if (std::abs((p - t.a).dot(t.normal)) >= limit) continue;
         if ((closest_point_on_triangle(p, t.a, t.b, t.c).point - p).squaredNorm() < limit * limit) tris.push_back(*it);
       }

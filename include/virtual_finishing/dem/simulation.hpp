@@ -94,6 +94,7 @@ class Simulation {
   void choose_timestep(bool at_start);
   void join_running(int body);
   void update_sphere_positions();
+  void place_spheres(int body);   // world positions of one body's spheres
   void rebuild_neighbors();
   void update_wall_proximity();
   void compute_forces();
