@@ -89,6 +89,17 @@ foreach(core sensor predict)
   endif()
 endforeach()
 
+# The diagnosis (sim vs real: locate, explain, model), ROS-free; its DEM stage runs experiments.
+file(GLOB diagnose_sources CONFIGURE_DEPENDS src/diagnose/*.cpp)
+add_library(vf_diagnosis ${diagnose_sources})
+target_link_libraries(vf_diagnosis PUBLIC vf_experiments vf_sensor vf_predict)
+target_compile_options(vf_diagnosis PRIVATE -Wall -Wextra)
+foreach(tool diagnose diagnose_generate)
+  add_executable(vf_${tool} src/tools/${tool}.cpp)
+  target_link_libraries(vf_${tool} vf_diagnosis)
+  target_compile_definitions(vf_${tool} PRIVATE VF_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+endforeach()
+
 # ROS-free command-line tools of the cores.
 if(EXISTS ${PROJECT_SOURCE_DIR}/src/tools/fit_power_law.cpp)
   add_executable(vf_fit_power_law src/tools/fit_power_law.cpp)
@@ -98,7 +109,7 @@ endif()
 # ---- ROS side: conversions and markers (one place), the nodes, the offline runner, bag tools ----
 add_library(vf_ros src/nodes/conversions.cpp src/nodes/markers.cpp)
 target_include_directories(vf_ros PUBLIC ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
-target_link_libraries(vf_ros PUBLIC vf_experiments vf_sensor vf_predict ${catkin_LIBRARIES})
+target_link_libraries(vf_ros PUBLIC vf_experiments vf_sensor vf_predict vf_diagnosis ${catkin_LIBRARIES})
 add_dependencies(vf_ros ${PROJECT_NAME}_generate_messages_cpp)
 target_compile_options(vf_ros PRIVATE -Wall -Wextra)
 
@@ -108,6 +119,8 @@ foreach(node dem_simulator force_sensor roughness_predictor)
 endforeach()
 add_executable(session_markers src/nodes/marker_node.cpp)
 target_link_libraries(session_markers vf_ros)
+add_executable(diagnosis_markers src/nodes/diagnosis_markers_node.cpp)
+target_link_libraries(diagnosis_markers vf_ros)
 
 # Offline runner: the whole session in one process, writes results and the session bag.
 add_executable(vf_run src/runner/run_experiment.cpp)
@@ -159,6 +172,9 @@ if(CATKIN_ENABLE_TESTING)
       target_compile_definitions(${t} PRIVATE VF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     endif()
   endforeach()
+  catkin_add_gtest(test_diagnose test/test_diagnose.cpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  target_link_libraries(test_diagnose vf_diagnosis gtest_main)
+  target_compile_definitions(test_diagnose PRIVATE VF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   find_package(rostest REQUIRED)
   add_rostest(test/sessions.test DEPENDENCIES dem_simulator force_sensor roughness_predictor session_markers vf_run
               vf_predict_bag vf_import_sensor_log)

@@ -263,6 +263,27 @@ TEST(FrontEnd, OscillationRingsAtTheNaturalFrequency) {
   EXPECT_GT(power(fn), 5 * power(2 * fn));
 }
 
+TEST(FrontEnd, ANoiseTapeGivesTheSameCountsAsDrawingTheNoise) {
+  SensorConfig c = load_sensor_config(kConfigFile);
+  std::vector<double> load(5000, 0.0);
+  for (std::size_t k = 1000; k < 1004; ++k) load[k] = 3.0;
+  const auto drawn = convert(c, load);
+  const NoiseTape tape = draw_noise(c, load.size());
+  FrontEnd taped(c, tape);
+  std::vector<std::uint16_t> counts;
+  taped.convert(load.data(), 2000, counts);  // in two pieces, as a stream
+  taped.convert(load.data() + 2000, load.size() - 2000, counts);
+  EXPECT_EQ(counts, drawn);
+  EXPECT_THROW(taped.convert(load.data(), 1, counts), std::out_of_range);
+  // Another damping (a fit of the ringing) with the same tape: the same noise, other dynamics.
+  c.oscillation_damping_ratio = 0.6;
+  FrontEnd other(c, tape);
+  std::vector<std::uint16_t> counts2;
+  other.convert(load.data(), load.size(), counts2);
+  EXPECT_EQ(counts2, convert(c, load));
+  EXPECT_NE(counts2, drawn);
+}
+
 TEST(FrontEnd, AdcClipsAtFullScaleAndAtZero) {
   const SensorConfig c = quiet_config();
   FrontEnd fe(c);

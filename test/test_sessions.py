@@ -149,6 +149,47 @@ class Sessions(unittest.TestCase):
         cells = [m for a in got["/markers/maps"] for m in a.markers if m.ns.startswith("dRa/workpiece_0")]
         self.assertTrue(cells and len(cells[-1].points) == 400, "dRa map markers missing")
 
+    def test_diagnosis_markers_show_the_located_regions(self):
+        regions = os.path.join(self.tmp, "regions.yaml")
+        with open(regions, "w") as f:
+            f.write('diagnosis:\n  best: "fluid_abrasion"\n  face_width: 0.02\n  findings: ["a finding"]\n  regions:\n')
+            for k in range(10):  # ten 2 mm intervals; the first two beyond the uncertainty
+                f.write('    - {setting: "RS 11 G 140", observable: dra, part: roughness, x_lo: %g, x_hi: %g, '
+                        'recorded: 40, simulated: 30, z: %g, z_after: 0.1, significant: %s}\n'
+                        % (0.002 * k, 0.002 * (k + 1), 6.0 if k < 2 else 0.5, "true" if k < 2 else "false"))
+            f.write('    - {setting: "RS 11 G 140", observable: event_rate, part: force, x_lo: 0, x_hi: 0, '
+                    'recorded: 20, simulated: 12, z: 4, z_after: 0.5, significant: true}\n')
+            f.write('    - {setting: "RS 11 G 160", observable: dra, part: roughness, x_lo: 0, x_hi: 0.002, '
+                    'recorded: 40, simulated: 30, z: 6, z_after: 0.1, significant: true}\n')
+        got = []
+        sub = rospy.Subscriber("/diagnosis/markers", MarkerArray, got.append)
+        node = subprocess.Popen(["roslaunch", "virtual_finishing", "diagnosis.launch", "regions:=" + regions, "rviz:=false"],
+                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+        try:
+            deadline = time.time() + 60
+            while time.time() < deadline and not got:
+                time.sleep(0.2)
+        finally:
+            node.send_signal(signal.SIGINT)
+            node.wait(timeout=30)
+            sub.unregister()
+        self.assertTrue(got, "no /diagnosis/markers")
+        markers = got[-1].markers
+        strips = [m for m in markers if m.ns == "diagnosis/face"]
+        self.assertEqual(len(strips), 10, "one strip per dRa interval of the first setting")
+        self.assertTrue(all(m.header.frame_id == "workpiece_0" for m in strips))
+        opaque = [m for m in strips if m.color.a > 0.9]
+        self.assertEqual(len(opaque), 2, "the located intervals stand out")
+        self.assertTrue(all(m.pose.position.x < -0.005 for m in opaque), "located at x_w = 0..4 mm")
+        text = {m.ns: m.text for m in markers if m.type == m.TEXT_VIEW_FACING}
+        self.assertIn("fluid_abrasion", text.get("diagnosis/verdict", ""))
+        self.assertIn("event_rate", text.get("diagnosis/force", ""))
+        # A broken regions file is refused by name.
+        with open(regions, "w") as f:
+            f.write("diagnosis: {best: x}\n")
+        r = roslaunch(["diagnosis.launch", "regions:=" + regions, "rviz:=false"], timeout=60)
+        self.assertIn("face_width", r.stdout)
+
     def test_ctrl_c_leaves_a_readable_bag(self):
         out = os.path.join(self.tmp, "interrupted")
         session = subprocess.Popen(["roslaunch", "virtual_finishing", "force_measurement.launch",

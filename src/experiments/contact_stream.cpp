@@ -1,5 +1,6 @@
 #include "virtual_finishing/experiments/contact_stream.hpp"
 
+#include <cmath>
 #include <utility>
 
 namespace vf::experiments {
@@ -97,6 +98,14 @@ void ContactStream::on_contact_ended(const ContactRecord& record) {
   pc.slip_velocity = to_piece * c.slip_velocity;
   pc.work_loading = c.work_loading;
   pc.work_total = c.work_total;
+  if (c.mesh >= 0 && c.sphere_a >= 0) {
+    const dem::ContactCoefficients k = sim_->wall_coefficients(c.sphere_a, c.mesh);
+    pc.stiffness = k.k_n;
+    const int wall_body = sim_->walls()[c.mesh].body;
+    pc.effective_mass = dem::effective_mass(sim_->bodies().inv_mass[c.body_a],
+                                            wall_body < 0 ? 0.0 : sim_->bodies().inv_mass[wall_body]);
+    pc.damping_ratio = k.c_n / (2.0 * std::sqrt(pc.effective_mass * k.k_n));
+  }
   contacts_.push_back(std::move(pc));
 }
 

@@ -156,4 +156,53 @@ visualization_msgs::MarkerArray map_markers(const virtual_finishing::SurfaceMap&
   return a;
 }
 
+visualization_msgs::MarkerArray diagnosis_markers(const diagnose::LocatedRegions& d, const std::string& setting,
+                                                  const std::string& workpiece_frame, const std::string& sensor_frame) {
+  visualization_msgs::MarkerArray a;
+  const double w = d.face_width;
+  int id = 0;
+  std::string force_text;
+  for (const diagnose::LocatedRegion& g : d.regions) {
+    if (g.setting != setting) continue;
+    if (g.part == "force") {
+      if (g.significant) {
+        char line[160];
+        std::snprintf(line, sizeof line, "%s: recorded %.3g, simulated %.3g (z %.1f -> %.1f)\n", g.observable.c_str(),
+                      g.recorded, g.simulated, g.z, g.z_after);
+        force_text += line;
+      }
+      continue;
+    }
+    // Body frame of the workpiece: the measured face at z = +w/2, x_w = x + w/2 (config/workpieces.yaml).
+    Marker m = base(workpiece_frame, ros::Time(0), "diagnosis/face", id++, Marker::CUBE);
+    m.pose.position.x = 0.5 * (g.x_lo + g.x_hi) - 0.5 * w;
+    m.pose.position.z = 0.5 * w + 0.0005;
+    m.scale.x = 0.95 * (g.x_hi - g.x_lo);
+    m.scale.y = w;
+    m.scale.z = 0.0005;
+    const float strength = static_cast<float>(std::min(1.0, std::abs(g.z) / 5.0));
+    m.color = g.z > 0 ? rgba(1.0f, 1.0f - strength, 1.0f - strength, g.significant ? 0.95f : 0.35f)
+                      : rgba(1.0f - strength, 1.0f - strength, 1.0f, g.significant ? 0.95f : 0.35f);
+    m.frame_locked = true;
+    a.markers.push_back(m);
+  }
+  Marker verdict = base(workpiece_frame, ros::Time(0), "diagnosis/verdict", 0, Marker::TEXT_VIEW_FACING);
+  verdict.pose.position.z = 0.04;
+  verdict.scale.z = 0.008;
+  verdict.color = rgba(1.0f, 1.0f, 1.0f);
+  verdict.text = setting + ": best explanation " + d.best;
+  verdict.frame_locked = true;
+  a.markers.push_back(verdict);
+  if (!force_text.empty()) {
+    Marker f = base(sensor_frame, ros::Time(0), "diagnosis/force", 0, Marker::TEXT_VIEW_FACING);
+    f.pose.position.z = 0.07;
+    f.scale.z = 0.006;
+    f.color = rgba(1.0f, 0.8f, 0.3f);
+    f.text = force_text;
+    f.frame_locked = true;
+    a.markers.push_back(f);
+  }
+  return a;
+}
+
 }  // namespace vf::nodes

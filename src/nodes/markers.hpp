@@ -13,6 +13,7 @@
 #include "virtual_finishing/SceneLayout.h"
 #include "virtual_finishing/SensorSamples.h"
 #include "virtual_finishing/SurfaceMap.h"
+#include "virtual_finishing/diagnose/located_regions.hpp"
 
 namespace vf::nodes {
 
@@ -25,5 +26,11 @@ visualization_msgs::MarkerArray contact_markers(const virtual_finishing::Contact
 visualization_msgs::MarkerArray sensor_markers(const virtual_finishing::SensorSamples& samples, double threshold);
 // The dRa layer as coloured cells on the surface (0 .. 100 %).
 visualization_msgs::MarkerArray map_markers(const virtual_finishing::SurfaceMap& map);
+// A diagnosis on the bodies: each dRa interval of `setting` as a strip across the measured face of
+// `workpiece_frame` (red: the recording removed more than the simulation, blue: less; opaque where
+// the difference is beyond the uncertainty), the force findings as text above `sensor_frame`, and
+// the verdict.
+visualization_msgs::MarkerArray diagnosis_markers(const diagnose::LocatedRegions& d, const std::string& setting,
+                                                  const std::string& workpiece_frame, const std::string& sensor_frame);
 
 }  // namespace vf::nodes

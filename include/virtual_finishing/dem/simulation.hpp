@@ -66,6 +66,8 @@ class Simulation {
   double time() const { return time_; }
   long steps() const { return steps_; }
   const Settings& settings() const { return settings_; }
+  // The contact law's coefficients of sphere s on wall `wall` (recorders replay contacts with them).
+  ContactCoefficients wall_coefficients(int s, int wall) const;
   const MaterialTable& materials() const { return materials_; }
   const BodyStore& bodies() const { return bodies_; }
   BodyStore& bodies() { return bodies_; }
@@ -115,7 +117,6 @@ class Simulation {
   ContactState pair_state(int k) const;
   ContactState wall_state(int s, const WallContact& c) const;
   ContactCoefficients pair_coefficients(int sa, int sb) const;
-  ContactCoefficients wall_coefficients(int s, int wall) const;
 
   MaterialTable materials_;
   Settings settings_;

@@ -24,6 +24,10 @@ struct PieceContact {
   dem::Vec3 tangential_force;     // N, on the media
   dem::Vec3 slip_velocity;        // m/s, media relative to the surface
   double work_loading = 0, work_total = 0;  // J
+  // The contact law's coefficients for this pair, so a contact can be replayed (diagnosis).
+  double stiffness = 0;           // k_n, N/m
+  double effective_mass = 0;      // m*, kg
+  double damping_ratio = 0;       // zeta, -
 };
 
 // Evenly sampled load on one region of one piece.

@@ -22,6 +22,7 @@
 // between convert() calls: one call or many pieces give the same counts.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -32,10 +33,23 @@
 
 namespace vf::sensor {
 
+// The random numbers a FrontEnd draws for `samples` samples with a seed, drawn once: a caller that
+// converts many loads with the same seed (a fit with common random numbers) passes the tape
+// instead of drawing them again. Converting with a tape gives the same counts as without.
+struct NoiseTape {
+  double start[2] = {0, 0};          // the oscillator's stationary start
+  std::vector<double> oscillation;   // unit normals, one per sample
+  std::vector<double> electrical;    // unit normals, one per sample
+};
+NoiseTape draw_noise(const SensorConfig& c, std::size_t samples);
+
 class FrontEnd {
  public:
   // Throws ConfigError for an invalid config (see validate()).
   explicit FrontEnd(const SensorConfig& c);
+  // Takes its random numbers from `tape` (drawn with c.seed; kept alive by the caller) while it
+  // lasts; convert() throws std::out_of_range beyond its end.
+  FrontEnd(const SensorConfig& c, const NoiseTape& tape);
 
   // Appends the counts of n consecutive samples of the summed normal force (N) on the contact
   // body. Throws std::invalid_argument (state untouched) if a force is not finite.
@@ -44,7 +58,13 @@ class FrontEnd {
   double newton_per_count() const { return newton_per_count_; }  // range / (2^bits - 1)
   std::uint16_t full_scale_count() const { return full_scale_; }  // 2^bits - 1
   // The ADC alone: round(force / newton_per_count) clamped to [0, full scale].
-  std::uint16_t quantise(double force_n) const;
+  std::uint16_t quantise(double force_n) const {
+    // floor(x + 0.5) rounds as std::round does for every x that does not clip to 0, and is faster.
+    const double c = std::floor(force_n / newton_per_count_ + 0.5);
+    if (!(c > 0.0)) return 0;  // also NaN
+    if (c >= full_scale_) return full_scale_;
+    return static_cast<std::uint16_t>(c);
+  }
 
  private:
   double newton_per_count_;
@@ -53,6 +73,9 @@ class FrontEnd {
   double noise_rms_;
   Resonator resonator_;
   vf::dem::Random oscillation_random_, noise_random_;
+  const NoiseTape* tape_ = nullptr;
+  std::size_t tape_next_ = 0;
+  void start_stationary(double rms, double z0, double z1);
 };
 
 }  // namespace vf::sensor

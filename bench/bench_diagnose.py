@@ -1,0 +1,132 @@
+#!/usr/bin/python3
+"""The proof of the diagnosis on concealed effects (issue 5): runs the full matrix of hidden truths
+(every mechanism of the library at two strengths and several seeds, plus null cases) through
+vf_diagnose_generate and, blind, vf_diagnose, and prints how often the concealed mechanism is ranked
+first, the error of the recovered parameter, the fit before and after, and false alarms on nulls.
+
+  bench/bench_diagnose.py [--out DIR] [--seeds N] [--nulls N] [--config FILE] [--quick]
+
+The machine is reduced (config/experiments/diagnose_machine.yaml: 1.5 kg of media, 1 s of DEM per
+setting); the output says so. Targets (issue 5): right mechanism first in >= 90 % of cases,
+parameters within 25 %, after-fit error within the noise, <= 1 false alarm in 10 null cases.
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+BIN = os.path.join(ROOT, "build", "devel", "lib", "virtual_finishing")
+
+# Two strengths per mechanism, inside the library's ranges (config/diagnose.yaml).
+STRENGTHS = {
+    "hertz": [1.25, 1.5],
+    "lubrication": [0.15, 0.3],
+    "media_wear": [0.005, 0.01],
+    "zero_offset": [-0.1, 0.1],
+    "ringing": [0.12, 0.6],
+    "fluid_abrasion": [0.15, 0.3],
+}
+
+
+def run(cmd, log):
+    with open(log, "w") as f:
+        r = subprocess.run(cmd, stdout=f, stderr=subprocess.STDOUT)
+    if r.returncode != 0:
+        sys.exit("failed (%d): %s, see %s" % (r.returncode, " ".join(cmd), log))
+
+
+def read_truth(path):
+    """The mechanisms of truth.yaml: [(name, value)]."""
+    out = []
+    for line in open(path):
+        line = line.strip()
+        if line.startswith("- {name:"):
+            name = line.split("name:")[1].split(",")[0].strip()
+            value = float(line.split("value:")[1].rstrip("}").strip())
+            out.append((name, value))
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--out", default=os.path.join(ROOT, "results", "bench_diagnose"))
+    ap.add_argument("--config", default=os.path.join(ROOT, "config", "diagnose.yaml"))
+    ap.add_argument("--seeds", type=int, default=2, help="replay seeds per mechanism and strength")
+    ap.add_argument("--nulls", type=int, default=10, help="null cases")
+    ap.add_argument("--settings", default="RS 11 G:120,RS 11 G:140,RS 11 G:160")
+    ap.add_argument("--quick", action="store_true", help="one seed, one strength, two nulls")
+    a = ap.parse_args()
+    cases = []
+    for name, strengths in STRENGTHS.items():
+        for value in (strengths[-1:] if a.quick else strengths):
+            for seed in range(1, (1 if a.quick else a.seeds) + 1):
+                cases.append(([(name, value)], seed))
+    for seed in range(1, (2 if a.quick else a.nulls) + 1):
+        cases.append(([], 100 + seed))
+    os.makedirs(a.out, exist_ok=True)
+    print("reduced machine: %s (see config/experiments/diagnose_machine.yaml); settings %s; %d cases"
+          % ("1.5 kg of media in the 400 mm bowl, 1 s of DEM per setting, contacts replayed into 30 s windows",
+             a.settings, len(cases)), flush=True)
+    rows = []
+    start = time.time()
+    for truth, seed in cases:
+        label = "+".join("%s=%g" % t for t in truth) or "null"
+        d = os.path.join(a.out, "%s_seed%d" % (label, seed))
+        os.makedirs(d, exist_ok=True)
+        gen = [os.path.join(BIN, "vf_diagnose_generate"), "--config", a.config, "--out", d, "--seed", str(seed),
+               "--settings", a.settings]
+        for name, value in truth:
+            gen += ["--truth", "%s=%g" % (name, value)]
+        run(gen, os.path.join(d, "generate.log"))
+        run([os.path.join(BIN, "vf_diagnose"), os.path.join(d, "recordings", "recordings.yaml"), "--config", a.config,
+             "--out", os.path.join(d, "diagnosis"), "--seed", str(seed)], os.path.join(d, "diagnose.log"))
+        report = json.load(open(os.path.join(d, "diagnosis", "report.json")))
+        expected = "+".join(sorted(n for n, _ in truth)) or "baseline"
+        best = "+".join(sorted(x.strip() for x in report["best"].split("+")))
+        errors = []
+        for name, value in truth:
+            for cand in report["ranking"]:
+                if cand["label"] == report["best"]:
+                    for v in cand["values"]:
+                        param = {"hertz": "force_exponent", "lubrication": "lubrication_speed", "media_wear": "wear_rate",
+                                 "zero_offset": "zero_offset_n", "ringing": "ringing_damping",
+                                 "fluid_abrasion": "fluid_removal"}[name]
+                        if v["name"] == param:
+                            # hertz: the strength is the departure from the linear law, n - 1
+                            ref = value - 1 if name == "hertz" else value
+                            got = v["value"] - 1 if name == "hertz" else v["value"]
+                            errors.append(abs(got - ref) / abs(ref))
+        n_obs = len(report["observables"])
+        rows.append({"case": label, "seed": seed, "expected": expected, "best": best, "right": best == expected,
+                     "param_error": max(errors) if errors else None, "chi2_before": report["chi2_before"],
+                     "chi2_after": report["chi2_after"], "n": n_obs})
+        r = rows[-1]
+        print("%-24s seed %3d  best %-22s %s  param err %s  chi2 %.1f -> %.1f (n %d)  [%.0f s]"
+              % (label, seed, best, "ok " if r["right"] else "MISS",
+                 "%.0f %%" % (100 * r["param_error"]) if r["param_error"] is not None else "  - ",
+                 r["chi2_before"], r["chi2_after"], n_obs, time.time() - start), flush=True)
+    json.dump(rows, open(os.path.join(a.out, "matrix.json"), "w"), indent=1)
+    mech = [r for r in rows if r["expected"] != "baseline"]
+    nulls = [r for r in rows if r["expected"] == "baseline"]
+    right = sum(r["right"] for r in mech)
+    within = [r for r in mech if r["right"] and r["param_error"] is not None]
+    print("\nconcealed mechanism ranked first: %d of %d (%.0f %%; target >= 90 %%)"
+          % (right, len(mech), 100.0 * right / max(1, len(mech))))
+    for name in STRENGTHS:
+        sub = [r for r in mech if r["case"].startswith(name + "=")]
+        print("  %-15s %d of %d" % (name, sum(r["right"] for r in sub), len(sub)))
+    print("parameter within 25 %%: %d of %d correctly ranked (median error %.0f %%)"
+          % (sum(r["param_error"] <= 0.25 for r in within), len(within),
+             100 * sorted(r["param_error"] for r in within)[len(within) // 2] if within else float("nan")))
+    print("fit (chi^2 / n): before %.2f, after %.2f (mechanism cases, medians); within the noise is ~1"
+          % (sorted(r["chi2_before"] / r["n"] for r in mech)[len(mech) // 2] if mech else float("nan"),
+             sorted(r["chi2_after"] / r["n"] for r in mech)[len(mech) // 2] if mech else float("nan")))
+    print("false alarms on null cases: %d of %d (target <= 1 in 10)" % (sum(not r["right"] for r in nulls), len(nulls)))
+    print("wall time %.0f s" % (time.time() - start))
+
+
+if __name__ == "__main__":
+    main()

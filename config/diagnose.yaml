@@ -1,0 +1,68 @@
+# The diagnosis (issue 5, docs/diagnosis.md): recordings against a baseline simulation. Every key
+# is required; the value shown is the default. Units in the comments. Ranges are checked at start.
+diagnose:
+  baseline: experiments/diagnose_machine.yaml  # machine experiment of the baseline (relative to this file)
+  sensor: sensor.yaml              # instrument model and contact detection (SPEC 7)
+  predictor: predictor.yaml        # roughness law (SPEC 9)
+  process_length_min: 120          # min, (0, 1e5]: process time of a run (SPEC 1: 120 min), for
+                                   #   generated recordings; real ones state their own
+  population:                      # the DEM stage, one run per setting, cached
+    stiffness_factor: 0.01         # -, > 0: f_k of the DEM runs (ours). With 1.5 kg of media the
+                                   #   bed is two layers deep and at f_k = 1e-3 the 562 g sensor
+                                   #   presses media half their size into the disc; pulses are
+                                   #   replayed at the baseline's f_k (dem.yaml)
+    seed: 1                        # -, whole number: machine.seed of the tool's first DEM run
+    runs: 3                        # -, whole number >= 1: DEM runs per setting (seeds seed, seed + 1,
+                                   #   ...): where a tumbling sensor goes in a short run is chance, and
+                                   #   the spread between runs is part of the simulation's uncertainty
+    cache: ../results/populations  # folder for the populations ("" = none), relative to this file
+  replay:                          # contact populations -> load on the contact body -> instrument
+    window_s: 10.0                 # s, [0.01, 3600]: simulated length of one measurement window
+                                   #   (the real ones last 30 s; rates and quantiles do not need as long)
+    enduring_factor: 3.0           # -, [1, 1000]: a contact longer than this many linear impact
+                                   #   durations is a lasting contact, replayed as recorded
+    steps_per_impact: 60           # -, whole number in [10, 10000]: integration steps per impact
+    kernel_m: 0.0015               # m, [1e-5, 0.01]: width of the I_c kernel across the face (ours:
+                                   #   a short run has tens of face contacts)
+    interval_m: 0.002              # m, [1e-4, 0.02]: analysis interval of the dRa profile
+  rank:                            # explain and model: candidates fitted by a bracketing search
+    grid_points: 5                 # -, whole number in [3, 100]: coarse grid over a parameter's range
+    refine_steps: 5                # -, whole number in [0, 100]: golden-section steps after it
+    nuisance_steps: 6              # -, whole number in [3, 100]: evaluations to fit an ordinary parameter
+                                   #   (successive parabolic interpolation)
+    stiffness_scale: [0.2, 5.0]    # -, range of f_k / f_k baseline (the ordinary force parameter)
+    coefficient_scale: [0.5, 2.0]  # -, range of the roughness law's coefficient / 61.315
+    fit_replicates: 2              # -, whole number >= 1: simulation replicates per evaluation
+    uncertainty_replicates: 6      # -, whole number >= 2: replicates for the simulation's uncertainty
+    evidence_bic: 10.0             # -, >= 0: BIC gain over the baseline needed to name a mechanism
+                                   #   (10: "very strong" on the Kass-Raftery scale)
+    tie_bic: 2.0                   # -, >= 0: candidates within this of the best are equally good
+    pair_top: 3                    # -, whole number: pairs are tried among this many best singles
+  locate:
+    alpha: 0.05                    # -, (0, 0.5]: family-wise significance (Holm correction)
+    simulation_variance_factor: 2.0  # -, [1, 100]: the simulation's variance (from its DEM runs) is
+                                   #   counted this many times: recordings differ from a finite
+                                   #   simulation also by model discrepancy of the same order (ours)
+  mechanisms:                      # the library: physical range searched for each parameter
+    hertz:
+      force_exponent: [1.0, 1.6]   # -, n of F_n = K s_n^n (1 linear, 1.5 Hertz)
+    lubrication:
+      lubrication_speed: [0.0, 0.5]  # m/s, v_c: wet restitution e (1 - v_c / v_n)
+    media_wear:
+      wear_rate: [0.0, 0.05]       # 1/h, mass loss per hour (issue: about 0.001 .. 0.01 1/h)
+    zero_offset:
+      zero_offset_n: [-0.25, 0.25] # N, offset of the load cell reading
+    ringing:
+      ringing_damping: [0.05, 0.9] # -, damping ratio of the contact body (sensor.yaml: 0.3)
+    fluid_abrasion:
+      fluid_removal: [0.0, 0.6]    # -, fraction of Ra removed by the fluid's fine particles per process
+  generator:                       # vf_diagnose_generate: recordings from a hidden truth
+    ra_noise: 0.03                 # -, [0, 0.5]: relative scatter of one Ra reading (ours)
+    ra_resolution_um: 0.1          # um, [0, 10]: scatter floor of a reading, the stylus' resolution (ours)
+    roughness_repetitions: 3       # -, whole number >= 2: workpieces measured per setting (ours)
+    roughness_step_m: 0.001        # m: between Ra readings across the face (issue 5: 1 mm)
+    population_seed: 100           # -, whole number: machine.seed of the truth's first DEM run; its
+                                   #   seeds must not overlap the tool's (population.seed, runs)
+    population_runs: 3             # -, whole number >= 1: DEM runs merged into the truth's population
+                                   #   (real data come from a long process, not from one short run)
+    conceal_tolerance: 0.005       # -, relative match of the headline figures after concealment

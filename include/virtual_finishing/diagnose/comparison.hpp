@@ -1,0 +1,45 @@
+// Compare and locate: every observable of the recordings against the simulation's, with the
+// uncertainty of both, and the differences that stand beyond it after correcting for the number
+// of comparisons made (Holm's step-down procedure on two-sided p-values).
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "virtual_finishing/diagnose/observables.hpp"
+
+namespace vf::diagnose {
+
+// Variance (squared standard error) of the simulated value of each observable, by key. The few
+// DEM runs of one setting give a rough estimate, so it is pooled over the settings (the same
+// observable, or the same dRa interval, has one variance), and counted `factor` times: a
+// recording differs from a finite simulation also by the simulation's model discrepancy, taken
+// to be of the same order (config: locate.simulation_variance_factor).
+using SimulationVariance = std::map<std::string, double>;
+SimulationVariance simulation_variance(const std::vector<Observable>& sim, double factor);
+
+struct Difference {
+  Observable real, sim;
+  double z = 0;              // (real - sim) / sqrt(se_real^2 + var_sim)
+  double p = 1;              // two-sided
+  double p_adjusted = 1;     // Holm, over all differences of the comparison
+  double effect_size = 0;    // (real - sim) / scatter of one real measurement
+  bool significant = false;  // p_adjusted < alpha
+};
+
+struct Comparison {
+  std::vector<Difference> differences;   // in the order of the real observables
+  double chi2 = 0;                       // sum of z^2
+  int significant = 0;
+};
+
+// Matches observables by key; an observable without a partner is left out.
+Comparison compare(const std::vector<Observable>& real, const std::vector<Observable>& sim,
+                   const SimulationVariance& variance, double alpha);
+
+// sum of z^2 over the observables of `part` ("" = all) that both sides have.
+double chi_square(const std::vector<Observable>& real, const std::vector<Observable>& sim,
+                  const SimulationVariance& variance, const std::string& part);
+
+}  // namespace vf::diagnose

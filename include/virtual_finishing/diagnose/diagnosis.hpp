@@ -1,0 +1,34 @@
+// The whole diagnosis of one set of recordings against one baseline: compare and locate, explain
+// (rank the library's candidates), model (the winner's fitted parameters with uncertainties),
+// and show (the fit before and after, per observable), written as report.json and report.md.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "virtual_finishing/diagnose/comparison.hpp"
+#include "virtual_finishing/diagnose/diagnose_config.hpp"
+#include "virtual_finishing/diagnose/forward_model.hpp"
+#include "virtual_finishing/diagnose/ranking.hpp"
+
+namespace vf::diagnose {
+
+struct DiagnosisResult {
+  std::vector<Observable> real;
+  Comparison before;               // the baseline as configured
+  Comparison after;                // the best candidate, fitted
+  std::vector<Fit> ranking;        // best first
+  std::string best;                // label of the chosen candidate ("baseline": nothing is missing)
+  std::vector<std::string> equally_good;  // other candidates within tie_bic of the best
+  std::vector<std::string> findings;      // sentences for the person reading the report
+  int evaluations = 0;             // forward-model runs
+};
+
+DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingData>& real, const DiagnoseConfig& config,
+                         std::uint64_t seed, std::function<void(const std::string&)> log = nullptr);
+
+// report.json and report.md in `dir`.
+void write_report(const DiagnosisResult& r, const std::string& dir);
+
+}  // namespace vf::diagnose

@@ -1,0 +1,90 @@
+// The forward model: from the DEM contact populations of the baseline (one per setting) and a set
+// of model parameters to the observables the recordings hold, through the same instrument model
+// and the same analysis as the real data (replay.hpp, observables.hpp).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "virtual_finishing/diagnose/contact_population.hpp"
+#include "virtual_finishing/diagnose/mechanisms.hpp"
+#include "virtual_finishing/diagnose/observables.hpp"
+#include "virtual_finishing/diagnose/replay.hpp"
+#include "virtual_finishing/predict/predictor_config.hpp"
+#include "virtual_finishing/sensor/sensor_config.hpp"
+
+namespace vf::diagnose {
+
+// What is recorded for one setting, so that the simulation produces the same observables.
+struct SettingPlan {
+  std::string name;                     // e.g. "RS 11 G 140"
+  std::vector<double> process_times_h;  // h, start of each force measurement in the process
+  std::vector<double> x_w;              // m, roughness positions (empty: no roughness recorded)
+  double process_length_h = 2;          // h, process time before the roughness was measured
+};
+
+struct ForwardSettings {
+  ReplaySettings replay;
+  double window_s = 10;                 // s, simulated length of one measurement window
+  double kernel = 0.001;                // m, width of the I_c kernel across the face
+  double interval = 0.002;              // m, analysis interval of the dRa profile
+};
+
+// The DEM runs of one setting (several seeds: a short run of a tumbling sensor depends on where
+// the sensor went, and the spread between runs is part of the simulation's uncertainty).
+using SettingRuns = std::vector<ContactPopulation>;
+
+class ForwardModel {
+ public:
+  // `runs[i]` are the DEM runs of `plans[i]` (at least one).
+  ForwardModel(std::vector<SettingRuns> runs, std::vector<SettingPlan> plans, sensor::SensorConfig sensor,
+               predict::PredictorConfig predictor, ForwardSettings settings);
+
+  // The baseline's physics: every mechanism at its null value, the instrument as configured.
+  ModelParameters baseline() const;
+
+  // Simulated data: per setting `replicates` replicates, replicate r from DEM run r mod (runs),
+  // each with its own resampled population (so their spread shows the finite DEM runs), and one
+  // window per planned measurement.
+  // `keep_noise`: keep the instrument noise of these seeds for the next call (a fit's common
+  // random numbers; see tape()).
+  std::vector<SettingData> simulate(const ModelParameters& p, int replicates, bool force, bool roughness,
+                                    std::uint64_t seed, bool keep_noise = false) const;
+  std::vector<Observable> observe(const ModelParameters& p, int replicates, bool force, bool roughness,
+                                  std::uint64_t seed, bool keep_noise = false) const;
+
+  // One measurement window from DEM run `run` as a real instrument would have logged it: ADC counts.
+  std::vector<std::uint16_t> window_counts(int setting, int run, const ModelParameters& p, double duration,
+                                           double process_time_h, std::uint64_t seed, std::uint64_t pool_seed,
+                                           bool keep_noise = false) const;
+  std::vector<double> profile(int setting, int run, const ModelParameters& p, std::uint64_t pool_seed) const;
+
+  const std::vector<SettingPlan>& plans() const { return plans_; }
+  const ForwardSettings& settings() const { return settings_; }
+  const sensor::SensorConfig& sensor() const { return sensor_; }
+  const predict::PredictorConfig& predictor() const { return predictor_; }
+  const std::vector<SettingRuns>& runs() const { return runs_; }
+
+ private:
+  std::vector<SettingRuns> runs_;
+  std::vector<SettingPlan> plans_;
+  sensor::SensorConfig sensor_;
+  predict::PredictorConfig predictor_;
+  ForwardSettings settings_;
+  // Noise tapes by instrument seed: a fit evaluates the same windows hundreds of times with the
+  // same seeds, and drawing the noise is most of the instrument's cost. Bounded in size.
+  std::shared_ptr<const sensor::NoiseTape> tape(std::uint64_t seed, std::size_t samples, bool keep) const;
+  mutable std::map<std::uint64_t, std::shared_ptr<const sensor::NoiseTape>> tapes_;
+  mutable std::size_t tape_bytes_ = 0;
+  mutable std::mutex tapes_mutex_;
+};
+
+// Median approach speed of the contacts on the sensors of all populations (m/s): where the
+// power-law candidates are matched to the linear law.
+double median_approach_speed(const std::vector<SettingRuns>& runs);
+
+}  // namespace vf::diagnose

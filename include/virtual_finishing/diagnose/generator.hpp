@@ -1,0 +1,42 @@
+// Recordings from a hidden truth, to prove the diagnosis on data whose cause is known: the
+// baseline plus mechanisms at chosen strengths, on DEM populations of another seed than the
+// tool's, through the instrument model with its noise, with the study's repetitions (force logs as
+// SD-card files, Ra readings with scatter). The effect is concealed: the stiffness factor (for
+// force-side mechanisms) and the roughness law's coefficient (for roughness-side ones) are retuned
+// so that the headline figures - the mean contact force over the settings and the face-average
+// dRa - match those of the truth's own baseline.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "virtual_finishing/diagnose/diagnose_config.hpp"
+#include "virtual_finishing/diagnose/forward_model.hpp"
+#include "virtual_finishing/diagnose/recordings.hpp"
+
+namespace vf::diagnose {
+
+struct TruthSpec {
+  std::vector<std::pair<std::string, double>> mechanisms;  // name -> value of its parameter (none: a null case)
+};
+
+struct GeneratedTruth {
+  ModelParameters params;          // everything, after concealment
+  double headline_force_baseline = 0, headline_force = 0;   // N, mean contact force over the settings
+  double headline_dra_baseline = 0, headline_dra = 0;       // %, face-average dRa over the settings
+};
+
+// Writes recordings.yaml, the SD-card logs and roughness.csv into `dir` (the settings' names,
+// media and speeds from `settings`); returns the truth (the caller keeps it away from the tool).
+GeneratedTruth generate_recordings(const ForwardModel& truth_model, const DiagnoseConfig& config,
+                                   const std::vector<RecordedSetting>& settings, const TruthSpec& truth,
+                                   const sensor::SensorConfig& sensor, const std::string& dir, std::uint64_t seed);
+
+// The plans the generator records: repetitions x measurement_duration_s of force, spread evenly
+// over the process, and Ra every roughness_step across the face.
+std::vector<SettingPlan> generator_plans(const std::vector<RecordedSetting>& settings, const DiagnoseConfig& config,
+                                         const sensor::SensorConfig& sensor, double face_width);
+
+}  // namespace vf::diagnose

@@ -1,0 +1,56 @@
+// The observables a recording holds, computed the same way from real recordings and from the
+// simulation: per setting, contact-event statistics of each 30 s measurement (event rate; peak
+// force mean, median and the shape of its distribution; mean duration; median impulse; how impulse
+// grows with peak across events; the share of events following another within 1 ms) and the drift
+// of the mean peak over the process time, and the dRa profile along x_w in analysis intervals.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "virtual_finishing/sensor/sensor_event.hpp"
+
+namespace vf::diagnose {
+
+// One measurement window of contact events.
+struct ForceWindow {
+  double process_time_h = 0;     // h, when in the process it was taken
+  double duration = 0;           // s
+  int replicate = -1;            // -1: a real measurement; >= 0: the simulation replicate it came from
+  std::vector<sensor::SensorEvent> events;
+};
+
+// A dRa profile across the measured face: one row per repetition (real) or replicate (simulation).
+struct Profile {
+  std::vector<double> x_w;                 // m, position of each value
+  std::vector<std::vector<double>> dra;    // %, [row][position]
+  bool replicates = false;                 // rows are simulation replicates, not measured repetitions
+};
+
+struct SettingData {
+  std::string setting;           // e.g. "RS 11 G 140"
+  std::vector<ForceWindow> windows;
+  Profile profile;
+  int dem_runs = 0;              // simulation: the DEM runs its replicates came from (round robin)
+};
+
+// One observable of one setting with its uncertainty.
+struct Observable {
+  std::string setting, name, unit;
+  std::string part;              // "force" or "roughness"
+  double x_lo = 0, x_hi = 0;     // m, the x_w interval (roughness observables)
+  double value = 0;              // mean over windows / repetitions / replicates
+  double se = 0;                 // standard error of value (replicates: their spread, see below)
+  double spread = 0;             // scatter of one window / repetition (standard deviation)
+  int n = 0;                     // windows, repetitions or replicates
+  std::string key() const;       // setting|name|interval: what a comparison matches on
+};
+
+// Observables of one setting. Real data: se = spread / sqrt(n). Simulation replicates each
+// resampled the population of one DEM run, so the spread of the replicate means is the
+// uncertainty one finite DEM run leaves, and the mean over `dem_runs` runs has se = that spread
+// / sqrt(dem_runs).
+// `interval` (m) groups profile positions into analysis intervals.
+std::vector<Observable> observables(const SettingData& d, double interval);
+
+}  // namespace vf::diagnose

@@ -1,0 +1,92 @@
+// Explain and model: every candidate (the baseline alone, each mechanism, pairs of the best
+// mechanisms) gets its parameters fitted with the forward model in the loop, the ordinary
+// parameters (stiffness factor, roughness-law coefficient) always fitted along, and the
+// candidates are ranked by BIC = chi^2 + k ln(n), so a mechanism must buy its parameters.
+//
+// The search per parameter is a bracketing one: a coarse grid over the physical range, then
+// golden-section steps around the best grid point. Every evaluation uses the same random numbers
+// (common random numbers), so the objective is a deterministic function of the parameters and
+// differences between candidates are not noise of the replay.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "virtual_finishing/diagnose/comparison.hpp"
+#include "virtual_finishing/diagnose/forward_model.hpp"
+#include "virtual_finishing/diagnose/mechanisms.hpp"
+
+namespace vf::diagnose {
+
+struct RankSettings {
+  int grid_points = 5;             // -, coarse grid over each mechanism parameter's range
+  int refine_steps = 6;            // -, golden-section steps after the grid
+  int nuisance_steps = 6;          // -, evaluations to fit an ordinary parameter (parabolic)
+  double stiffness_scale_lo = 0.2, stiffness_scale_hi = 5;       // -, range of f_k / f_k baseline
+  double coefficient_scale_lo = 0.5, coefficient_scale_hi = 2;   // -, range of the law's coefficient
+  int fit_replicates = 2;          // -, simulation replicates per evaluation
+  int uncertainty_replicates = 6;  // -, replicates for the simulation's uncertainty
+  double evidence_bic = 10;        // -, BIC gain over the baseline needed to name a mechanism
+  double tie_bic = 2;              // -, candidates within this of the best explain the data equally well
+  int pair_top = 3;                // -, pairs are tried among this many best single mechanisms
+  double simulation_variance_factor = 2;  // -, see simulation_variance()
+};
+
+struct FittedValue {
+  std::string name, unit;
+  double value = 0, error = 0;     // error: from the curvature of chi^2 (delta chi^2 = 1)
+};
+
+struct Fit {
+  std::string label;               // "baseline", "hertz", "hertz + ringing"
+  std::vector<const Mechanism*> mechanisms;
+  ModelParameters params;
+  std::vector<FittedValue> values; // mechanism parameters, then the ordinary ones
+  double chi2 = 0, chi2_force = 0, chi2_roughness = 0;
+  int parameters = 0;              // k of the BIC
+  double bic = 0;
+  double delta_bic = 0;            // BIC(baseline) - BIC: > 0 is better than the baseline
+  int evaluations = 0;             // forward-model runs spent on this fit
+};
+
+class Diagnoser {
+ public:
+  // `log` (optional) hears of every candidate fitted.
+  Diagnoser(const ForwardModel& model, std::vector<Observable> real, RankSettings settings, std::uint64_t seed,
+            std::function<void(const std::string&)> log = nullptr);
+
+  const SimulationVariance& variance() const { return variance_; }
+  const std::vector<Observable>& real() const { return real_; }
+  int observable_count() const { return n_; }
+
+  Fit fit_baseline();
+  Fit fit(const std::vector<const Mechanism*>& mechanisms);
+  // Baseline, every single mechanism, pairs of the best; sorted by BIC (best first).
+  std::vector<Fit> rank(const std::vector<Mechanism>& library);
+
+  // The simulated observables of a fit (with the uncertainty replicates).
+  std::vector<Observable> simulated(const ModelParameters& p) const;
+
+ private:
+  struct Score {
+    double force = 0, roughness = 0;
+  };
+  Score evaluate(const ModelParameters& p, bool force, bool roughness);
+  double fit_ordinary(ModelParameters& p, bool force, bool roughness, Score& s);
+  double profile_chi2(ModelParameters& p, bool force, bool roughness);
+
+  const ForwardModel& model_;
+  std::vector<Observable> real_;
+  RankSettings settings_;
+  std::uint64_t seed_;
+  std::function<void(const std::string&)> log_;
+  SimulationVariance variance_;
+  int n_ = 0;
+  int evaluations_ = 0;
+  bool have_baseline_ = false;
+  Fit baseline_;
+};
+
+}  // namespace vf::diagnose

@@ -1,0 +1,90 @@
+#include "virtual_finishing/diagnose/comparison.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace vf::diagnose {
+
+SimulationVariance simulation_variance(const std::vector<Observable>& sim, double factor) {
+  // Pooled by what the observable is, whatever the setting: name and interval.
+  std::map<std::string, std::pair<double, int>> pooled;
+  auto kind = [](const Observable& o) { return o.key().substr(o.setting.size()); };
+  for (const Observable& o : sim) {
+    auto& p = pooled[kind(o)];
+    p.first += o.se * o.se;
+    p.second += 1;
+  }
+  SimulationVariance v;
+  for (const Observable& o : sim) {
+    const auto& p = pooled[kind(o)];
+    v[o.key()] = factor * p.first / p.second;
+  }
+  return v;
+}
+
+namespace {
+
+std::map<std::string, const Observable*> by_key(const std::vector<Observable>& obs) {
+  std::map<std::string, const Observable*> m;
+  for (const Observable& o : obs) m[o.key()] = &o;
+  return m;
+}
+
+double z_of(const Observable& real, const Observable& sim, const SimulationVariance& variance) {
+  const auto v = variance.find(real.key());
+  // A resolution floor of 0.1 % of the values: a capped dRa of 100 % on both sides, or an
+  // observable without scatter, is not an infinitely certain one.
+  const double floor = 1e-3 * std::max(std::abs(real.value), std::abs(sim.value));
+  const double var = real.se * real.se + (v == variance.end() ? sim.se * sim.se : v->second) + floor * floor;
+  if (!(var > 0)) return real.value == sim.value ? 0.0 : INFINITY;
+  return (real.value - sim.value) / std::sqrt(var);
+}
+
+}  // namespace
+
+double chi_square(const std::vector<Observable>& real, const std::vector<Observable>& sim,
+                  const SimulationVariance& variance, const std::string& part) {
+  const auto s = by_key(sim);
+  double chi2 = 0;
+  for (const Observable& r : real) {
+    if (!part.empty() && r.part != part) continue;
+    const auto it = s.find(r.key());
+    if (it == s.end()) continue;
+    const double z = z_of(r, *it->second, variance);
+    chi2 += std::isfinite(z) ? z * z : 1e6;
+  }
+  return chi2;
+}
+
+Comparison compare(const std::vector<Observable>& real, const std::vector<Observable>& sim,
+                   const SimulationVariance& variance, double alpha) {
+  Comparison c;
+  const auto s = by_key(sim);
+  for (const Observable& r : real) {
+    const auto it = s.find(r.key());
+    if (it == s.end()) continue;
+    Difference d{r, *it->second};
+    d.z = z_of(r, d.sim, variance);
+    d.p = std::isfinite(d.z) ? std::erfc(std::abs(d.z) / std::sqrt(2.0)) : 0.0;
+    d.effect_size = r.spread > 0 ? (r.value - d.sim.value) / r.spread : 0.0;
+    c.chi2 += std::isfinite(d.z) ? d.z * d.z : 1e6;
+    c.differences.push_back(d);
+  }
+  // Holm: the i-th smallest p (0-based) is multiplied by (m - i), made monotone.
+  std::vector<std::size_t> order(c.differences.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return c.differences[a].p < c.differences[b].p; });
+  double running = 0;
+  const std::size_t m = order.size();
+  for (std::size_t i = 0; i < m; ++i) {
+    Difference& d = c.differences[order[i]];
+    running = std::max(running, std::min(1.0, (m - i) * d.p));
+    d.p_adjusted = running;
+    d.significant = d.p_adjusted < alpha;
+    c.significant += d.significant ? 1 : 0;
+  }
+  return c;
+}
+
+}  // namespace vf::diagnose

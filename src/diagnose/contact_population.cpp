@@ -1,0 +1,81 @@
+#include "virtual_finishing/diagnose/contact_population.hpp"
+
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "virtual_finishing/dem/config_error.hpp"
+
+namespace vf::diagnose {
+
+using dem::ConfigError;
+
+ContactPopulation merge_runs(const std::vector<ContactPopulation>& runs) {
+  if (runs.empty()) throw ConfigError("merge_runs: no DEM run");
+  ContactPopulation m = runs.front();
+  m.sensor.clear();
+  m.face.clear();
+  m.simulated_time = 0;
+  double contacts = 0;  // contact-body contacts, rate x time
+  for (const ContactPopulation& p : runs) {
+    m.sensor.insert(m.sensor.end(), p.sensor.begin(), p.sensor.end());
+    m.face.insert(m.face.end(), p.face.begin(), p.face.end());
+    m.simulated_time += p.simulated_time;
+    contacts += p.contact_body_rate * p.simulated_time;
+  }
+  m.contact_body_rate = contacts / m.simulated_time;
+  return m;
+}
+
+void write_population(const std::string& path, const ContactPopulation& p) {
+  std::ofstream out(path);
+  if (!out) throw ConfigError(path + ": cannot be written");
+  out << std::setprecision(17);
+  out << "# vf contact population 1\nsetting," << p.setting << "\nsimulated_time_s," << p.simulated_time
+      << "\nface_width_m," << p.face_width << "\ncontact_body_rate_hz," << p.contact_body_rate
+      << "\nstiffness_rescale," << p.stiffness_rescale << '\n';
+  out << "# sensor: on_contact_body,duration_s,peak_force_N,approach_speed_m_s,stiffness_N_m,effective_mass_kg,damping_ratio\n";
+  for (const SensorContact& c : p.sensor)
+    out << "s," << c.on_contact_body << ',' << c.duration << ',' << c.peak_force << ',' << c.approach_speed << ','
+        << c.stiffness << ',' << c.effective_mass << ',' << c.damping_ratio << '\n';
+  out << "# face: x_w_m,work_J\n";
+  for (const FaceContact& c : p.face) out << "f," << c.x_w << ',' << c.work << '\n';
+  if (!out) throw ConfigError(path + ": write failed");
+}
+
+ContactPopulation read_population(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot be opened");
+  ContactPopulation p;
+  std::string line;
+  int number = 0;
+  bool magic = false;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.rfind("# vf contact population 1", 0) == 0) magic = true;
+    if (line.empty() || line[0] == '#') continue;
+    const std::string where = path + ":" + std::to_string(number);
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+    try {
+      if (f[0] == "setting") p.setting = line.substr(8);
+      else if (f[0] == "simulated_time_s" && f.size() == 2) p.simulated_time = std::stod(f[1]);
+      else if (f[0] == "face_width_m" && f.size() == 2) p.face_width = std::stod(f[1]);
+      else if (f[0] == "contact_body_rate_hz" && f.size() == 2) p.contact_body_rate = std::stod(f[1]);
+      else if (f[0] == "stiffness_rescale" && f.size() == 2) p.stiffness_rescale = std::stod(f[1]);
+      else if (f[0] == "s" && f.size() == 8)
+        p.sensor.push_back({f[1] == "1", std::stod(f[2]), std::stod(f[3]), std::stod(f[4]), std::stod(f[5]),
+                            std::stod(f[6]), std::stod(f[7])});
+      else if (f[0] == "f" && f.size() == 3) p.face.push_back({std::stod(f[1]), std::stod(f[2])});
+      else throw ConfigError(where + ": unexpected line '" + line + "'");
+    } catch (const std::logic_error&) {
+      throw ConfigError(where + ": not a number in '" + line + "'");
+    }
+  }
+  if (!magic) throw ConfigError(path + ": not a contact population file (no '# vf contact population 1' line)");
+  if (!(p.simulated_time > 0)) throw ConfigError(path + ": simulated_time_s missing or not > 0");
+  return p;
+}
+
+}  // namespace vf::diagnose

@@ -1,0 +1,134 @@
+#include "virtual_finishing/diagnose/dem_population.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "virtual_finishing/dem/config_error.hpp"
+#include "virtual_finishing/dem/settings.hpp"
+#include "virtual_finishing/dem/yaml_reader.hpp"
+#include "virtual_finishing/experiments/contact_stream.hpp"
+#include "virtual_finishing/experiments/experiment.hpp"
+
+namespace vf::diagnose {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+double region_area(const dem::TriangleMesh& mesh, const std::string& region) {
+  double a = 0;
+  for (int t = 0; t < mesh.size(); ++t) {
+    if (!region.empty() && (mesh.region.empty() || mesh.region_names[mesh.region[t]] != region)) continue;
+    a += 0.5 * (mesh.vertex(t, 1) - mesh.vertex(t, 0)).cross(mesh.vertex(t, 2) - mesh.vertex(t, 0)).norm();
+  }
+  return a;
+}
+
+// Collects the pieces' contacts while the machine runs.
+class Collector : public experiments::FrameSink {
+ public:
+  Collector() : stream_(1.0, "contact_body") {}
+  void on_layout(dem::Simulation& sim, const experiments::RunLayout& layout) override {
+    this->layout = layout;
+    if (!attached_) sim.add_observer(&stream_);
+    attached_ = true;
+    stream_.set_layout(sim, layout);
+    for (const auto& p : layout.pieces) {
+      if (p.type != "sensor" || p.surface_wall < 0) continue;
+      const dem::TriangleMesh& mesh = sim.walls()[p.surface_wall].mesh;
+      contact_body_share = region_area(mesh, "contact_body") / region_area(mesh, "");
+    }
+  }
+  void write(const dem::Simulation&) override { take(); }
+  void on_end(const dem::Simulation&) override { take(); }
+
+  std::vector<experiments::PieceContact> contacts;
+  experiments::RunLayout layout;
+  double contact_body_share = 0;  // contact body area / case area
+
+ private:
+  void take() {
+    auto c = stream_.take_contacts();
+    contacts.insert(contacts.end(), c.begin(), c.end());
+    stream_.take_loads();
+  }
+  experiments::ContactStream stream_;
+  bool attached_ = false;
+};
+
+double baseline_stiffness_factor(const std::string& experiment) {
+  const dem::YamlReader root = dem::YamlReader::open(experiment);
+  dem::Settings s;
+  if (root.has("dem")) s = dem::load_settings(dem::resolve_path(experiment, root.text("dem")));
+  if (root.has("dem_overrides")) s = dem::parse_settings(root.child("dem_overrides"), s);
+  return s.stiffness_factor;
+}
+
+std::string cache_name(const PopulationRequest& r, double fk_run) {
+  std::ifstream in(r.baseline_experiment);
+  std::stringstream text;
+  text << in.rdbuf() << '|' << r.media << '|' << r.disc_speed_rpm << '|' << fk_run << '|' << r.seed;
+  std::string safe = r.setting;
+  for (char& c : safe)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return safe + "_seed" + std::to_string(r.seed) + "_" + std::to_string(std::hash<std::string>{}(text.str()) % 1000000007) + ".csv";
+}
+
+}  // namespace
+
+ContactPopulation dem_population(const PopulationRequest& r, const std::function<void(const std::string&)>& log) {
+  const double fk_base = baseline_stiffness_factor(r.baseline_experiment);
+  const double fk_run = r.run_stiffness_factor > 0 ? r.run_stiffness_factor : fk_base;
+  const std::string cached = r.cache_dir.empty() ? "" : (fs::path(r.cache_dir) / cache_name(r, fk_run)).string();
+  if (!cached.empty() && fs::exists(cached)) {
+    if (log) log("population of " + r.setting + " (seed " + std::to_string(r.seed) + ") from " + cached);
+    return read_population(cached);
+  }
+  std::ostringstream speed, fk;
+  speed.precision(17);
+  fk.precision(17);
+  speed << r.disc_speed_rpm;
+  fk << fk_run;
+  const std::vector<std::string> overrides = {"machine.media=" + r.media, "machine.disc_speed_rpm=" + speed.str(),
+                                              "dem_overrides.stiffness_factor=" + fk.str(),
+                                              "machine.seed=" + std::to_string(r.seed)};
+  Collector collector;
+  if (log) log("DEM run of " + r.setting + " (seed " + std::to_string(r.seed) + ")");
+  experiments::run_experiment(r.baseline_experiment, "", &collector, log, overrides);
+  ContactPopulation p;
+  p.setting = r.setting;
+  p.stiffness_rescale = fk_base / fk_run;
+  const dem::YamlReader root = dem::YamlReader::open(r.baseline_experiment, overrides);
+  p.simulated_time = root.child("machine").positive("duration");
+  long on_case = 0;
+  for (const auto& c : collector.contacts) {
+    const auto& piece = collector.layout.pieces[c.piece];
+    if (c.media_type.empty()) continue;  // pieces touching each other
+    if (piece.type == "sensor") {
+      ++on_case;
+      const double v = c.effective_mass > 0 ? std::sqrt(2.0 * c.work_loading / c.effective_mass) : 0.0;
+      p.sensor.push_back({c.region == "contact_body", c.duration, c.peak_normal_force, v, c.stiffness,
+                          c.effective_mass, c.damping_ratio});
+    } else if (c.region == "measured_face") {
+      p.face.push_back({c.point.x(), c.work_loading});
+    }
+  }
+  // The measured face spans x in [-edge/2, edge/2] in the piece frame.
+  const dem::YamlReader machine = root.child("machine");
+  const dem::YamlReader pieces = dem::YamlReader::open(dem::resolve_path(r.baseline_experiment, machine.text("workpieces_file")));
+  const double edge = pieces.child("workpiece").positive("cube_edge");
+  for (FaceContact& f : p.face) f.x_w += 0.5 * edge;
+  p.face_width = edge;
+  p.contact_body_rate = on_case * collector.contact_body_share / p.simulated_time;
+  if (p.sensor.empty()) throw dem::ConfigError(r.baseline_experiment + ": the DEM run of " + r.setting +
+                                               " gave no media contact on the sensor (is a sensor in machine.workpieces?)");
+  if (!cached.empty()) {
+    fs::create_directories(r.cache_dir);
+    write_population(cached, p);
+  }
+  return p;
+}
+
+}  // namespace vf::diagnose

@@ -1,0 +1,166 @@
+#include "virtual_finishing/diagnose/diagnosis.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "virtual_finishing/dem/config_error.hpp"
+
+namespace vf::diagnose {
+
+namespace {
+
+std::string describe(const Difference& d) {
+  std::ostringstream s;
+  s.precision(3);
+  s << d.real.setting << ": " << d.real.name;
+  if (d.real.part == "roughness") s << " at x_w = " << d.real.x_lo * 1e3 << ".." << d.real.x_hi * 1e3 << " mm";
+  s << " recorded " << d.real.value << " " << d.real.unit << ", simulated " << d.sim.value << " (z = " << d.z
+    << ", effect " << d.effect_size << " scatter, p adjusted " << d.p_adjusted << ")";
+  return s.str();
+}
+
+std::string values_of(const Fit& f) {
+  std::ostringstream s;
+  s.precision(4);
+  for (std::size_t i = 0; i < f.values.size(); ++i)
+    s << (i ? ", " : "") << f.values[i].name << " = " << f.values[i].value
+      << (f.values[i].error > 0 ? " +- " : "") << (f.values[i].error > 0 ? std::to_string(f.values[i].error).substr(0, 6) : "");
+  return s.str();
+}
+
+}  // namespace
+
+DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingData>& real, const DiagnoseConfig& config,
+                         std::uint64_t seed, std::function<void(const std::string&)> log) {
+  DiagnosisResult r;
+  for (const SettingData& d : real) {
+    auto o = observables(d, model.settings().interval);
+    r.real.insert(r.real.end(), o.begin(), o.end());
+  }
+  Diagnoser diagnoser(model, r.real, config.rank, seed, std::move(log));
+  r.before = compare(r.real, diagnoser.simulated(model.baseline()), diagnoser.variance(), config.alpha);
+  r.ranking = diagnoser.rank(config.mechanisms);
+  const Fit* baseline = nullptr;
+  for (const Fit& f : r.ranking) {
+    if (f.label == "baseline") baseline = &f;
+    r.evaluations += f.evaluations;
+  }
+  const Fit& top = r.ranking.front();
+  const bool evidence = top.label != "baseline" && top.delta_bic >= config.rank.evidence_bic;
+  const Fit& chosen = evidence ? top : *baseline;
+  r.best = chosen.label;
+  r.after = compare(r.real, diagnoser.simulated(chosen.params), diagnoser.variance(), config.alpha);
+
+  std::ostringstream s;
+  s.precision(3);
+  if (r.before.significant == 0) r.findings.push_back("Agreement: no observable differs beyond its uncertainty (family-wise alpha " +
+                                                       std::to_string(config.alpha).substr(0, 5) + ").");
+  else {
+    r.findings.push_back(std::to_string(r.before.significant) + " of " + std::to_string(r.before.differences.size()) +
+                         " observables differ beyond their uncertainty (Holm-corrected):");
+    std::vector<const Difference*> sig;
+    for (const Difference& d : r.before.differences)
+      if (d.significant) sig.push_back(&d);
+    std::sort(sig.begin(), sig.end(), [](const Difference* a, const Difference* b) { return a->p < b->p; });
+    for (std::size_t i = 0; i < sig.size() && i < 12; ++i) r.findings.push_back("  " + describe(*sig[i]));
+  }
+  if (evidence) {
+    s << "Best explanation: " << chosen.label << " (BIC better than the baseline by " << chosen.delta_bic
+      << "), fitted " << values_of(chosen) << ".";
+    r.findings.push_back(s.str());
+    for (const Mechanism* m : chosen.mechanisms)
+      r.findings.push_back("  " + m->name + " (" + to_string(m->acts_in) + "): " + m->physics);
+  } else {
+    s << "No mechanism of the library is needed: the best candidate (" << top.label << ") gains only "
+      << top.delta_bic << " in BIC over the baseline with its ordinary parameters refitted ("
+      << values_of(*baseline) << "), below the evidence level " << config.rank.evidence_bic << ".";
+    r.findings.push_back(s.str());
+  }
+  for (const Fit& f : r.ranking)
+    if (&f != &chosen && f.label != "baseline" && std::abs(f.bic - chosen.bic) <= config.rank.tie_bic && evidence)
+      r.equally_good.push_back(f.label);
+  if (!r.equally_good.empty()) {
+    std::string list;
+    for (const auto& l : r.equally_good) list += (list.empty() ? "" : ", ") + l;
+    r.findings.push_back("Equally good (within " + std::to_string(config.rank.tie_bic).substr(0, 4) +
+                         " in BIC): " + list + "; the data do not tell them apart.");
+  }
+  if (r.after.significant > 0) {
+    r.findings.push_back(std::to_string(r.after.significant) + " difference(s) remain after the fit: the library lacks what explains them:");
+    for (const Difference& d : r.after.differences)
+      if (d.significant) r.findings.push_back("  " + describe(d));
+  }
+  std::ostringstream fit;
+  fit.precision(4);
+  fit << "Fit: chi^2 " << r.before.chi2 << " before (baseline as configured), " << r.after.chi2 << " after ("
+      << chosen.label << "), over " << r.real.size() << " observables.";
+  r.findings.push_back(fit.str());
+  return r;
+}
+
+void write_report(const DiagnosisResult& r, const std::string& dir) {
+  std::ofstream json(dir + "/report.json");
+  if (!json) throw dem::ConfigError(dir + "/report.json: cannot be written");
+  json << std::setprecision(8);
+  auto quote = [](const std::string& t) {
+    std::string o = "\"";
+    for (char c : t) o += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+    return o + "\"";
+  };
+  json << "{\n  \"best\": " << quote(r.best) << ",\n  \"evaluations\": " << r.evaluations
+       << ",\n  \"chi2_before\": " << r.before.chi2 << ",\n  \"chi2_after\": " << r.after.chi2 << ",\n  \"equally_good\": [";
+  for (std::size_t i = 0; i < r.equally_good.size(); ++i) json << (i ? ", " : "") << quote(r.equally_good[i]);
+  json << "],\n  \"findings\": [";
+  for (std::size_t i = 0; i < r.findings.size(); ++i) json << (i ? ",\n    " : "\n    ") << quote(r.findings[i]);
+  json << "],\n  \"observables\": [";
+  for (std::size_t i = 0; i < r.before.differences.size(); ++i) {
+    const Difference& b = r.before.differences[i];
+    const Difference* a = nullptr;
+    for (const Difference& d : r.after.differences)
+      if (d.real.key() == b.real.key()) a = &d;
+    json << (i ? ",\n    " : "\n    ") << "{\"setting\": " << quote(b.real.setting) << ", \"name\": " << quote(b.real.name)
+         << ", \"unit\": " << quote(b.real.unit) << ", \"part\": " << quote(b.real.part) << ", \"x_lo_m\": " << b.real.x_lo
+         << ", \"x_hi_m\": " << b.real.x_hi << ", \"real\": " << b.real.value << ", \"real_se\": " << b.real.se
+         << ", \"baseline\": " << b.sim.value << ", \"baseline_se\": " << b.sim.se << ", \"z_baseline\": " << b.z
+         << ", \"p_adjusted\": " << b.p_adjusted << ", \"significant\": " << (b.significant ? "true" : "false");
+    if (a) json << ", \"best\": " << a->sim.value << ", \"best_se\": " << a->sim.se << ", \"z_best\": " << a->z;
+    json << "}";
+  }
+  json << "],\n  \"ranking\": [";
+  for (std::size_t i = 0; i < r.ranking.size(); ++i) {
+    const Fit& f = r.ranking[i];
+    json << (i ? ",\n    " : "\n    ") << "{\"label\": " << quote(f.label) << ", \"delta_bic\": " << f.delta_bic
+         << ", \"bic\": " << f.bic << ", \"chi2\": " << f.chi2 << ", \"parameters\": " << f.parameters << ", \"values\": [";
+    for (std::size_t k = 0; k < f.values.size(); ++k)
+      json << (k ? ", " : "") << "{\"name\": " << quote(f.values[k].name) << ", \"unit\": " << quote(f.values[k].unit)
+           << ", \"value\": " << f.values[k].value << ", \"error\": " << f.values[k].error << "}";
+    json << "]}";
+  }
+  json << "]\n}\n";
+
+  std::ofstream md(dir + "/report.md");
+  md << std::setprecision(4) << "# Diagnosis: recordings against the baseline simulation\n\n";
+  for (const std::string& f : r.findings) md << (f.rfind("  ", 0) == 0 ? "  - " + f.substr(2) : "- " + f) << '\n';
+  md << "\n## Candidates (best first)\n\n| candidate | delta BIC | chi^2 | k | fitted |\n|---|---|---|---|---|\n";
+  for (const Fit& f : r.ranking) {
+    md << "| " << f.label << " | " << f.delta_bic << " | " << f.chi2 << " | " << f.parameters << " | ";
+    for (const FittedValue& v : f.values) md << v.name << " = " << v.value << (v.error > 0 ? " +- " + std::to_string(v.error).substr(0, 6) : "") << "; ";
+    md << "|\n";
+  }
+  md << "\n## Observables (z = (recorded - simulated) / uncertainty)\n\n| setting | observable | recorded | baseline | z before | best | z after |\n|---|---|---|---|---|---|---|\n";
+  for (const Difference& b : r.before.differences) {
+    const Difference* a = nullptr;
+    for (const Difference& d : r.after.differences)
+      if (d.real.key() == b.real.key()) a = &d;
+    md << "| " << b.real.setting << " | " << b.real.name;
+    if (b.real.part == "roughness") md << " " << b.real.x_lo * 1e3 << ".." << b.real.x_hi * 1e3 << " mm";
+    md << " (" << b.real.unit << ") | " << b.real.value << " | " << b.sim.value << " | " << b.z << (b.significant ? " **" : "")
+       << " | " << (a ? a->sim.value : NAN) << " | " << (a ? a->z : NAN) << (a && a->significant ? " **" : "") << " |\n";
+  }
+  md << "\n** : beyond the uncertainty after the Holm correction.\n";
+}
+
+}  // namespace vf::diagnose

@@ -1,0 +1,128 @@
+#include "virtual_finishing/diagnose/forward_model.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace vf::diagnose {
+
+namespace {
+
+// Independent streams for every (setting, replicate, window, use) from one seed.
+std::uint64_t mix(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c) {
+  std::uint64_t x = seed * 0x9E3779B97F4A7C15ull + a * 0xBF58476D1CE4E5B9ull + b * 0x94D049BB133111EBull + c;
+  x ^= x >> 31;
+  x *= 0xD6E8FEB86659FD93ull;
+  x ^= x >> 32;
+  return x | 1;  // never 0: 0 means "no resampling" to replay_load
+}
+
+}  // namespace
+
+double median_approach_speed(const std::vector<SettingRuns>& runs) {
+  std::vector<double> v;
+  for (const auto& setting : runs)
+    for (const auto& p : setting)
+      for (const auto& c : p.sensor)
+        if (c.approach_speed > 0) v.push_back(c.approach_speed);
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+ForwardModel::ForwardModel(std::vector<SettingRuns> runs, std::vector<SettingPlan> plans, sensor::SensorConfig sensor,
+                           predict::PredictorConfig predictor, ForwardSettings settings)
+    : runs_(std::move(runs)), plans_(std::move(plans)), sensor_(std::move(sensor)), predictor_(std::move(predictor)),
+      settings_(settings) {
+  if (runs_.size() != plans_.size()) throw std::invalid_argument("ForwardModel: one set of DEM runs per setting");
+  for (const SettingRuns& r : runs_)
+    if (r.empty()) throw std::invalid_argument("ForwardModel: a setting without a DEM run");
+  if (!(settings_.replay.reference_speed > 0)) settings_.replay.reference_speed = median_approach_speed(runs_);
+}
+
+ModelParameters ForwardModel::baseline() const {
+  ModelParameters p;
+  p.ringing_damping = sensor_.oscillation_damping_ratio;
+  return p;
+}
+
+std::vector<std::uint16_t> ForwardModel::window_counts(int setting, int run, const ModelParameters& p, double duration,
+                                                       double process_time_h, std::uint64_t seed,
+                                                       std::uint64_t pool_seed, bool keep_noise) const {
+  const std::vector<double> load = replay_load(runs_[setting][run % runs_[setting].size()], p, settings_.replay, {duration, process_time_h},
+                                               sensor_.sample_rate_hz, mix(seed, 1, 0, 0), pool_seed);
+  const std::uint64_t noise_seed = mix(seed, 2, 0, 0);
+  const auto t = tape(noise_seed, load.size(), keep_noise);
+  return instrument_counts(load, sensor_, p, noise_seed, t.get());
+}
+
+std::shared_ptr<const sensor::NoiseTape> ForwardModel::tape(std::uint64_t seed, std::size_t samples, bool keep) const {
+  constexpr std::size_t kMaxBytes = std::size_t(256) << 20;
+  {
+    std::lock_guard<std::mutex> lock(tapes_mutex_);
+    const auto it = tapes_.find(seed);
+    const bool long_enough = it != tapes_.end() && (sensor_.noise_rms_n == 0 || it->second->electrical.size() >= samples) &&
+                             (sensor_.oscillation_rms_n == 0 || it->second->oscillation.size() >= samples);
+    if (long_enough) return it->second;
+    if (!keep) return nullptr;
+    if (tape_bytes_ + 16 * samples > kMaxBytes) return nullptr;  // full: draw the noise as it goes
+  }
+  sensor::SensorConfig c = sensor_;
+  c.seed = seed;
+  auto t = std::make_shared<const sensor::NoiseTape>(sensor::draw_noise(c, samples));
+  std::lock_guard<std::mutex> lock(tapes_mutex_);
+  tape_bytes_ += 16 * samples;
+  tapes_[seed] = t;
+  return t;
+}
+
+std::vector<double> ForwardModel::profile(int setting, int run, const ModelParameters& p, std::uint64_t pool_seed) const {
+  const SettingPlan& plan = plans_[setting];
+  return dra_profile(runs_[setting][run % runs_[setting].size()], p, predictor_, plan.x_w, settings_.kernel, plan.process_length_h, pool_seed);
+}
+
+std::vector<SettingData> ForwardModel::simulate(const ModelParameters& p, int replicates, bool force, bool roughness,
+                                                std::uint64_t seed, bool keep_noise) const {
+  std::vector<SettingData> out(plans_.size());
+  struct Task {
+    int setting, replicate, window;
+  };
+  std::vector<Task> tasks;
+  for (std::size_t s = 0; s < plans_.size(); ++s) {
+    out[s].setting = plans_[s].name;
+    out[s].dem_runs = static_cast<int>(runs_[s].size());
+    if (!force) continue;
+    for (int r = 0; r < replicates; ++r)
+      for (std::size_t w = 0; w < plans_[s].process_times_h.size(); ++w)
+        tasks.push_back({static_cast<int>(s), r, static_cast<int>(w)});
+  }
+  std::vector<ForceWindow> windows(tasks.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    const Task& t = tasks[i];
+    const double tp = plans_[t.setting].process_times_h[t.window];
+    const std::uint64_t window_seed = mix(seed, t.setting, t.replicate, t.window);
+    const auto counts = window_counts(t.setting, t.replicate, p, settings_.window_s, tp, window_seed, mix(seed, t.setting, t.replicate, 7777), keep_noise);
+    windows[i] = {tp, settings_.window_s, t.replicate, detect_events(counts, sensor_, 0.0)};
+  }
+  for (std::size_t i = 0; i < tasks.size(); ++i) out[tasks[i].setting].windows.push_back(std::move(windows[i]));
+  if (roughness)
+    for (std::size_t s = 0; s < plans_.size(); ++s) {
+      if (plans_[s].x_w.empty()) continue;
+      out[s].profile.x_w = plans_[s].x_w;
+      out[s].profile.replicates = true;
+      for (int r = 0; r < replicates; ++r) out[s].profile.dra.push_back(profile(static_cast<int>(s), r, p, mix(seed, s, r, 7777)));
+    }
+  return out;
+}
+
+std::vector<Observable> ForwardModel::observe(const ModelParameters& p, int replicates, bool force, bool roughness,
+                                              std::uint64_t seed, bool keep_noise) const {
+  std::vector<Observable> out;
+  for (const SettingData& d : simulate(p, replicates, force, roughness, seed, keep_noise)) {
+    auto o = observables(d, settings_.interval);
+    out.insert(out.end(), o.begin(), o.end());
+  }
+  return out;
+}
+
+}  // namespace vf::diagnose

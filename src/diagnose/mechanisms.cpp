@@ -1,0 +1,88 @@
+#include "virtual_finishing/diagnose/mechanisms.hpp"
+
+#include "virtual_finishing/dem/config_error.hpp"
+#include "virtual_finishing/dem/yaml_reader.hpp"
+
+namespace vf::diagnose {
+
+const char* to_string(ActsIn a) {
+  switch (a) {
+    case ActsIn::Dem: return "DEM contact law";
+    case ActsIn::Instrument: return "instrument model";
+    case ActsIn::Roughness: return "roughness model";
+  }
+  return "?";
+}
+
+namespace {
+
+struct Definition {
+  const char* name;
+  const char* physics;
+  ActsIn acts_in;
+  std::vector<std::pair<const char*, const char*>> parameters;  // name, unit
+  std::vector<double ModelParameters::*> fields;
+  bool forces, roughness;
+};
+
+const std::vector<Definition>& definitions() {
+  static const std::vector<Definition> d = {
+      {"hertz",
+       "Hertzian contact: the normal force grows as the overlap to the power n (1.5 for Hertz) instead of "
+       "linearly, so hard impacts are shorter and sharper and soft ones longer than the linear law makes them.",
+       ActsIn::Dem, {{"force_exponent", "-"}}, {&ModelParameters::force_exponent}, true, false},
+      {"lubrication",
+       "Process fluid between media and surface: the squeezed film damps slow impacts, whose restitution "
+       "falls as e (1 - v_c / v_n), so slow contacts press less and fast ones are unchanged.",
+       ActsIn::Dem, {{"lubrication_speed", "m/s"}}, {&ModelParameters::lubrication_speed}, true, false},
+      {"media_wear",
+       "Media wear: the media lose mass during the process time, so their contact forces and contact work "
+       "drift down from one measurement to the next.",
+       ActsIn::Dem, {{"wear_rate", "1/h"}}, {&ModelParameters::wear_rate}, true, true},
+      {"zero_offset",
+       "Instrument: the load cell reading is offset from zero (drift, a covered contact body), which moves the "
+       "effective contact threshold, so weak contacts are lost or noise is counted.",
+       ActsIn::Instrument, {{"zero_offset_n", "N"}}, {&ModelParameters::zero_offset_n}, true, false},
+      {"ringing",
+       "Instrument: the contact body on its load cell is damped differently than modelled, so its ringing "
+       "after an impact splits hard impacts into several counted contacts (or stops doing so).",
+       ActsIn::Instrument, {{"ringing_damping", "-"}}, {&ModelParameters::ringing_damping}, true, false},
+      {"fluid_abrasion",
+       "Fine abraded media particles carried in the process fluid machine the surface everywhere, also where "
+       "no media piece can touch it.",
+       ActsIn::Roughness, {{"fluid_removal", "-"}}, {&ModelParameters::fluid_removal}, false, true},
+  };
+  return d;
+}
+
+}  // namespace
+
+std::vector<Mechanism> mechanism_library(const dem::YamlReader& section) {
+  std::vector<Mechanism> out;
+  for (const Definition& d : definitions()) {
+    if (!section.has(d.name)) section.fail(d.name, "missing: every mechanism of the library needs its parameter ranges");
+    const dem::YamlReader m = section.child(d.name);
+    Mechanism mech{d.name, d.physics, d.acts_in, {}, d.forces, d.roughness};
+    for (std::size_t i = 0; i < d.parameters.size(); ++i) {
+      const std::string key = d.parameters[i].first;
+      const dem::YamlReader r = m.child(key);
+      if (!r.node().IsSequence() || r.size() != 2) m.fail(key, "must be a range [lo, hi]");
+      const double lo = r.node()[0].as<double>(), hi = r.node()[1].as<double>();
+      if (!(lo < hi)) m.fail(key, "range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]: lo must be < hi");
+      mech.parameters.push_back({key, d.parameters[i].second, lo, hi, d.fields[i]});
+    }
+    out.push_back(std::move(mech));
+  }
+  return out;
+}
+
+const Mechanism& find_mechanism(const std::vector<Mechanism>& library, const std::string& name) {
+  std::string known;
+  for (const Mechanism& m : library) {
+    if (m.name == name) return m;
+    known += (known.empty() ? "" : ", ") + m.name;
+  }
+  throw dem::ConfigError("unknown mechanism '" + name + "' (known: " + known + ")");
+}
+
+}  // namespace vf::diagnose

@@ -1,0 +1,212 @@
+#include "virtual_finishing/diagnose/observables.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <map>
+
+namespace vf::diagnose {
+
+std::string Observable::key() const {
+  return setting + "|" + name + (part == "roughness" ? "|" + std::to_string(std::lround(x_lo * 1e4)) : "");
+}
+
+namespace {
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(pos);
+  const double f = pos - i;
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+
+struct Statistic {
+  const char* name;
+  const char* unit;
+  std::function<double(const ForceWindow&)> of;
+};
+
+std::vector<double> field(const ForceWindow& w, double sensor::SensorEvent::*f, double scale) {
+  std::vector<double> v;
+  for (const auto& e : w.events) v.push_back(e.*f * scale);
+  return v;
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / v.size();
+}
+
+double sd(const std::vector<double>& v) {
+  if (v.size() < 2) return 0.0;
+  const double m = mean(v);
+  double s = 0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / (v.size() - 1));
+}
+
+// Least-squares slope of log(impulse) on log(peak) over the events of a window: impulse ~ peak^b.
+// A linear contact law gives impulse and peak both proportional to the impact speed (b near 1
+// after the instrument); a stiffening law (Hertz) gives peak ~ v^1.2, so b ~ 0.8. Being a relation
+// within each event, it does not depend on how fast or how often the media came (the DEM run).
+double impulse_peak_exponent(const ForceWindow& w) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int n = 0;
+  for (const auto& e : w.events) {
+    if (!(e.peak_force > 0 && e.impulse > 0)) continue;
+    const double x = std::log(e.peak_force), y = std::log(e.impulse);
+    sx += x, sy += y, sxx += x * x, sxy += x * y, ++n;
+  }
+  const double d = n * sxx - sx * sx;
+  return n > 2 && d > 0 ? (n * sxy - sx * sy) / d : 0.0;
+}
+
+// Share of events that start within `gap` s of the end of the one before: contacts split by the
+// contact body's ringing after a hard impact (or media arriving in bursts).
+double follow_up_fraction(const ForceWindow& w, double gap) {
+  if (w.events.size() < 2) return 0.0;
+  int n = 0;
+  for (std::size_t i = 1; i < w.events.size(); ++i) {
+    const auto& a = w.events[i - 1];
+    n += w.events[i].start_time - (a.start_time + a.duration) < gap ? 1 : 0;
+  }
+  return static_cast<double>(n) / (w.events.size() - 1);
+}
+
+// Peak-force quantile over the median: the shape of the distribution, free of its scale (which
+// the stiffness factor and the DEM run's impact speeds set).
+double quantile_ratio(const ForceWindow& w, double q) {
+  const auto peaks = field(w, &sensor::SensorEvent::peak_force, 1);
+  const double median = quantile(peaks, 0.5);
+  return median > 0 ? quantile(peaks, q) / median : 0.0;
+}
+
+const std::vector<Statistic>& statistics() {
+  using E = sensor::SensorEvent;
+  static const std::vector<Statistic> s = {
+      {"event_rate", "1/s", [](const ForceWindow& w) { return w.events.size() / w.duration; }},
+      {"peak_force_mean", "N", [](const ForceWindow& w) { return mean(field(w, &E::peak_force, 1)); }},
+      {"peak_force_q50", "N", [](const ForceWindow& w) { return quantile(field(w, &E::peak_force, 1), 0.50); }},
+      {"peak_force_q25_over_q50", "-", [](const ForceWindow& w) { return quantile_ratio(w, 0.25); }},
+      {"peak_force_q75_over_q50", "-", [](const ForceWindow& w) { return quantile_ratio(w, 0.75); }},
+      {"peak_force_q90_over_q50", "-", [](const ForceWindow& w) { return quantile_ratio(w, 0.90); }},
+      {"duration_mean", "ms", [](const ForceWindow& w) { return mean(field(w, &E::duration, 1e3)); }},
+      {"impulse_q50", "mN s", [](const ForceWindow& w) { return quantile(field(w, &E::impulse, 1e3), 0.50); }},
+      {"impulse_peak_exponent", "-", impulse_peak_exponent},
+      {"follow_up_fraction", "-", [](const ForceWindow& w) { return follow_up_fraction(w, 1e-3); }},
+  };
+  return s;
+}
+
+
+// Relative drift of the mean peak force over the process time (1/h): the least-squares slope of
+// the windows' mean peak against their process time, over the mean; with its standard error.
+std::pair<double, double> drift(const std::vector<const ForceWindow*>& ws) {
+  std::vector<double> t, f;
+  for (const ForceWindow* w : ws) {
+    if (w->events.empty()) continue;
+    double sum = 0;
+    for (const auto& e : w->events) sum += e.peak_force;
+    t.push_back(w->process_time_h);
+    f.push_back(sum / w->events.size());
+  }
+  if (t.size() < 3) return {0.0, INFINITY};
+  const double tm = mean(t), fm = mean(f);
+  double stt = 0, stf = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    stt += (t[i] - tm) * (t[i] - tm);
+    stf += (t[i] - tm) * (f[i] - fm);
+  }
+  if (!(stt > 0) || !(fm > 0)) return {0.0, INFINITY};
+  const double b = stf / stt;
+  double sse = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) sse += std::pow(f[i] - fm - b * (t[i] - tm), 2);
+  return {b / fm, std::sqrt(sse / (t.size() - 2) / stt) / fm};
+}
+
+// Standard error of a simulated value from its replicates (replicate r from DEM run r mod runs):
+// the spread of the runs' means over sqrt(runs), since runs differ by more than the resampling of
+// one run shows (where a tumbling sensor went is chance). One run: the replicates' spread.
+double simulation_se(const std::vector<double>& replicate_values, int runs) {
+  if (runs < 2 || static_cast<int>(replicate_values.size()) < runs) return sd(replicate_values);
+  std::vector<double> sum(runs, 0.0), count(runs, 0.0);
+  for (std::size_t r = 0; r < replicate_values.size(); ++r) {
+    sum[r % runs] += replicate_values[r];
+    count[r % runs] += 1;
+  }
+  std::vector<double> run_means;
+  for (int k = 0; k < runs; ++k) run_means.push_back(sum[k] / count[k]);
+  return sd(run_means) / std::sqrt(runs);
+}
+
+}  // namespace
+
+std::vector<Observable> observables(const SettingData& d, double interval) {
+  std::vector<Observable> out;
+  // Group windows: each real window alone, simulation windows by replicate.
+  std::map<int, std::vector<const ForceWindow*>> groups;
+  int next_real = 1000000;
+  for (const ForceWindow& w : d.windows) groups[w.replicate >= 0 ? w.replicate : next_real++].push_back(&w);
+  const bool replicates = !d.windows.empty() && d.windows.front().replicate >= 0;
+  if (!d.windows.empty()) {
+    for (const Statistic& s : statistics()) {
+      std::vector<double> group_means, single;
+      for (const auto& [id, ws] : groups) {
+        std::vector<double> v;
+        for (const ForceWindow* w : ws) v.push_back(s.of(*w));
+        group_means.push_back(mean(v));
+        single.insert(single.end(), v.begin(), v.end());
+      }
+      Observable o{d.setting, s.name, s.unit, "force", 0, 0, mean(group_means), 0, sd(single), static_cast<int>(group_means.size())};
+      o.se = replicates ? simulation_se(group_means, d.dem_runs) : o.spread / std::sqrt(std::max(1, o.n));
+      out.push_back(o);
+    }
+    // Drift: over all windows of a measurement series (real) or of each replicate.
+    std::vector<double> slopes, ses;
+    for (const auto& [id, ws] : groups) {
+      (void)id;
+      if (!replicates) break;
+      const auto [b, se] = drift(ws);
+      slopes.push_back(b);
+      ses.push_back(se);
+    }
+    std::vector<const ForceWindow*> all;
+    for (const ForceWindow& w : d.windows) all.push_back(&w);
+    Observable o{d.setting, "peak_force_drift", "1/h", "force", 0, 0, 0, 0, 0, 0};
+    if (replicates) {
+      o.value = mean(slopes);
+      o.n = static_cast<int>(slopes.size());
+      o.spread = sd(slopes);
+      o.se = std::max(simulation_se(slopes, d.dem_runs), mean(ses) / std::sqrt(std::max<std::size_t>(1, slopes.size())));
+    } else {
+      std::tie(o.value, o.se) = drift(all);
+      o.n = static_cast<int>(all.size());
+      o.spread = o.se * std::sqrt(o.n);
+    }
+    if (std::isfinite(o.se)) out.push_back(o);
+  }
+  // Profile: mean over the positions of each interval, per row, then over rows.
+  const Profile& p = d.profile;
+  if (!p.x_w.empty() && !p.dra.empty()) {
+    const double x_max = *std::max_element(p.x_w.begin(), p.x_w.end());
+    for (double lo = 0.0; lo <= x_max; lo += interval) {
+      std::vector<double> rows;
+      for (const auto& row : p.dra) {
+        std::vector<double> v;
+        for (std::size_t i = 0; i < p.x_w.size(); ++i)
+          if (p.x_w[i] >= lo - 1e-9 && p.x_w[i] < lo + interval - 1e-9) v.push_back(row[i]);
+        if (!v.empty()) rows.push_back(mean(v));
+      }
+      if (rows.empty()) continue;
+      Observable o{d.setting, "dra", "%", "roughness", lo, lo + interval, mean(rows), 0, sd(rows), static_cast<int>(rows.size())};
+      o.se = p.replicates ? simulation_se(rows, d.dem_runs) : o.spread / std::sqrt(std::max(1, o.n));
+      out.push_back(o);
+    }
+  }
+  return out;
+}
+
+}  // namespace vf::diagnose

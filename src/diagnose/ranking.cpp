@@ -1,0 +1,251 @@
+#include "virtual_finishing/diagnose/ranking.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+namespace vf::diagnose {
+
+namespace {
+
+constexpr double kGolden = 0.6180339887498949;
+
+// Golden-section search for the minimum of f on [a, b]; returns the best x seen.
+double golden(const std::function<double(double)>& f, double a, double b, int steps, double& best) {
+  double c = b - kGolden * (b - a), d = a + kGolden * (b - a);
+  double fc = f(c), fd = f(d);
+  double x = fc < fd ? c : d;
+  best = std::min(fc, fd);
+  for (int i = 0; i < steps; ++i) {
+    if (fc < fd) {
+      b = d, d = c, fd = fc;
+      c = b - kGolden * (b - a);
+      fc = f(c);
+    } else {
+      a = c, c = d, fc = fd;
+      d = a + kGolden * (b - a);
+      fd = f(d);
+    }
+    if (fc < best) best = fc, x = c;
+    if (fd < best) best = fd, x = d;
+  }
+  return x;
+}
+
+// Successive parabolic interpolation for the minimum of a smooth f on [lo, hi], from x0 with a
+// first step: a handful of evaluations where golden section needs a dozen. Returns the best x.
+double parabolic(const std::function<double(double)>& f, double x0, double step, double lo, double hi, int evaluations,
+                 double& best) {
+  auto clamp = [&](double x) { return std::min(hi, std::max(lo, x)); };
+  double a = clamp(x0 - step), b = clamp(x0), c = clamp(x0 + step);
+  double fa = f(a), fb = f(b), fc = f(c);
+  int used = 3;
+  while (used < evaluations) {
+    double x;
+    if (fa < fb && a > lo) x = clamp(a - 1.6 * (b - a));        // walk down the slope
+    else if (fc < fb && c < hi) x = clamp(c + 1.6 * (c - b));
+    else {
+      const double p = (b - a) * (b - a) * (fb - fc) - (b - c) * (b - c) * (fb - fa);
+      const double q = (b - a) * (fb - fc) - (b - c) * (fb - fa);
+      x = q != 0 ? b - 0.5 * p / q : b;
+      if (!(x > a && x < c)) x = fa < fc ? 0.5 * (a + b) : 0.5 * (b + c);
+      if (std::abs(x - b) < 1e-4 * (hi - lo)) break;
+    }
+    const double fx = f(x);
+    ++used;
+    // Keep three points with the best in the middle when possible.
+    std::vector<std::pair<double, double>> pts = {{a, fa}, {b, fb}, {c, fc}, {x, fx}};
+    std::sort(pts.begin(), pts.end());
+    std::size_t m = 0;
+    for (std::size_t i = 1; i < pts.size(); ++i)
+      if (pts[i].second < pts[m].second) m = i;
+    const std::size_t first = m == 0 ? 0 : (m == pts.size() - 1 ? m - 2 : m - 1);
+    a = pts[first].first, fa = pts[first].second;
+    b = pts[first + 1].first, fb = pts[first + 1].second;
+    c = pts[first + 2].first, fc = pts[first + 2].second;
+  }
+  const double fs[3] = {fa, fb, fc}, xs[3] = {a, b, c};
+  const int i = static_cast<int>(std::min_element(fs, fs + 3) - fs);
+  best = fs[i];
+  return xs[i];
+}
+
+}  // namespace
+
+Diagnoser::Diagnoser(const ForwardModel& model, std::vector<Observable> real, RankSettings settings, std::uint64_t seed,
+                     std::function<void(const std::string&)> log)
+    : model_(model), real_(std::move(real)), settings_(settings), seed_(seed), log_(std::move(log)) {
+  const bool force = std::any_of(real_.begin(), real_.end(), [](const Observable& o) { return o.part == "force"; });
+  const bool roughness = std::any_of(real_.begin(), real_.end(), [](const Observable& o) { return o.part == "roughness"; });
+  variance_ = simulation_variance(model_.observe(model_.baseline(), settings_.uncertainty_replicates, force, roughness, seed_ + 1),
+                                  settings_.simulation_variance_factor);
+  const auto sim = model_.observe(model_.baseline(), 1, force, roughness, seed_);
+  for (const Observable& r : real_)
+    for (const Observable& s : sim) n_ += r.key() == s.key() ? 1 : 0;
+}
+
+std::vector<Observable> Diagnoser::simulated(const ModelParameters& p) const {
+  return model_.observe(p, settings_.uncertainty_replicates, true, true, seed_ + 1);
+}
+
+Diagnoser::Score Diagnoser::evaluate(const ModelParameters& p, bool force, bool roughness) {
+  ++evaluations_;
+  const auto sim = model_.observe(p, settings_.fit_replicates, force, roughness, seed_, true);
+  Score s;
+  if (force) s.force = chi_square(real_, sim, variance_, "force");
+  if (roughness) s.roughness = chi_square(real_, sim, variance_, "roughness");
+  return s;
+}
+
+// Fits the ordinary parameters of the parts that are evaluated; returns the total chi^2 of those parts.
+double Diagnoser::fit_ordinary(ModelParameters& p, bool force, bool roughness, Score& s) {
+  // From the baseline's values (or the configured ones) with a step of 15 % (first fit: 35 %).
+  const double step = have_baseline_ ? 0.15 : 0.35;
+  if (force) {
+    double best = 0;
+    const double x = parabolic(
+        [&](double log_k) {
+          ModelParameters q = p;
+          q.stiffness_scale = std::exp(log_k);
+          return evaluate(q, true, false).force;
+        },
+        std::log(p.stiffness_scale), step, std::log(settings_.stiffness_scale_lo), std::log(settings_.stiffness_scale_hi),
+        settings_.nuisance_steps, best);
+    p.stiffness_scale = std::exp(x);
+    s.force = best;
+  }
+  if (roughness) {
+    double best = 0;
+    p.coefficient_scale = parabolic(
+        [&](double c) {
+          ModelParameters q = p;
+          q.coefficient_scale = c;
+          return evaluate(q, false, true).roughness;
+        },
+        p.coefficient_scale, step, settings_.coefficient_scale_lo, settings_.coefficient_scale_hi, settings_.nuisance_steps, best);
+    s.roughness = best;
+  }
+  return s.force + s.roughness;
+}
+
+Fit Diagnoser::fit_baseline() {
+  if (have_baseline_) return baseline_;
+  const int before = evaluations_;
+  Fit f;
+  f.label = "baseline";
+  f.params = model_.baseline();
+  Score s;
+  fit_ordinary(f.params, true, true, s);
+  f.chi2_force = s.force;
+  f.chi2_roughness = s.roughness;
+  f.chi2 = s.force + s.roughness;
+  f.parameters = 2;
+  f.bic = f.chi2 + f.parameters * std::log(std::max(1, n_));
+  f.values = {{"stiffness_scale", "-", f.params.stiffness_scale, 0}, {"coefficient_scale", "-", f.params.coefficient_scale, 0}};
+  f.evaluations = evaluations_ - before;
+  baseline_ = f;
+  have_baseline_ = true;
+  if (log_) log_("baseline: chi^2 " + std::to_string(f.chi2) + " with the ordinary parameters refitted (" +
+                 std::to_string(f.evaluations) + " runs)");
+  return f;
+}
+
+// chi^2 of the evaluated parts at p (mechanism values set), ordinary parameters refitted.
+double Diagnoser::profile_chi2(ModelParameters& p, bool force, bool roughness) {
+  Score s;
+  return fit_ordinary(p, force, roughness, s);
+}
+
+Fit Diagnoser::fit(const std::vector<const Mechanism*>& mechanisms) {
+  const Fit base = fit_baseline();
+  const int before = evaluations_;
+  Fit f;
+  f.mechanisms = mechanisms;
+  bool force = false, roughness = false;
+  std::vector<const MechanismParameter*> params;
+  for (const Mechanism* m : mechanisms) {
+    f.label += (f.label.empty() ? "" : " + ") + m->name;
+    force = force || m->changes_forces;
+    roughness = roughness || m->changes_roughness;
+    for (const MechanismParameter& q : m->parameters) params.push_back(&q);
+  }
+  // The part a candidate leaves alone keeps the baseline's fit.
+  ModelParameters p = base.params;
+  auto chi2_at = [&](ModelParameters q) { return profile_chi2(q, force, roughness); };
+
+  // Coordinate-wise bracketing: grid, then golden steps around the best grid point; twice round
+  // for more than one parameter.
+  const int rounds = params.size() > 1 ? 2 : 1;
+  for (int round = 0; round < rounds; ++round)
+    for (const MechanismParameter* q : params) {
+      const int g = std::max(3, settings_.grid_points);
+      double best_x = p.*(q->field), best_here = INFINITY;
+      int best_i = 0;
+      for (int i = 0; i < g; ++i) {
+        ModelParameters t = p;
+        t.*(q->field) = q->lo + (q->hi - q->lo) * i / (g - 1);
+        const double c = chi2_at(t);
+        if (c < best_here) best_here = c, best_x = t.*(q->field), best_i = i;
+      }
+      const double step = (q->hi - q->lo) / (g - 1);
+      const double a = std::max(q->lo, q->lo + (best_i - 1) * step), b = std::min(q->hi, q->lo + (best_i + 1) * step);
+      double refined = INFINITY;
+      const double x = golden(
+          [&](double v) {
+            ModelParameters t = p;
+            t.*(q->field) = v;
+            return chi2_at(t);
+          },
+          a, b, settings_.refine_steps, refined);
+      p.*(q->field) = refined < best_here ? x : best_x;
+    }
+  Score s;
+  fit_ordinary(p, force, roughness, s);
+  f.params = p;
+  f.chi2_force = force ? s.force : base.chi2_force;
+  f.chi2_roughness = roughness ? s.roughness : base.chi2_roughness;
+  f.chi2 = f.chi2_force + f.chi2_roughness;
+  // Uncertainty from the curvature of the profile chi^2 at the optimum (delta chi^2 = 1).
+  for (const MechanismParameter* q : params) {
+    const double h = 0.05 * (q->hi - q->lo);
+    const double x0 = p.*(q->field);
+    const double xm = std::max(q->lo, x0 - h), xp = std::min(q->hi, x0 + h);
+    ModelParameters tm = p, tp = p;
+    tm.*(q->field) = xm;
+    tp.*(q->field) = xp;
+    const double cm = chi2_at(tm), cp = chi2_at(tp), c0 = (force ? s.force : 0) + (roughness ? s.roughness : 0);
+    // Parabola through (xm, cm), (x0, c0), (xp, cp).
+    const double d1 = (cp - c0) / (xp - x0 + 1e-300), d0 = (c0 - cm) / (x0 - xm + 1e-300);
+    const double curvature = 2.0 * (d1 - d0) / (xp - xm + 1e-300);
+    const double error = curvature > 0 ? std::sqrt(2.0 / curvature) : (q->hi - q->lo);
+    f.values.push_back({q->name, q->unit, x0, std::min(error, q->hi - q->lo)});
+  }
+  f.values.push_back({"stiffness_scale", "-", p.stiffness_scale, 0});
+  f.values.push_back({"coefficient_scale", "-", p.coefficient_scale, 0});
+  f.parameters = 2 + static_cast<int>(params.size());
+  f.bic = f.chi2 + f.parameters * std::log(std::max(1, n_));
+  f.delta_bic = base.bic - f.bic;
+  f.evaluations = evaluations_ - before;
+  if (log_) log_(f.label + ": chi^2 " + std::to_string(f.chi2) + ", delta BIC " + std::to_string(f.delta_bic) + " (" +
+                 std::to_string(f.evaluations) + " runs)");
+  return f;
+}
+
+std::vector<Fit> Diagnoser::rank(const std::vector<Mechanism>& library) {
+  std::vector<Fit> fits{fit_baseline()};
+  std::vector<Fit> singles;
+  for (const Mechanism& m : library) singles.push_back(fit({&m}));
+  std::sort(singles.begin(), singles.end(), [](const Fit& a, const Fit& b) { return a.bic < b.bic; });
+  // Pairs only when the best single leaves more than noise: chi^2 above n + 3 sqrt(2 n).
+  const bool residual = !singles.empty() && singles.front().chi2 > n_ + 3.0 * std::sqrt(2.0 * n_);
+  const int top = residual ? std::min<int>(settings_.pair_top, singles.size()) : 0;
+  for (int i = 0; i < top; ++i)
+    for (int j = i + 1; j < top; ++j)
+      if (singles[i].delta_bic > 0 && singles[j].delta_bic > 0)
+        fits.push_back(fit({singles[i].mechanisms[0], singles[j].mechanisms[0]}));
+  fits.insert(fits.end(), singles.begin(), singles.end());
+  std::sort(fits.begin(), fits.end(), [](const Fit& a, const Fit& b) { return a.bic < b.bic; });
+  return fits;
+}
+
+}  // namespace vf::diagnose

@@ -1,0 +1,169 @@
+#include "virtual_finishing/diagnose/replay.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "virtual_finishing/dem/materials.hpp"
+#include "virtual_finishing/dem/random.hpp"
+#include "virtual_finishing/sensor/event_detector.hpp"
+#include "virtual_finishing/sensor/front_end.hpp"
+
+namespace vf::diagnose {
+
+namespace {
+
+// Duration of a linear spring-dashpot impact (s): pi / damped natural frequency.
+double linear_duration(double m, double k, double zeta) {
+  return M_PI / (std::sqrt(k / m) * std::sqrt(std::max(1e-6, 1.0 - zeta * zeta)));
+}
+
+double restitution_from_damping(double zeta) { return std::exp(-M_PI * zeta / std::sqrt(std::max(1e-12, 1.0 - zeta * zeta))); }
+
+bool lasting(const SensorContact& c, const ReplaySettings& s) {
+  return c.duration > s.enduring_factor * linear_duration(c.effective_mass, c.stiffness, c.damping_ratio);
+}
+
+// Adds the impulse force * dt of [t, t + dt) to the samples it overlaps, in proportion, so each
+// sample holds the mean force over its interval (what the front end expects).
+void deposit(std::vector<double>& out, std::size_t first, double phase, double t, double force, double dt,
+             double rate) {
+  double x0 = phase + t * rate;
+  const double x1 = x0 + dt * rate;
+  while (x0 < x1) {
+    const double cell = std::floor(x0);
+    const double end = std::min(x1, cell + 1.0);
+    const std::size_t j = first + static_cast<std::size_t>(cell);
+    if (j >= out.size()) return;
+    out[j] += force * (end - x0);
+    x0 = end;
+  }
+}
+
+}  // namespace
+
+double wear_mass_factor(const ModelParameters& p, double process_time_h) {
+  return std::max(0.5, 1.0 - p.wear_rate * process_time_h);
+}
+
+int impact_pulse(const SensorContact& c, const ModelParameters& p, const ReplaySettings& s, double mass_factor,
+                 double rate, double phase, std::vector<double>& out, std::size_t first) {
+  const double m = c.effective_mass * mass_factor;
+  // k = f_k E L: the media's side scales with their size, L ~ m^(1/3).
+  const double k = c.stiffness * p.stiffness_scale * std::cbrt(mass_factor);
+  const double v = c.approach_speed;
+  if (!(v > 0.0) || !(m > 0.0) || !(k > 0.0)) return 0;
+  double e = restitution_from_damping(c.damping_ratio);
+  if (p.lubrication_speed > 0.0) e *= std::max(0.01, 1.0 - p.lubrication_speed / v);
+  const double zeta = dem::damping_ratio_from_restitution(e);
+  const double n = p.force_exponent;
+  double big_k = k;
+  if (n != 1.0) {
+    // Same undamped peak as the linear law at the reference speed (energy balance at s_max).
+    const double vr = s.reference_speed > 0.0 ? s.reference_speed : v;
+    big_k = std::pow(vr * std::sqrt(k * m), n + 1.0) / std::pow(0.5 * (n + 1.0) * m * vr * vr, n);
+  }
+  const double dt = linear_duration(m, k, zeta) / s.steps_per_impact;
+  double x = 0.0, xd = v, t = 0.0;
+  const double t_max = 50.0 * linear_duration(m, k, zeta);
+  while (t < t_max) {
+    const double x_mid = x + 0.5 * dt * xd;   // midpoint rule keeps the energy of the spring part
+    const double spring = big_k * std::pow(std::max(0.0, x_mid), n);
+    const double local_k = n == 1.0 ? k : n * big_k * std::pow(std::max(1e-15, x_mid), n - 1.0);
+    const double force = std::max(0.0, spring + 2.0 * zeta * std::sqrt(m * local_k) * xd);
+    deposit(out, first, phase, t, force, dt, rate);
+    xd -= force / m * dt;
+    x += xd * dt;
+    t += dt;
+    if (x <= 0.0) break;
+  }
+  return static_cast<int>(phase + t * rate) + 1;
+}
+
+std::vector<double> replay_load(const ContactPopulation& population, const ModelParameters& p,
+                                const ReplaySettings& s, const ReplayWindow& w, double rate, std::uint64_t seed,
+                                std::uint64_t pool_seed) {
+  std::vector<double> out(static_cast<std::size_t>(std::llround(w.duration * rate)), 0.0);
+  std::vector<const SensorContact*> pool;
+  for (const SensorContact& c : population.sensor)
+    if (!lasting(c, s) || c.on_contact_body) pool.push_back(&c);
+  if (pool.empty() || !(population.contact_body_rate > 0.0)) return out;
+  if (pool_seed != 0) {
+    dem::Random r(pool_seed);
+    std::vector<const SensorContact*> resampled(pool.size());
+    for (auto& c : resampled) c = pool[std::min(pool.size() - 1, static_cast<std::size_t>(r.uniform() * pool.size()))];
+    pool.swap(resampled);
+  }
+  ModelParameters scaled = p;
+  scaled.stiffness_scale *= population.stiffness_rescale;
+  dem::Random r(seed);
+  for (double t = 0.0;;) {
+    t += -std::log(std::max(1e-300, r.uniform())) / population.contact_body_rate;
+    if (t >= w.duration) break;
+    const SensorContact& c = *pool[std::min(pool.size() - 1, static_cast<std::size_t>(r.uniform() * pool.size()))];
+    const double mass_factor = wear_mass_factor(p, w.process_time_h + t / 3600.0);
+    const double x = t * rate;
+    const std::size_t first = static_cast<std::size_t>(x);
+    if (!lasting(c, s)) {
+      impact_pulse(c, scaled, s, mass_factor, rate, x - first, out, first);
+      continue;
+    }
+    // A lasting contact (the bed pressing a medium onto the body): its load follows the media's
+    // weight, not the contact law; replayed as a half sine of the recorded peak and duration.
+    const std::size_t n = std::max<std::size_t>(1, static_cast<std::size_t>(c.duration * rate));
+    for (std::size_t j = 0; j < n && first + j < out.size(); ++j)
+      out[first + j] += c.peak_force * mass_factor * std::sin(M_PI * (j + 0.5) / n);
+  }
+  return out;
+}
+
+std::vector<std::uint16_t> instrument_counts(const std::vector<double>& load, const sensor::SensorConfig& base,
+                                             const ModelParameters& p, std::uint64_t seed, const sensor::NoiseTape* tape) {
+  sensor::SensorConfig c = base;
+  c.oscillation_damping_ratio = p.ringing_damping;
+  c.seed = seed;
+  sensor::FrontEnd front = tape ? sensor::FrontEnd(c, *tape) : sensor::FrontEnd(c);
+  std::vector<double> reading(load);
+  for (double& f : reading) f += p.zero_offset_n;
+  std::vector<std::uint16_t> counts;
+  counts.reserve(reading.size());
+  front.convert(reading.data(), reading.size(), counts);
+  return counts;
+}
+
+std::vector<sensor::SensorEvent> detect_events(const std::vector<std::uint16_t>& counts,
+                                               const sensor::SensorConfig& base, double t0) {
+  sensor::EventDetector d(base);
+  std::vector<sensor::SensorEvent> events;
+  d.process(t0, counts.data(), counts.size(), events);
+  d.finish(events);
+  return events;
+}
+
+std::vector<double> dra_profile(const ContactPopulation& population, const ModelParameters& p,
+                                const predict::PredictorConfig& predictor, const std::vector<double>& centres,
+                                double kernel, double process_time_h, std::uint64_t pool_seed) {
+  std::vector<const FaceContact*> pool;
+  for (const FaceContact& c : population.face) pool.push_back(&c);
+  if (pool_seed != 0 && !pool.empty()) {
+    dem::Random r(pool_seed);
+    std::vector<const FaceContact*> resampled(pool.size());
+    for (auto& c : resampled) c = pool[std::min(pool.size() - 1, static_cast<std::size_t>(r.uniform() * pool.size()))];
+    pool.swap(resampled);
+  }
+  const double width = population.face_width;
+  const double mass = wear_mass_factor(p, 0.5 * process_time_h);  // mean over the process
+  const auto gauss = [kernel](double d) { return std::exp(-0.5 * d * d / (kernel * kernel)) / (kernel * std::sqrt(2 * M_PI)); };
+  std::vector<double> out;
+  for (double x : centres) {
+    double density = 0.0;  // J/m across the face
+    for (const FaceContact* c : pool)  // mirrored at both edges: no work leaks off the face
+      density += c->work * (gauss(x - c->x_w) + gauss(x + c->x_w) + gauss(2 * width - x - c->x_w));
+    const double intensity = mass * density / (population.simulated_time * width);  // W/m^2
+    double dra = intensity > 0.0 ? predictor.coefficient * p.coefficient_scale * std::pow(intensity, predictor.exponent) : 0.0;
+    dra = std::min(dra, predictor.max_dra_percent);
+    out.push_back(100.0 * (1.0 - (1.0 - dra / 100.0) * (1.0 - p.fluid_removal)));
+  }
+  return out;
+}
+
+}  // namespace vf::diagnose

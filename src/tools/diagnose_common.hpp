@@ -1,0 +1,34 @@
+// What both diagnosis tools do first: the DEM populations of the settings, the forward model.
+#pragma once
+
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "virtual_finishing/diagnose/dem_population.hpp"
+#include "virtual_finishing/diagnose/diagnose_config.hpp"
+#include "virtual_finishing/diagnose/forward_model.hpp"
+#include "virtual_finishing/diagnose/recordings.hpp"
+#include "virtual_finishing/predict/predictor_config.hpp"
+#include "virtual_finishing/sensor/sensor_config.hpp"
+
+namespace vf::tools {
+
+// `runs` DEM runs per setting with machine seeds first_seed, first_seed + 1, ...
+inline std::vector<diagnose::SettingRuns> runs_of(const diagnose::DiagnoseConfig& c,
+                                                 const std::vector<diagnose::RecordedSetting>& settings,
+                                                 unsigned long first_seed, int runs) {
+  std::vector<diagnose::SettingRuns> out;
+  for (const auto& s : settings) {
+    out.emplace_back();
+    for (int k = 0; k < runs; ++k)
+      out.back().push_back(diagnose::dem_population(
+          {c.baseline, s.name, s.media, s.disc_speed_rpm, c.run_stiffness_factor, first_seed + k, c.cache_dir},
+          [](const std::string& line) {
+            if (line.rfind("DEM run", 0) == 0 || line.rfind("population", 0) == 0) std::cerr << line << '\n';
+          }));
+  }
+  return out;
+}
+
+}  // namespace vf::tools

@@ -1,0 +1,245 @@
+// The diagnosis (issue 5): the replayed contact physics, the statistics of locating, and blind
+// diagnoses of recordings made from a hidden truth on a reduced machine (two settings, short DEM
+// runs, short windows): a concealed contact-law mechanism (lubricated impacts, DEM side), a
+// concealed instrument mechanism (a zero offset of the load cell) and a null case must be told
+// apart.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "virtual_finishing/dem/config_error.hpp"
+#include "virtual_finishing/dem/materials.hpp"
+#include "virtual_finishing/diagnose/comparison.hpp"
+#include "virtual_finishing/diagnose/dem_population.hpp"
+#include "virtual_finishing/diagnose/diagnose_config.hpp"
+#include "virtual_finishing/diagnose/diagnosis.hpp"
+#include "virtual_finishing/diagnose/generator.hpp"
+#include "virtual_finishing/diagnose/replay.hpp"
+#include "virtual_finishing/predict/predictor_config.hpp"
+#include "virtual_finishing/sensor/sensor_config.hpp"
+
+namespace fs = std::filesystem;
+using namespace vf::diagnose;
+
+namespace {
+
+const std::string kRoot = VF_SOURCE_DIR;
+
+// A 10 mm ceramic sphere on the sensor at the study's f_k: m* ~ 1.32 g, k_n ~ 7.2e5 N/m, e = 0.95.
+SensorContact sphere_impact(double speed) {
+  return {true, 0, 0, speed, 7.2e5, 1.32e-3, vf::dem::damping_ratio_from_restitution(0.95)};
+}
+
+struct Pulse {
+  double impulse, peak, duration;
+};
+
+Pulse pulse(const SensorContact& c, const ModelParameters& p, double rate = 2e6) {
+  std::vector<double> f(20000, 0.0);
+  ReplaySettings s;
+  s.reference_speed = 0.5;
+  s.steps_per_impact = 400;
+  impact_pulse(c, p, s, 1.0, rate, 0.0, f, 0);
+  Pulse out{0, 0, 0};
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    out.impulse += f[i] / rate;
+    out.peak = std::max(out.peak, f[i]);
+    if (f[i] > 0) out.duration = (i + 1) / rate;
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(Replay, LinearImpactConservesMomentumAndLastsHalfAPeriod) {
+  const SensorContact c = sphere_impact(0.5);
+  const Pulse p = pulse(c, ModelParameters{});
+  // Impulse m v (1 + e) (wall of infinite mass), duration pi / omega_d, peak ~ v sqrt(k m).
+  EXPECT_NEAR(p.impulse, 1.32e-3 * 0.5 * 1.95, 0.02 * 1.32e-3 * 0.5 * 1.95);
+  const double zeta = c.damping_ratio;
+  const double t = M_PI / (std::sqrt(7.2e5 / 1.32e-3) * std::sqrt(1 - zeta * zeta));
+  EXPECT_NEAR(p.duration, t, 0.03 * t);
+  EXPECT_NEAR(p.peak, 0.5 * std::sqrt(7.2e5 * 1.32e-3), 0.1 * 0.5 * std::sqrt(7.2e5 * 1.32e-3));
+  // Linear: the duration does not depend on the speed.
+  EXPECT_NEAR(pulse(sphere_impact(2.0), ModelParameters{}).duration, p.duration, 0.03 * p.duration);
+}
+
+TEST(Replay, HertzImpactsAreShorterWhenFasterAndMatchTheLinearPeakAtTheReferenceSpeed) {
+  ModelParameters hertz;
+  hertz.force_exponent = 1.5;
+  const Pulse slow = pulse(sphere_impact(0.2), hertz), fast = pulse(sphere_impact(2.0), hertz);
+  // Hertz: duration ~ v^(-1/5), so ten times the speed gives 10^(-0.2) = 0.63 of the duration.
+  EXPECT_NEAR(fast.duration / slow.duration, std::pow(10.0, -0.2), 0.04);
+  EXPECT_NEAR(fast.impulse, 1.32e-3 * 2.0 * 1.95, 0.03 * 1.32e-3 * 2.0 * 1.95);
+  const Pulse at_ref = pulse(sphere_impact(0.5), hertz), linear = pulse(sphere_impact(0.5), ModelParameters{});
+  EXPECT_NEAR(at_ref.peak, linear.peak, 0.08 * linear.peak);
+}
+
+TEST(Replay, LubricationDampsSlowImpactsOnly) {
+  ModelParameters wet;
+  wet.lubrication_speed = 0.3;
+  const Pulse slow_dry = pulse(sphere_impact(0.35), ModelParameters{}), slow_wet = pulse(sphere_impact(0.35), wet);
+  const Pulse fast_dry = pulse(sphere_impact(5.0), ModelParameters{}), fast_wet = pulse(sphere_impact(5.0), wet);
+  EXPECT_LT(slow_wet.impulse, 0.7 * slow_dry.impulse);  // e from 0.95 to 0.95 * 0.14
+  EXPECT_GT(fast_wet.impulse, 0.95 * fast_dry.impulse);
+}
+
+TEST(Locate, HolmCorrectionAndAgreement) {
+  std::vector<Observable> real, sim;
+  for (int i = 0; i < 10; ++i) {
+    real.push_back({"s", "o" + std::to_string(i), "N", "force", 0, 0, i == 0 ? 5.0 : 0.1 * (i % 3), 1.0, 1.0, 6});
+    sim.push_back({"s", "o" + std::to_string(i), "N", "force", 0, 0, 0.0, 0.0, 0.0, 6});
+  }
+  const Comparison c = compare(real, sim, {}, 0.05);
+  ASSERT_EQ(c.differences.size(), 10u);
+  EXPECT_EQ(c.significant, 1);  // z = 5 survives ten comparisons, z = 0.2 does not
+  EXPECT_TRUE(c.differences[0].significant);
+  EXPECT_NEAR(c.differences[0].p_adjusted, 10 * std::erfc(5 / std::sqrt(2.0)), 1e-3 * 10 * std::erfc(5 / std::sqrt(2.0)));
+  real[0].value = 2.5;  // p = 0.012 alone, 0.12 after ten comparisons
+  EXPECT_EQ(compare(real, sim, {}, 0.05).significant, 0);
+}
+
+TEST(DiagnoseConfig, BadValuesAreRefusedByName) {
+  const fs::path dir = fs::temp_directory_path() / ("vf_diag_cfg_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ifstream in(kRoot + "/config/diagnose.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string good = (dir / "good.yaml").string();
+  std::ofstream(good) << text;
+  EXPECT_NO_THROW(load_diagnose_config(good));
+  try {
+    load_diagnose_config(good, {"diagnose.mechanisms.hertz.force_exponent=[1.6, 1.0]"});
+    FAIL() << "a reversed range was accepted";
+  } catch (const vf::dem::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("force_exponent"), std::string::npos) << e.what();
+  }
+  try {
+    load_diagnose_config(good, {"diagnose.generator.population_seed=1"});
+    FAIL() << "the truth's DEM seed equal to the tool's was accepted";
+  } catch (const vf::dem::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("population_seed"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+// ---- Blind diagnoses on a reduced machine -------------------------------------------------------
+
+namespace {
+
+struct ReducedCase {
+  fs::path dir;
+  DiagnoseConfig config;
+  vf::sensor::SensorConfig sensor;
+  vf::predict::PredictorConfig predictor;
+  std::vector<RecordedSetting> settings;
+};
+
+// 1 kg of media, 0.4 s of DEM per run, two settings, two DEM runs for the tool and two others
+// (other seeds, other fills) for the truth, 3 s replay windows: a few minutes of DEM on 2 cores.
+ReducedCase& reduced() {
+  static ReducedCase c = [] {
+    ReducedCase r;
+    r.dir = fs::temp_directory_path() / ("vf_diagnose_" + std::to_string(::getpid()));
+    fs::create_directories(r.dir);
+    std::ifstream in(kRoot + "/config/experiments/diagnose_machine.yaml");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    auto replace = [&](const std::string& a, const std::string& b) {
+      const auto at = text.find(a);
+      if (at == std::string::npos) throw std::runtime_error("diagnose_machine.yaml has no '" + a + "'");
+      text.replace(at, a.size(), b);
+    };
+    replace("materials: ../", "materials: " + kRoot + "/config/");
+    replace("dem: ../", "dem: " + kRoot + "/config/");
+    replace("machine: ../", "machine: " + kRoot + "/config/");
+    replace("meshes_dir: ../../", "meshes_dir: " + kRoot + "/");
+    replace("media_file: ../", "media_file: " + kRoot + "/config/");
+    replace("workpieces_file: ../", "workpieces_file: " + kRoot + "/config/");
+    replace("media_mass: 1.5", "media_mass: 1.0");
+    replace("duration: 1.0", "duration: 0.4");
+    replace("fill_cache: ../../results/fills", "fill_cache: " + (r.dir / "fills").string());
+    const fs::path machine = r.dir / "machine.yaml";
+    std::ofstream(machine) << text;
+    r.config = load_diagnose_config(kRoot + "/config/diagnose.yaml",
+                                    {"diagnose.baseline=" + machine.string(), "diagnose.population.runs=2",
+                                     "diagnose.population.cache=" + (r.dir / "populations").string(), "diagnose.generator.population_runs=2",
+                                     "diagnose.replay.window_s=3", "diagnose.rank.uncertainty_replicates=4"});
+    r.sensor = vf::sensor::load_sensor_config(r.config.sensor_config);
+    r.predictor = vf::predict::load_predictor_config(r.config.predictor_config);
+    r.settings = {{"RS 11 G 120", "RS 11 G", 120, {}}, {"RS 11 G 160", "RS 11 G", 160, {}}};
+    return r;
+  }();
+  return c;
+}
+
+std::vector<SettingRuns> runs(const ReducedCase& c, unsigned long first_seed, int count) {
+  std::vector<SettingRuns> out;
+  for (const RecordedSetting& s : c.settings) {
+    out.emplace_back();
+    for (int k = 0; k < count; ++k)
+      out.back().push_back(dem_population({c.config.baseline, s.name, s.media, s.disc_speed_rpm,
+                                           c.config.run_stiffness_factor, first_seed + k,
+                                           (c.dir / "populations").string()},
+                                          nullptr));
+  }
+  return out;
+}
+
+// Generates recordings from `truth` and diagnoses them blind; returns the diagnosis.
+DiagnosisResult blind_case(const std::string& name, const TruthSpec& truth, GeneratedTruth& hidden) {
+  ReducedCase& c = reduced();
+  auto truth_runs = runs(c, c.config.generator.population_seed, c.config.generator.population_runs);
+  for (auto& setting : truth_runs) setting = {merge_runs(setting)};
+  const double face = truth_runs.front().front().face_width;
+  const ForwardModel truth_model(std::move(truth_runs), generator_plans(c.settings, c.config, c.sensor, face), c.sensor,
+                                 c.predictor, c.config.forward);
+  const fs::path dir = c.dir / name;
+  hidden = generate_recordings(truth_model, c.config, c.settings, truth, c.sensor, dir.string(), 7);
+  // The tool sees the recordings and the baseline, nothing else.
+  const Recordings rec = read_recordings((dir / "recordings.yaml").string());
+  const ForwardModel tool(runs(c, c.config.population_seed, c.config.population_runs), plans_of(rec), c.sensor,
+                          c.predictor, c.config.forward);
+  return diagnose(tool, load_recordings(rec, c.sensor), c.config, 1);
+}
+
+double fitted(const DiagnosisResult& r, const std::string& parameter) {
+  for (const Fit& f : r.ranking)
+    if (f.label == r.best)
+      for (const FittedValue& v : f.values)
+        if (v.name == parameter) return v.value;
+  return NAN;
+}
+
+}  // namespace
+
+// A named mechanism: concealed (the headline force matches), found first, its parameter within
+// 25 %, and the fit removes located differences.
+void expect_found(const DiagnosisResult& r, const GeneratedTruth& hidden, const std::string& mechanism,
+                  const std::string& parameter, double truth) {
+  EXPECT_NEAR(hidden.headline_force, hidden.headline_force_baseline, 0.01 * hidden.headline_force_baseline);
+  EXPECT_GT(r.before.significant, 0) << "nothing located";
+  EXPECT_EQ(r.best, mechanism);
+  EXPECT_NEAR(fitted(r, parameter), truth, 0.25 * std::abs(truth));
+  EXPECT_LT(r.after.significant, r.before.significant);
+  EXPECT_LT(r.after.chi2, r.before.chi2);
+}
+
+TEST(BlindDiagnosis, ConcealedLubricationOfTheContactsIsFound) {
+  GeneratedTruth hidden;
+  const DiagnosisResult r = blind_case("lubrication", {{{"lubrication", 0.15}}}, hidden);
+  expect_found(r, hidden, "lubrication", "lubrication_speed", 0.15);
+}
+
+TEST(BlindDiagnosis, ConcealedZeroOffsetOfTheInstrumentIsFound) {
+  GeneratedTruth hidden;
+  const DiagnosisResult r = blind_case("offset", {{{"zero_offset", -0.15}}}, hidden);
+  expect_found(r, hidden, "zero_offset", "zero_offset_n", -0.15);
+}
+
+TEST(BlindDiagnosis, NullCaseNamesNoMechanism) {
+  GeneratedTruth hidden;
+  const DiagnosisResult r = blind_case("null", {}, hidden);
+  EXPECT_EQ(r.best, "baseline");
+  fs::remove_all(reduced().dir);
+}
