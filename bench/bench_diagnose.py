@@ -67,9 +67,10 @@ def main():
     for seed in range(1, (2 if a.quick else a.nulls) + 1):
         cases.append(([], 100 + seed))
     os.makedirs(a.out, exist_ok=True)
-    print("reduced machine: %s (see config/experiments/diagnose_machine.yaml); settings %s; %d cases"
-          % ("1.5 kg of media in the 400 mm bowl, 1 s of DEM per setting, contacts replayed into 30 s windows",
-             a.settings, len(cases)), flush=True)
+    print("reduced machine: %s (config/experiments/diagnose_machine.yaml); settings %s; %d cases"
+          % ("1.5 kg of RS 11 G in the 400 mm bowl with the sensor and three B workpieces, 1 s DEM runs "
+             "(three per setting for the tool, three others merged for the truth); real windows 6 x 30 s, "
+             "simulated windows 10 s", a.settings, len(cases)), flush=True)
     rows = []
     start = time.time()
     for truth, seed in cases:
@@ -100,14 +101,16 @@ def main():
                             got = v["value"] - 1 if name == "hertz" else v["value"]
                             errors.append(abs(got - ref) / abs(ref))
         n_obs = len(report["observables"])
+        concealed = "concealed: true" in open(os.path.join(d, "truth.yaml")).read()
         rows.append({"case": label, "seed": seed, "expected": expected, "best": best, "right": best == expected,
                      "param_error": max(errors) if errors else None, "chi2_before": report["chi2_before"],
-                     "chi2_after": report["chi2_after"], "n": n_obs})
+                     "chi2_after": report["chi2_after"], "n": n_obs, "concealed": concealed})
         r = rows[-1]
-        print("%-24s seed %3d  best %-22s %s  param err %s  chi2 %.1f -> %.1f (n %d)  [%.0f s]"
+        print("%-24s seed %3d  best %-26s %s  param err %s  chi2 %.1f -> %.1f (n %d)%s  [%.0f s]"
               % (label, seed, best, "ok " if r["right"] else "MISS",
                  "%.0f %%" % (100 * r["param_error"]) if r["param_error"] is not None else "  - ",
-                 r["chi2_before"], r["chi2_after"], n_obs, time.time() - start), flush=True)
+                 r["chi2_before"], r["chi2_after"], n_obs, "" if concealed else "  NOT CONCEALED",
+                 time.time() - start), flush=True)
     json.dump(rows, open(os.path.join(a.out, "matrix.json"), "w"), indent=1)
     mech = [r for r in rows if r["expected"] != "baseline"]
     nulls = [r for r in rows if r["expected"] == "baseline"]
@@ -125,6 +128,8 @@ def main():
           % (sorted(r["chi2_before"] / r["n"] for r in mech)[len(mech) // 2] if mech else float("nan"),
              sorted(r["chi2_after"] / r["n"] for r in mech)[len(mech) // 2] if mech else float("nan")))
     print("false alarms on null cases: %d of %d (target <= 1 in 10)" % (sum(not r["right"] for r in nulls), len(nulls)))
+    print("not concealable within the ordinary parameters' ranges: %d of %d mechanism cases"
+          % (sum(not r["concealed"] for r in mech), len(mech)))
     print("wall time %.0f s" % (time.time() - start))
 
 

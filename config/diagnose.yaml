@@ -32,8 +32,10 @@ diagnose:
                                    #   (successive parabolic interpolation)
     stiffness_scale: [0.2, 5.0]    # -, range of f_k / f_k baseline (the ordinary force parameter)
     coefficient_scale: [0.5, 2.0]  # -, range of the roughness law's coefficient / 61.315
-    fit_replicates: 2              # -, whole number >= 1: simulation replicates per evaluation
-    uncertainty_replicates: 6      # -, whole number >= 2: replicates for the simulation's uncertainty
+    fit_replicates: 3              # -, whole number, a multiple of population.runs: simulation
+                                   #   replicates per evaluation (replicate r from DEM run r mod runs)
+    uncertainty_replicates: 6      # -, whole number, a multiple of population.runs, at least twice it:
+                                   #   replicates for the simulation's uncertainty
     evidence_bic: 10.0             # -, >= 0: BIC gain over the baseline needed to name a mechanism
                                    #   (10: "very strong" on the Kass-Raftery scale)
     tie_bic: 2.0                   # -, >= 0: candidates within this of the best are equally good

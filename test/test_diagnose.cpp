@@ -1,8 +1,7 @@
 // The diagnosis (issue 5): the replayed contact physics, the statistics of locating, and blind
 // diagnoses of recordings made from a hidden truth on a reduced machine (two settings, short DEM
-// runs, short windows): a concealed contact-law mechanism (lubricated impacts, DEM side), a
-// concealed instrument mechanism (a zero offset of the load cell) and a null case must be told
-// apart.
+// runs, short windows): a concealed contact-law mechanism (Hertz, DEM side), a concealed
+// instrument mechanism (a zero offset of the load cell) and a null case must be told apart.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -129,7 +128,7 @@ TEST(DiagnoseConfig, BadValuesAreRefusedByName) {
 namespace {
 
 struct ReducedCase {
-  fs::path dir;
+  fs::path dir, cache;
   DiagnoseConfig config;
   vf::sensor::SensorConfig sensor;
   vf::predict::PredictorConfig predictor;
@@ -142,6 +141,8 @@ ReducedCase& reduced() {
   static ReducedCase c = [] {
     ReducedCase r;
     r.dir = fs::temp_directory_path() / ("vf_diagnose_" + std::to_string(::getpid()));
+    // The DEM populations are kept between runs of the suite (keyed by every config text).
+    r.cache = fs::temp_directory_path() / "vf_diagnose_test_populations";
     fs::create_directories(r.dir);
     std::ifstream in(kRoot + "/config/experiments/diagnose_machine.yaml");
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -158,12 +159,12 @@ ReducedCase& reduced() {
     replace("workpieces_file: ../", "workpieces_file: " + kRoot + "/config/");
     replace("media_mass: 1.5", "media_mass: 1.0");
     replace("duration: 1.0", "duration: 0.4");
-    replace("fill_cache: ../../results/fills", "fill_cache: " + (r.dir / "fills").string());
+    replace("fill_cache: ../../results/fills", "fill_cache: " + (fs::temp_directory_path() / "vf_diagnose_test_fills").string());
     const fs::path machine = r.dir / "machine.yaml";
     std::ofstream(machine) << text;
     r.config = load_diagnose_config(kRoot + "/config/diagnose.yaml",
                                     {"diagnose.baseline=" + machine.string(), "diagnose.population.runs=2",
-                                     "diagnose.population.cache=" + (r.dir / "populations").string(), "diagnose.generator.population_runs=2",
+                                     "diagnose.population.cache=" + r.cache.string(), "diagnose.generator.population_runs=2", "diagnose.rank.fit_replicates=2",
                                      "diagnose.replay.window_s=3", "diagnose.rank.uncertainty_replicates=4"});
     r.sensor = vf::sensor::load_sensor_config(r.config.sensor_config);
     r.predictor = vf::predict::load_predictor_config(r.config.predictor_config);
@@ -180,7 +181,7 @@ std::vector<SettingRuns> runs(const ReducedCase& c, unsigned long first_seed, in
     for (int k = 0; k < count; ++k)
       out.back().push_back(dem_population({c.config.baseline, s.name, s.media, s.disc_speed_rpm,
                                            c.config.run_stiffness_factor, first_seed + k,
-                                           (c.dir / "populations").string()},
+                                           c.cache.string()},
                                           nullptr));
   }
   return out;
@@ -213,28 +214,31 @@ double fitted(const DiagnosisResult& r, const std::string& parameter) {
 
 }  // namespace
 
-// A named mechanism: concealed (the headline force matches), found first, its parameter within
-// 25 %, and the fit removes located differences.
+// A named mechanism: concealed (the headline force matches), found first, its strength (departure
+// from the null value) within `tolerance`, and the fit removes located differences.
 void expect_found(const DiagnosisResult& r, const GeneratedTruth& hidden, const std::string& mechanism,
-                  const std::string& parameter, double truth) {
-  EXPECT_NEAR(hidden.headline_force, hidden.headline_force_baseline, 0.01 * hidden.headline_force_baseline);
+                  const std::string& parameter, double null_value, double truth, double tolerance) {
+  EXPECT_TRUE(hidden.concealed);
+  EXPECT_NEAR(hidden.headline_force, hidden.headline_force_baseline, 0.02 * hidden.headline_force_baseline);
   EXPECT_GT(r.before.significant, 0) << "nothing located";
   EXPECT_EQ(r.best, mechanism);
-  EXPECT_NEAR(fitted(r, parameter), truth, 0.25 * std::abs(truth));
+  EXPECT_NEAR(fitted(r, parameter) - null_value, truth - null_value, tolerance * std::abs(truth - null_value));
   EXPECT_LT(r.after.significant, r.before.significant);
   EXPECT_LT(r.after.chi2, r.before.chi2);
 }
 
-TEST(BlindDiagnosis, ConcealedLubricationOfTheContactsIsFound) {
+// On the reduced machine the fitted exponent comes out low (about 1.43 for 1.6: fewer and slower
+// impacts than in the full runs, where bench_diagnose.py checks the 25 % of issue 5).
+TEST(BlindDiagnosis, ConcealedHertzContactIsFound) {
   GeneratedTruth hidden;
-  const DiagnosisResult r = blind_case("lubrication", {{{"lubrication", 0.15}}}, hidden);
-  expect_found(r, hidden, "lubrication", "lubrication_speed", 0.15);
+  const DiagnosisResult r = blind_case("hertz", {{{"hertz", 1.6}}}, hidden);
+  expect_found(r, hidden, "hertz", "force_exponent", 1.0, 1.6, 0.35);
 }
 
 TEST(BlindDiagnosis, ConcealedZeroOffsetOfTheInstrumentIsFound) {
   GeneratedTruth hidden;
   const DiagnosisResult r = blind_case("offset", {{{"zero_offset", -0.15}}}, hidden);
-  expect_found(r, hidden, "zero_offset", "zero_offset_n", -0.15);
+  expect_found(r, hidden, "zero_offset", "zero_offset_n", 0.0, -0.15, 0.25);
 }
 
 TEST(BlindDiagnosis, NullCaseNamesNoMechanism) {

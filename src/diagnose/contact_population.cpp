@@ -20,6 +20,7 @@ ContactPopulation merge_runs(const std::vector<ContactPopulation>& runs) {
   for (const ContactPopulation& p : runs) {
     m.sensor.insert(m.sensor.end(), p.sensor.begin(), p.sensor.end());
     m.face.insert(m.face.end(), p.face.begin(), p.face.end());
+    if (p.faces != m.faces) throw ConfigError("merge_runs: runs with different numbers of measured faces");
     m.simulated_time += p.simulated_time;
     contacts += p.contact_body_rate * p.simulated_time;
   }
@@ -32,7 +33,7 @@ void write_population(const std::string& path, const ContactPopulation& p) {
   if (!out) throw ConfigError(path + ": cannot be written");
   out << std::setprecision(17);
   out << "# vf contact population 1\nsetting," << p.setting << "\nsimulated_time_s," << p.simulated_time
-      << "\nface_width_m," << p.face_width << "\ncontact_body_rate_hz," << p.contact_body_rate
+      << "\nface_width_m," << p.face_width << "\nfaces," << p.faces << "\ncontact_body_rate_hz," << p.contact_body_rate
       << "\nstiffness_rescale," << p.stiffness_rescale << '\n';
   out << "# sensor: on_contact_body,duration_s,peak_force_N,approach_speed_m_s,stiffness_N_m,effective_mass_kg,damping_ratio\n";
   for (const SensorContact& c : p.sensor)
@@ -49,7 +50,7 @@ ContactPopulation read_population(const std::string& path) {
   ContactPopulation p;
   std::string line;
   int number = 0;
-  bool magic = false;
+  bool magic = false, has_faces = false;
   while (std::getline(in, line)) {
     ++number;
     if (line.rfind("# vf contact population 1", 0) == 0) magic = true;
@@ -62,6 +63,7 @@ ContactPopulation read_population(const std::string& path) {
       if (f[0] == "setting") p.setting = line.substr(8);
       else if (f[0] == "simulated_time_s" && f.size() == 2) p.simulated_time = std::stod(f[1]);
       else if (f[0] == "face_width_m" && f.size() == 2) p.face_width = std::stod(f[1]);
+      else if (f[0] == "faces" && f.size() == 2) p.faces = std::stoi(f[1]), has_faces = true;
       else if (f[0] == "contact_body_rate_hz" && f.size() == 2) p.contact_body_rate = std::stod(f[1]);
       else if (f[0] == "stiffness_rescale" && f.size() == 2) p.stiffness_rescale = std::stod(f[1]);
       else if (f[0] == "s" && f.size() == 8)
@@ -75,6 +77,7 @@ ContactPopulation read_population(const std::string& path) {
   }
   if (!magic) throw ConfigError(path + ": not a contact population file (no '# vf contact population 1' line)");
   if (!(p.simulated_time > 0)) throw ConfigError(path + ": simulated_time_s missing or not > 0");
+  if (!has_faces || p.faces < 1) throw ConfigError(path + ": faces missing or not >= 1 (a population of an older version)");
   return p;
 }
 

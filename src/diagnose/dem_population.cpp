@@ -1,5 +1,6 @@
 #include "virtual_finishing/diagnose/dem_population.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -66,10 +67,29 @@ double baseline_stiffness_factor(const std::string& experiment) {
   return s.stiffness_factor;
 }
 
-std::string cache_name(const PopulationRequest& r, double fk_run) {
-  std::ifstream in(r.baseline_experiment);
+// The text of the experiment and of every file it names (materials, engine, machine, media,
+// workpieces): a change to any of them is another baseline.
+std::string baseline_text(const std::string& experiment) {
   std::stringstream text;
-  text << in.rdbuf() << '|' << r.media << '|' << r.disc_speed_rpm << '|' << fk_run << '|' << r.seed;
+  auto add = [&](const std::string& file) {
+    std::ifstream in(file);
+    text << in.rdbuf() << '\x1f';
+  };
+  add(experiment);
+  const dem::YamlReader root = dem::YamlReader::open(experiment);
+  for (const char* key : {"materials", "dem"})
+    if (root.has(key)) add(dem::resolve_path(experiment, root.text(key)));
+  if (root.has("machine")) {
+    const dem::YamlReader m = root.child("machine");
+    for (const char* key : {"machine", "media_file", "workpieces_file"})
+      if (m.has(key)) add(dem::resolve_path(experiment, m.text(key)));
+  }
+  return text.str();
+}
+
+std::string cache_name(const PopulationRequest& r, double fk_run) {
+  std::stringstream text;
+  text << "population 2|" << baseline_text(r.baseline_experiment) << '|' << r.media << '|' << r.disc_speed_rpm << '|' << fk_run << '|' << r.seed;
   std::string safe = r.setting;
   for (char& c : safe)
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
@@ -121,6 +141,12 @@ ContactPopulation dem_population(const PopulationRequest& r, const std::function
   const double edge = pieces.child("workpiece").positive("cube_edge");
   for (FaceContact& f : p.face) f.x_w += 0.5 * edge;
   p.face_width = edge;
+  p.faces = 0;
+  for (const auto& piece : collector.layout.pieces) p.faces += piece.type != "sensor" ? 1 : 0;
+  if (p.faces == 0 && !p.face.empty()) p.faces = 1;
+  p.faces = std::max(1, p.faces);
+  if (!(collector.contact_body_share > 0))
+    throw dem::ConfigError(r.baseline_experiment + ": the sensor of the DEM run has no 'contact_body' region (or no sensor)");
   p.contact_body_rate = on_case * collector.contact_body_share / p.simulated_time;
   if (p.sensor.empty()) throw dem::ConfigError(r.baseline_experiment + ": the DEM run of " + r.setting +
                                                " gave no media contact on the sensor (is a sensor in machine.workpieces?)");

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <yaml-cpp/yaml.h>
+
 #include "virtual_finishing/dem/yaml_reader.hpp"
 
 namespace vf::diagnose {
@@ -59,7 +61,12 @@ DiagnoseConfig load_diagnose_config(const std::string& path, const std::vector<s
   for (const char* key : {"stiffness_scale", "coefficient_scale"}) {
     const dem::YamlReader r = rk.child(key);
     if (!r.node().IsSequence() || r.size() != 2) rk.fail(key, "must be a range [lo, hi] with 0 < lo < 1 < hi");
-    const double lo = r.node()[0].as<double>(), hi = r.node()[1].as<double>();
+    double lo = 0, hi = 0;
+    try {
+      lo = r.node()[0].as<double>(), hi = r.node()[1].as<double>();
+    } catch (const YAML::Exception&) {
+      rk.fail(key, "must be a range [lo, hi] of numbers");
+    }
     if (!(lo > 0 && lo < 1 && hi > 1)) rk.fail(key, "must be a range [lo, hi] with 0 < lo < 1 < hi");
     (std::string(key) == "stiffness_scale" ? c.rank.stiffness_scale_lo : c.rank.coefficient_scale_lo) = lo;
     (std::string(key) == "stiffness_scale" ? c.rank.stiffness_scale_hi : c.rank.coefficient_scale_hi) = hi;
@@ -69,6 +76,14 @@ DiagnoseConfig load_diagnose_config(const std::string& path, const std::vector<s
   c.rank.evidence_bic = range(rk, "evidence_bic", 0, 1e6);
   c.rank.tie_bic = range(rk, "tie_bic", 0, 1e6);
   c.rank.pair_top = whole(rk, "pair_top", 0, 100);
+  // Replicate r comes from DEM run r mod runs: every run must weigh the same.
+  if (c.rank.fit_replicates % c.population_runs != 0)
+    rk.fail("fit_replicates", "= " + std::to_string(c.rank.fit_replicates) + ": must be a multiple of population.runs = " +
+                                  std::to_string(c.population_runs));
+  if (c.rank.uncertainty_replicates % c.population_runs != 0 || c.rank.uncertainty_replicates < 2 * c.population_runs)
+    rk.fail("uncertainty_replicates", "= " + std::to_string(c.rank.uncertainty_replicates) +
+                                          ": must be a multiple of population.runs = " + std::to_string(c.population_runs) +
+                                          ", at least twice it");
 
   const dem::YamlReader lc = d.child("locate");
   lc.only_keys({"alpha", "simulation_variance_factor"});

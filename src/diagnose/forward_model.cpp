@@ -1,6 +1,7 @@
 #include "virtual_finishing/diagnose/forward_model.hpp"
 
 #include <algorithm>
+#include <exception>
 #include <stdexcept>
 
 namespace vf::diagnose {
@@ -96,14 +97,19 @@ std::vector<SettingData> ForwardModel::simulate(const ModelParameters& p, int re
         tasks.push_back({static_cast<int>(s), r, static_cast<int>(w)});
   }
   std::vector<ForceWindow> windows(tasks.size());
+  std::exception_ptr failure;  // an exception may not leave a parallel loop: kept, rethrown after
 #pragma omp parallel for schedule(dynamic, 1)
-  for (std::size_t i = 0; i < tasks.size(); ++i) {
+  for (std::size_t i = 0; i < tasks.size(); ++i) try {
     const Task& t = tasks[i];
     const double tp = plans_[t.setting].process_times_h[t.window];
     const std::uint64_t window_seed = mix(seed, t.setting, t.replicate, t.window);
     const auto counts = window_counts(t.setting, t.replicate, p, settings_.window_s, tp, window_seed, mix(seed, t.setting, t.replicate, 7777), keep_noise);
     windows[i] = {tp, settings_.window_s, t.replicate, detect_events(counts, sensor_, 0.0)};
+  } catch (...) {
+#pragma omp critical(vf_forward_failure)
+    if (!failure) failure = std::current_exception();
   }
+  if (failure) std::rethrow_exception(failure);
   for (std::size_t i = 0; i < tasks.size(); ++i) out[tasks[i].setting].windows.push_back(std::move(windows[i]));
   if (roughness)
     for (std::size_t s = 0; s < plans_.size(); ++s) {

@@ -86,6 +86,9 @@ GeneratedTruth generate_recordings(const ForwardModel& model, const DiagnoseConf
   const auto concealed = model.observe(g.params, reps, true, true, seed + 11);
   g.headline_force = headline(concealed, "peak_force_mean");
   g.headline_dra = headline(concealed, "dra");
+  // A few per cent of slack over the bisection's tolerance: the check uses other replicates' noise.
+  auto matched = [&](double a, double b) { return std::abs(a - b) <= 4 * tol * std::abs(b); };
+  g.concealed = matched(g.headline_force, g.headline_force_baseline) && matched(g.headline_dra, g.headline_dra_baseline);
 
   Recordings rec;
   rec.index = (fs::path(dir) / "recordings.yaml").string();
@@ -114,10 +117,12 @@ GeneratedTruth generate_recordings(const ForwardModel& model, const DiagnoseConf
     for (int r = 1; r <= config.generator.roughness_repetitions; ++r) {
       const auto dra = model.profile(static_cast<int>(s), 0, g.params, seed * 1000 + s * 100 + 50 + r);
       for (std::size_t i = 0; i < plan.x_w.size(); ++i) {
-        const double ra0 = model.predictor().ra0_um * (1 + config.generator.ra_noise * noise.normal());
-        // Relative scatter, and the stylus' resolution as a floor (a polished spot does not read 0).
-        const double ra1 = ra0 * (1 - dra[i] / 100.0) * (1 + config.generator.ra_noise * noise.normal()) +
-                           config.generator.ra_resolution_um * std::abs(noise.normal());
+        const double res = config.generator.ra_resolution_um;
+        const double ra0 = std::max(res, model.predictor().ra0_um * (1 + config.generator.ra_noise * noise.normal()));
+        // Relative scatter and the stylus' resolution, which is also the least it reads (a polished
+        // spot does not read 0).
+        const double ra1 = std::max(res, ra0 * (1 - dra[i] / 100.0) * (1 + config.generator.ra_noise * noise.normal()) +
+                                             res * noise.normal());
         rows.push_back({rs.name, plan.x_w[i] * 1e3, ra0, std::max(0.0, ra1), r});
       }
     }

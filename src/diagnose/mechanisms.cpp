@@ -1,5 +1,7 @@
 #include "virtual_finishing/diagnose/mechanisms.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 #include "virtual_finishing/dem/config_error.hpp"
 #include "virtual_finishing/dem/yaml_reader.hpp"
 
@@ -23,6 +25,7 @@ struct Definition {
   std::vector<std::pair<const char*, const char*>> parameters;  // name, unit
   std::vector<double ModelParameters::*> fields;
   bool forces, roughness;
+  std::vector<std::pair<double, double>> limits;  // what the model accepts for each parameter
 };
 
 const std::vector<Definition>& definitions() {
@@ -30,27 +33,27 @@ const std::vector<Definition>& definitions() {
       {"hertz",
        "Hertzian contact: the normal force grows as the overlap to the power n (1.5 for Hertz) instead of "
        "linearly, so hard impacts are shorter and sharper and soft ones longer than the linear law makes them.",
-       ActsIn::Dem, {{"force_exponent", "-"}}, {&ModelParameters::force_exponent}, true, false},
+       ActsIn::Dem, {{"force_exponent", "-"}}, {&ModelParameters::force_exponent}, true, false, {{0.5, 3.0}}},
       {"lubrication",
        "Process fluid between media and surface: the squeezed film damps slow impacts, whose restitution "
        "falls as e (1 - v_c / v_n), so slow contacts press less and fast ones are unchanged.",
-       ActsIn::Dem, {{"lubrication_speed", "m/s"}}, {&ModelParameters::lubrication_speed}, true, false},
+       ActsIn::Dem, {{"lubrication_speed", "m/s"}}, {&ModelParameters::lubrication_speed}, true, false, {{0.0, 100.0}}},
       {"media_wear",
        "Media wear: the media lose mass during the process time, so their contact forces and contact work "
        "drift down from one measurement to the next.",
-       ActsIn::Dem, {{"wear_rate", "1/h"}}, {&ModelParameters::wear_rate}, true, true},
+       ActsIn::Dem, {{"wear_rate", "1/h"}}, {&ModelParameters::wear_rate}, true, true, {{0.0, 0.25}}},
       {"zero_offset",
        "Instrument: the load cell reading is offset from zero (drift, a covered contact body), which moves the "
        "effective contact threshold, so weak contacts are lost or noise is counted.",
-       ActsIn::Instrument, {{"zero_offset_n", "N"}}, {&ModelParameters::zero_offset_n}, true, false},
+       ActsIn::Instrument, {{"zero_offset_n", "N"}}, {&ModelParameters::zero_offset_n}, true, false, {{-25.0, 25.0}}},
       {"ringing",
        "Instrument: the contact body on its load cell is damped differently than modelled, so its ringing "
        "after an impact splits hard impacts into several counted contacts (or stops doing so).",
-       ActsIn::Instrument, {{"ringing_damping", "-"}}, {&ModelParameters::ringing_damping}, true, false},
+       ActsIn::Instrument, {{"ringing_damping", "-"}}, {&ModelParameters::ringing_damping}, true, false, {{0.001, 0.999}}},
       {"fluid_abrasion",
        "Fine abraded media particles carried in the process fluid machine the surface everywhere, also where "
        "no media piece can touch it.",
-       ActsIn::Roughness, {{"fluid_removal", "-"}}, {&ModelParameters::fluid_removal}, false, true},
+       ActsIn::Roughness, {{"fluid_removal", "-"}}, {&ModelParameters::fluid_removal}, false, true, {{0.0, 0.99}}},
   };
   return d;
 }
@@ -67,8 +70,18 @@ std::vector<Mechanism> mechanism_library(const dem::YamlReader& section) {
       const std::string key = d.parameters[i].first;
       const dem::YamlReader r = m.child(key);
       if (!r.node().IsSequence() || r.size() != 2) m.fail(key, "must be a range [lo, hi]");
-      const double lo = r.node()[0].as<double>(), hi = r.node()[1].as<double>();
-      if (!(lo < hi)) m.fail(key, "range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]: lo must be < hi");
+      double lo = 0, hi = 0;
+      try {
+        lo = r.node()[0].as<double>(), hi = r.node()[1].as<double>();
+      } catch (const YAML::Exception&) {
+        m.fail(key, "must be a range [lo, hi] of numbers");
+      }
+      const std::string range = "range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+      if (!(lo < hi)) m.fail(key, range + ": lo must be < hi");
+      const auto limits = d.limits[i];
+      if (!(lo >= limits.first && hi <= limits.second))
+        m.fail(key, range + ": must lie within [" + std::to_string(limits.first) + ", " + std::to_string(limits.second) +
+                        "] (what the model can take)");
       mech.parameters.push_back({key, d.parameters[i].second, lo, hi, d.fields[i]});
     }
     out.push_back(std::move(mech));

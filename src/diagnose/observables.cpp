@@ -192,7 +192,8 @@ std::vector<Observable> observables(const SettingData& d, double interval) {
   const Profile& p = d.profile;
   if (!p.x_w.empty() && !p.dra.empty()) {
     const double x_max = *std::max_element(p.x_w.begin(), p.x_w.end());
-    for (double lo = 0.0; lo <= x_max; lo += interval) {
+    for (int k = 0; k * interval <= x_max + 1e-9; ++k) {
+      const double lo = k * interval;
       std::vector<double> rows;
       for (const auto& row : p.dra) {
         std::vector<double> v;

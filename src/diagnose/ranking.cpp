@@ -209,14 +209,15 @@ Fit Diagnoser::fit(const std::vector<const Mechanism*>& mechanisms) {
   for (const MechanismParameter* q : params) {
     const double h = 0.05 * (q->hi - q->lo);
     const double x0 = p.*(q->field);
-    const double xm = std::max(q->lo, x0 - h), xp = std::min(q->hi, x0 + h);
-    ModelParameters tm = p, tp = p;
-    tm.*(q->field) = xm;
-    tp.*(q->field) = xp;
-    const double cm = chi2_at(tm), cp = chi2_at(tp), c0 = (force ? s.force : 0) + (roughness ? s.roughness : 0);
-    // Parabola through (xm, cm), (x0, c0), (xp, cp).
-    const double d1 = (cp - c0) / (xp - x0 + 1e-300), d0 = (c0 - cm) / (x0 - xm + 1e-300);
-    const double curvature = 2.0 * (d1 - d0) / (xp - xm + 1e-300);
+    // Three points a step apart around the optimum, shifted inside the range at a bound.
+    const double centre = std::min(q->hi - h, std::max(q->lo + h, x0));
+    double xs[3] = {centre - h, centre, centre + h}, cs[3];
+    for (int i = 0; i < 3; ++i) {
+      ModelParameters t = p;
+      t.*(q->field) = xs[i];
+      cs[i] = chi2_at(t);  // the ordinary parameters refitted from the same start at every point
+    }
+    const double curvature = (cs[0] - 2.0 * cs[1] + cs[2]) / (h * h);
     const double error = curvature > 0 ? std::sqrt(2.0 / curvature) : (q->hi - q->lo);
     f.values.push_back({q->name, q->unit, x0, std::min(error, q->hi - q->lo)});
   }

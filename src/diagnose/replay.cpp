@@ -66,13 +66,13 @@ int impact_pulse(const SensorContact& c, const ModelParameters& p, const ReplayS
   double x = 0.0, xd = v, t = 0.0;
   const double t_max = 50.0 * linear_duration(m, k, zeta);
   while (t < t_max) {
-    const double x_mid = x + 0.5 * dt * xd;   // midpoint rule keeps the energy of the spring part
+    const double x_mid = x + 0.5 * dt * xd;   // leapfrog (drift, kick, drift): the spring part keeps its energy
     const double spring = big_k * std::pow(std::max(0.0, x_mid), n);
     const double local_k = n == 1.0 ? k : n * big_k * std::pow(std::max(1e-15, x_mid), n - 1.0);
     const double force = std::max(0.0, spring + 2.0 * zeta * std::sqrt(m * local_k) * xd);
     deposit(out, first, phase, t, force, dt, rate);
     xd -= force / m * dt;
-    x += xd * dt;
+    x = x_mid + 0.5 * dt * xd;
     t += dt;
     if (x <= 0.0) break;
   }
@@ -83,22 +83,35 @@ std::vector<double> replay_load(const ContactPopulation& population, const Model
                                 const ReplaySettings& s, const ReplayWindow& w, double rate, std::uint64_t seed,
                                 std::uint64_t pool_seed) {
   std::vector<double> out(static_cast<std::size_t>(std::llround(w.duration * rate)), 0.0);
-  std::vector<const SensorContact*> pool;
-  for (const SensorContact& c : population.sensor)
-    if (!lasting(c, s) || c.on_contact_body) pool.push_back(&c);
-  if (pool.empty() || !(population.contact_body_rate > 0.0)) return out;
+  // Two streams. Impacts: from anywhere on the case, at the case's rate times the contact body's
+  // share of its area (the sensor tumbles, so every face meets the flow alike). Lasting contacts:
+  // only the contact body's own, at their own rate - in a short run the case's lasting contacts
+  // are the sensor lying on one face, whose weight the contact body carries only when it faces down.
+  std::vector<const SensorContact*> impacts, lasting_here;
+  for (const SensorContact& c : population.sensor) {
+    if (!lasting(c, s)) impacts.push_back(&c);
+    else if (c.on_contact_body) lasting_here.push_back(&c);
+  }
+  if (population.sensor.empty() || !(population.contact_body_rate > 0.0)) return out;
+  const double share = population.contact_body_rate * population.simulated_time / population.sensor.size();
+  const double impact_rate = impacts.size() * share / population.simulated_time;
+  const double lasting_rate = lasting_here.size() / population.simulated_time;
+  if (!(impact_rate + lasting_rate > 0.0)) return out;
   if (pool_seed != 0) {
     dem::Random r(pool_seed);
-    std::vector<const SensorContact*> resampled(pool.size());
-    for (auto& c : resampled) c = pool[std::min(pool.size() - 1, static_cast<std::size_t>(r.uniform() * pool.size()))];
-    pool.swap(resampled);
+    for (auto* pool : {&impacts, &lasting_here}) {
+      std::vector<const SensorContact*> resampled(pool->size());
+      for (auto& c : resampled) c = (*pool)[std::min(pool->size() - 1, static_cast<std::size_t>(r.uniform() * pool->size()))];
+      pool->swap(resampled);
+    }
   }
   ModelParameters scaled = p;
   scaled.stiffness_scale *= population.stiffness_rescale;
   dem::Random r(seed);
   for (double t = 0.0;;) {
-    t += -std::log(std::max(1e-300, r.uniform())) / population.contact_body_rate;
+    t += -std::log(std::max(1e-300, r.uniform())) / (impact_rate + lasting_rate);
     if (t >= w.duration) break;
+    const auto& pool = r.uniform() * (impact_rate + lasting_rate) < impact_rate ? impacts : lasting_here;
     const SensorContact& c = *pool[std::min(pool.size() - 1, static_cast<std::size_t>(r.uniform() * pool.size()))];
     const double mass_factor = wear_mass_factor(p, w.process_time_h + t / 3600.0);
     const double x = t * rate;
@@ -158,7 +171,8 @@ std::vector<double> dra_profile(const ContactPopulation& population, const Model
     double density = 0.0;  // J/m across the face
     for (const FaceContact* c : pool)  // mirrored at both edges: no work leaks off the face
       density += c->work * (gauss(x - c->x_w) + gauss(x + c->x_w) + gauss(2 * width - x - c->x_w));
-    const double intensity = mass * density / (population.simulated_time * width);  // W/m^2
+    // W/m^2: the work on all the run's measured faces over their total area and the run's time.
+    const double intensity = mass * density / (population.simulated_time * width * population.faces);
     double dra = intensity > 0.0 ? predictor.coefficient * p.coefficient_scale * std::pow(intensity, predictor.exponent) : 0.0;
     dra = std::min(dra, predictor.max_dra_percent);
     out.push_back(100.0 * (1.0 - (1.0 - dra / 100.0) * (1.0 - p.fluid_removal)));

@@ -7,7 +7,6 @@
 
 #include "markers.hpp"
 #include "node_params.hpp"
-#include "virtual_finishing/dem/config_error.hpp"
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "diagnosis_markers");
@@ -22,7 +21,7 @@ int main(int argc, char** argv) {
     for (const std::string& f : d.findings) ROS_INFO_STREAM("diagnosis: " << f);
     ros::spin();
     return 0;
-  } catch (const vf::dem::ConfigError& e) {
+  } catch (const std::exception& e) {
     ROS_FATAL_STREAM("diagnosis_markers: " << e.what());
     return 1;
   }

@@ -3,6 +3,7 @@
 // Runs the baseline's DEM once per recorded setting (cached), compares, locates, ranks the
 // mechanism library, fits the winner and writes DIR/report.json and DIR/report.md
 // (scripts/plot_diagnosis.py draws them) and DIR/regions.yaml (the diagnosis_markers node shows it).
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
@@ -19,7 +20,15 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     if (a == "--config" && i + 1 < argc) config = argv[++i];
     else if (a == "--out" && i + 1 < argc) out = argv[++i];
-    else if (a == "--seed" && i + 1 < argc) seed = std::stoull(argv[++i]);
+    else if (a == "--seed" && i + 1 < argc) {
+      const char* text = argv[++i];
+      char* end = nullptr;
+      seed = std::strtoull(text, &end, 10);
+      if (*text == '\0' || *end != '\0') {
+        std::cerr << "vf_diagnose: --seed " << text << ": not a whole number\n";
+        return 2;
+      }
+    }
     else if (a == "--set" && i + 1 < argc) overrides.push_back(argv[++i]);
     else if (recordings.empty() && a[0] != '-') recordings = a;
     else {

@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
       name << item.substr(0, colon) << ' ' << rpm;
       settings.push_back({name.str(), item.substr(0, colon), rpm, {}});
     }
+    if (settings.empty()) throw std::invalid_argument("--settings: no setting");
     const auto sensor = vf::sensor::load_sensor_config(c.sensor_config);
     const auto predictor = vf::predict::load_predictor_config(c.predictor_config);
     auto runs = vf::tools::runs_of(c, settings, c.generator.population_seed, c.generator.population_runs);
@@ -75,7 +76,11 @@ int main(int argc, char** argv) {
     t << "  stiffness_scale: " << g.params.stiffness_scale << "      # -, concealment\n"
       << "  coefficient_scale: " << g.params.coefficient_scale << "    # -, concealment\n"
       << "  headline_force_N: [" << g.headline_force_baseline << ", " << g.headline_force << "]   # baseline, concealed\n"
-      << "  headline_dra_percent: [" << g.headline_dra_baseline << ", " << g.headline_dra << "]\n";
+      << "  headline_dra_percent: [" << g.headline_dra_baseline << ", " << g.headline_dra << "]\n"
+      << "  concealed: " << (g.concealed ? "true" : "false") << "   # headlines matched (else f_k or the coefficient hit its range)\n";
+    if (!g.concealed)
+      std::cerr << "vf_diagnose_generate: the headline figures could not be matched within the ordinary parameters' "
+                   "ranges; the effect is not concealed (truth.yaml says so)\n";
     std::cout << "recordings: " << out << "/recordings/recordings.yaml; truth: " << out << "/truth.yaml\n";
   } catch (const std::exception& e) {
     std::cerr << "vf_diagnose_generate: " << e.what() << '\n';

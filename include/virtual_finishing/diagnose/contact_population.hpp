@@ -35,6 +35,7 @@ struct ContactPopulation {
   std::vector<SensorContact> sensor;
   std::vector<FaceContact> face;
   double face_width = 0;         // m, extent of x_w (the measured face's edge)
+  int faces = 1;                 // -, measured faces the face contacts came from (workpieces in the run)
   // Contacts per second on the contact body: all contacts on the case times the contact body's
   // share of the case's area (the sensor tumbles, so every face meets the flow; counting the few
   // contacts of the 10 mm body itself would leave the rate to chance in a short run).

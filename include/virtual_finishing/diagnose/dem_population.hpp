@@ -1,7 +1,7 @@
 // The DEM stage of the diagnosis: one run of the baseline's machine experiment per setting, with
 // the force sensor and a workpiece dropped in, collecting the contact population (every media
-// contact on the sensor and on the workpiece's measured face). Runs are cached by the config,
-// the setting and the seed, so the DEM runs once per baseline.
+// contact on the sensor and on the workpieces' measured faces). Runs are cached by the
+// experiment and the files it names, the setting and the seed, so the DEM runs once per baseline.
 #pragma once
 
 #include <functional>

@@ -29,7 +29,7 @@ struct DiagnoseConfig {
   unsigned long population_seed = 1;  // machine.seed of the first DEM run of a setting
   int population_runs = 2;         // DEM runs per setting (seeds population_seed, +1, ...)
   std::string cache_dir;           // absolute ("" = no cache)
-  double process_length_min = 120; // min, default when a recording does not say
+  double process_length_min = 120; // min, process length of generated recordings
   ForwardSettings forward;
   RankSettings rank;
   double alpha = 0.05;             // family-wise significance of the located differences

@@ -26,6 +26,8 @@ struct GeneratedTruth {
   ModelParameters params;          // everything, after concealment
   double headline_force_baseline = 0, headline_force = 0;   // N, mean contact force over the settings
   double headline_dra_baseline = 0, headline_dra = 0;       // %, face-average dRa over the settings
+  bool concealed = true;           // both headlines matched within generator.conceal_tolerance (else the
+                                   //   ordinary parameter ran into its range: the effect shows in them)
 };
 
 // Writes recordings.yaml, the SD-card logs and roughness.csv into `dir` (the settings' names,
