@@ -48,9 +48,13 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
     if (f.label == "baseline") baseline = &f;
     r.evaluations += f.evaluations;
   }
-  const Fit& top = r.ranking.front();
-  const bool evidence = top.label != "baseline" && top.delta_bic >= config.rank.evidence_bic;
-  const Fit& chosen = evidence ? top : *baseline;
+  // Parsimony: a candidate with more mechanisms must beat the best one with fewer by the same
+  // evidence that naming a mechanism at all needs (the ranking is sorted by BIC).
+  const Fit* top = &r.ranking.front();
+  for (const Fit& f : r.ranking)
+    if (f.mechanisms.size() < top->mechanisms.size() && f.bic < top->bic + config.rank.evidence_bic) top = &f;
+  const bool evidence = top->label != "baseline" && top->delta_bic >= config.rank.evidence_bic;
+  const Fit& chosen = evidence ? *top : *baseline;
   r.best = chosen.label;
   r.after = compare(r.real, diagnoser.simulated(chosen.params), diagnoser.variance(), config.alpha);
 
@@ -74,8 +78,8 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
     for (const Mechanism* m : chosen.mechanisms)
       r.findings.push_back("  " + m->name + " (" + to_string(m->acts_in) + "): " + m->physics);
   } else {
-    s << "No mechanism of the library is needed: the best candidate (" << top.label << ") gains only "
-      << top.delta_bic << " in BIC over the baseline with its ordinary parameters refitted ("
+    s << "No mechanism of the library is needed: the best candidate (" << r.ranking.front().label << ") gains only "
+      << r.ranking.front().delta_bic << " in BIC over the baseline with its ordinary parameters refitted ("
       << values_of(*baseline) << "), below the evidence level " << config.rank.evidence_bic << ".";
     r.findings.push_back(s.str());
   }
