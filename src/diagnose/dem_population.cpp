@@ -143,7 +143,6 @@ ContactPopulation dem_population(const PopulationRequest& r, const std::function
   p.face_width = edge;
   p.faces = 0;
   for (const auto& piece : collector.layout.pieces) p.faces += piece.type != "sensor" ? 1 : 0;
-  if (p.faces == 0 && !p.face.empty()) p.faces = 1;
   p.faces = std::max(1, p.faces);
   if (!(collector.contact_body_share > 0))
     throw dem::ConfigError(r.baseline_experiment + ": the sensor of the DEM run has no 'contact_body' region (or no sensor)");

@@ -150,12 +150,6 @@ Fit Diagnoser::fit_baseline() {
   return f;
 }
 
-// chi^2 of the evaluated parts at p (mechanism values set), ordinary parameters refitted.
-double Diagnoser::profile_chi2(ModelParameters& p, bool force, bool roughness) {
-  Score s;
-  return fit_ordinary(p, force, roughness, s);
-}
-
 Fit Diagnoser::fit(const std::vector<const Mechanism*>& mechanisms) {
   const Fit base = fit_baseline();
   const int before = evaluations_;
@@ -171,7 +165,11 @@ Fit Diagnoser::fit(const std::vector<const Mechanism*>& mechanisms) {
   }
   // The part a candidate leaves alone keeps the baseline's fit.
   ModelParameters p = base.params;
-  auto chi2_at = [&](ModelParameters q) { return profile_chi2(q, force, roughness); };
+  // chi^2 of the evaluated parts at q (mechanism values set), ordinary parameters refitted.
+  auto chi2_at = [&](ModelParameters q) {
+    Score s;
+    return fit_ordinary(q, force, roughness, s);
+  };
 
   // Coordinate-wise bracketing: grid, then golden steps around the best grid point; twice round
   // for more than one parameter.

@@ -25,21 +25,11 @@ const SensorConfig& checked(const SensorConfig& c) {
 
 }  // namespace
 
-FrontEnd::FrontEnd(const SensorConfig& c)
-    : newton_per_count_(vf::sensor::newton_per_count(checked(c))),
-      full_scale_(static_cast<std::uint16_t>(vf::sensor::full_scale_count(c))),
-      oscillation_scale_(0.0),
-      noise_rms_(c.noise_rms_n),
-      resonator_(c.oscillation_frequency_hz, c.oscillation_damping_ratio, c.sample_rate_hz),
-      oscillation_random_(c.seed),
-      noise_random_(other_stream(c.seed)) {
-  if (c.oscillation_rms_n > 0) {
-    const double z0 = oscillation_random_.normal(), z1 = oscillation_random_.normal();
-    start_stationary(c.oscillation_rms_n, z0, z1);
-  }
-}
+FrontEnd::FrontEnd(const SensorConfig& c) : FrontEnd(c, nullptr) {}
 
-FrontEnd::FrontEnd(const SensorConfig& c, const NoiseTape& tape)
+FrontEnd::FrontEnd(const SensorConfig& c, const NoiseTape& tape) : FrontEnd(c, &tape) {}
+
+FrontEnd::FrontEnd(const SensorConfig& c, const NoiseTape* tape)
     : newton_per_count_(vf::sensor::newton_per_count(checked(c))),
       full_scale_(static_cast<std::uint16_t>(vf::sensor::full_scale_count(c))),
       oscillation_scale_(0.0),
@@ -47,8 +37,14 @@ FrontEnd::FrontEnd(const SensorConfig& c, const NoiseTape& tape)
       resonator_(c.oscillation_frequency_hz, c.oscillation_damping_ratio, c.sample_rate_hz),
       oscillation_random_(c.seed),
       noise_random_(other_stream(c.seed)),
-      tape_(&tape) {
-  if (c.oscillation_rms_n > 0) start_stationary(c.oscillation_rms_n, tape.start[0], tape.start[1]);
+      tape_(tape) {
+  if (c.oscillation_rms_n <= 0) return;
+  if (tape_) {
+    start_stationary(c.oscillation_rms_n, tape_->start[0], tape_->start[1]);
+  } else {
+    const double z0 = oscillation_random_.normal(), z1 = oscillation_random_.normal();
+    start_stationary(c.oscillation_rms_n, z0, z1);
+  }
 }
 
 // Starts in the stationary state: x0 = s L z, L the Cholesky factor of the covariance P.

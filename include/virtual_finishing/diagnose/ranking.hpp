@@ -75,7 +75,6 @@ class Diagnoser {
   };
   Score evaluate(const ModelParameters& p, bool force, bool roughness);
   double fit_ordinary(ModelParameters& p, bool force, bool roughness, Score& s);
-  double profile_chi2(ModelParameters& p, bool force, bool roughness);
 
   const ForwardModel& model_;
   std::vector<Observable> real_;

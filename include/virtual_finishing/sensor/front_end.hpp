@@ -75,6 +75,7 @@ class FrontEnd {
   vf::dem::Random oscillation_random_, noise_random_;
   const NoiseTape* tape_ = nullptr;
   std::size_t tape_next_ = 0;
+  FrontEnd(const SensorConfig& c, const NoiseTape* tape);  // both public constructors
   void start_stationary(double rms, double z0, double z1);
 };
 
