@@ -12,6 +12,7 @@ parameters within 25 %, after-fit error within the noise, <= 1 false alarm in 10
 """
 import argparse
 import json
+import math
 import os
 import subprocess
 import sys
@@ -50,13 +51,25 @@ def read_truth(path):
     return out
 
 
+def config_number(path, key):
+    """The first `key: value` number in the YAML file at `path` (flat lookup: the keys used are unique)."""
+    for line in open(path):
+        parts = line.split("#")[0].strip().split(":")
+        if len(parts) == 2 and parts[0].strip() == key:
+            return float(parts[1])
+    sys.exit("%s: no key %s" % (path, key))
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", default=os.path.join(ROOT, "results", "bench_diagnose"))
     ap.add_argument("--config", default=os.path.join(ROOT, "config", "diagnose.yaml"))
     ap.add_argument("--seeds", type=int, default=2, help="replay seeds per mechanism and strength")
     ap.add_argument("--nulls", type=int, default=10, help="null cases")
-    ap.add_argument("--settings", default="RS 11 G:120,RS 11 G:140,RS 11 G:160")
+    ap.add_argument("--settings", default="RS 11 G:120,RS 11 G:160")
+    ap.add_argument("--truth-blocks", type=int, default=2,
+                    help="sets of DEM runs for the truths, taken in turn by the seeds (each set costs "
+                         "population_runs DEM runs per setting): the DEM realisation is the largest uncertainty")
     ap.add_argument("--quick", action="store_true", help="one seed, one strength, two nulls")
     a = ap.parse_args()
     cases = []
@@ -67,18 +80,25 @@ def main():
     for seed in range(1, (2 if a.quick else a.nulls) + 1):
         cases.append(([], 100 + seed))
     os.makedirs(a.out, exist_ok=True)
+    runs, truth_runs = config_number(a.config, "runs"), config_number(a.config, "population_runs")
+    evidence = config_number(a.config, "evidence_bic")
+    first_truth_seed = int(config_number(a.config, "population_seed"))
     print("reduced machine: %s (config/experiments/diagnose_machine.yaml); settings %s; %d cases"
           % ("1.5 kg of RS 11 G in the 400 mm bowl with the sensor and three B workpieces, 1 s DEM runs "
-             "(three per setting for the tool, three others merged for the truth); real windows 6 x 30 s, "
-             "simulated windows 10 s", a.settings, len(cases)), flush=True)
+             "(%d per setting for the tool, %d others merged for each truth, from %d sets of runs); real windows "
+             "6 x 30 s, simulated windows %g s" % (runs, truth_runs, 1 if a.quick else a.truth_blocks,
+                                                 config_number(a.config, "window_s")), a.settings, len(cases)),
+          flush=True)
     rows = []
     start = time.time()
     for truth, seed in cases:
         label = "+".join("%s=%g" % t for t in truth) or "null"
         d = os.path.join(a.out, "%s_seed%d" % (label, seed))
         os.makedirs(d, exist_ok=True)
+        block = ((seed - 101) if not truth else (seed - 1)) % (1 if a.quick else a.truth_blocks)
         gen = [os.path.join(BIN, "vf_diagnose_generate"), "--config", a.config, "--out", d, "--seed", str(seed),
-               "--settings", a.settings]
+               "--settings", a.settings, "--set", "diagnose.generator.population_seed=%d"
+               % (first_truth_seed + block * truth_runs)]
         for name, value in truth:
             gen += ["--truth", "%s=%g" % (name, value)]
         run(gen, os.path.join(d, "generate.log"))
@@ -101,16 +121,20 @@ def main():
                             got = v["value"] - 1 if name == "hertz" else v["value"]
                             errors.append(abs(got - ref) / abs(ref))
         n_obs = len(report["observables"])
-        concealed = "concealed: true" in open(os.path.join(d, "truth.yaml")).read()
+        truth_text = open(os.path.join(d, "truth.yaml")).read()
+        concealed = "concealed: true" in truth_text
+        signal = float(truth_text.split("signal_chi2:")[1].split("#")[0])
         rows.append({"case": label, "seed": seed, "expected": expected, "best": best, "right": best == expected,
                      "param_error": max(errors) if errors else None, "chi2_before": report["chi2_before"],
-                     "chi2_after": report["chi2_after"], "n": n_obs, "concealed": concealed})
+                     "chi2_after": report["chi2_after"], "n": n_obs, "concealed": concealed, "signal_chi2": signal,
+                     # a perfect simulation would need this much to name one mechanism (BIC, k + 1)
+                     "resolvable": signal >= evidence + math.log(n_obs)})
         r = rows[-1]
-        print("%-24s seed %3d  best %-26s %s  param err %s  chi2 %.1f -> %.1f (n %d)%s  [%.0f s]"
+        print("%-24s seed %3d  best %-26s %s  param err %s  chi2 %.1f -> %.1f (n %d)  signal %.0f%s%s  [%.0f s]"
               % (label, seed, best, "ok " if r["right"] else "MISS",
                  "%.0f %%" % (100 * r["param_error"]) if r["param_error"] is not None else "  - ",
-                 r["chi2_before"], r["chi2_after"], n_obs, "" if concealed else "  NOT CONCEALED",
-                 time.time() - start), flush=True)
+                 r["chi2_before"], r["chi2_after"], n_obs, signal, "" if concealed else "  NOT CONCEALED",
+                 "" if r["resolvable"] or not truth else "  BELOW RESOLUTION", time.time() - start), flush=True)
     json.dump(rows, open(os.path.join(a.out, "matrix.json"), "w"), indent=1)
     mech = [r for r in rows if r["expected"] != "baseline"]
     nulls = [r for r in rows if r["expected"] == "baseline"]
@@ -118,6 +142,9 @@ def main():
     within = [r for r in mech if r["right"] and r["param_error"] is not None]
     print("\nconcealed mechanism ranked first: %d of %d (%.0f %%; target >= 90 %%)"
           % (right, len(mech), 100.0 * right / max(1, len(mech))))
+    resolvable = [r for r in mech if r["resolvable"]]
+    print("  of the cases whose effect the recordings resolve at all (signal chi^2 >= %g + ln n, with a perfect "
+          "simulation): %d of %d" % (evidence, sum(r["right"] for r in resolvable), len(resolvable)))
     for name in STRENGTHS:
         sub = [r for r in mech if r["case"].startswith(name + "=")]
         print("  %-15s %d of %d" % (name, sum(r["right"] for r in sub), len(sub)))

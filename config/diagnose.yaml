@@ -12,7 +12,7 @@ diagnose:
                                    #   presses media half their size into the disc; pulses are
                                    #   replayed at the baseline's f_k (dem.yaml)
     seed: 1                        # -, whole number: machine.seed of the tool's first DEM run
-    runs: 3                        # -, whole number >= 1: DEM runs per setting (seeds seed, seed + 1,
+    runs: 4                        # -, whole number >= 1: DEM runs per setting (seeds seed, seed + 1,
                                    #   ...): where a tumbling sensor goes in a short run is chance, and
                                    #   the spread between runs is part of the simulation's uncertainty
     cache: ../results/populations  # folder for the populations ("" = none), relative to this file
@@ -25,6 +25,10 @@ diagnose:
     kernel_m: 0.0015               # m, [1e-5, 0.01]: width of the I_c kernel across the face (ours:
                                    #   a short run has tens of face contacts)
     interval_m: 0.002              # m, [1e-4, 0.02]: analysis interval of the dRa profile
+    peak_bands_n: [0.5, 1.5, 4, 10, 25]  # N, increasing, > 0: edges of the peak-force bands in which
+                                   #   impulse / peak (the pulse's effective length) is compared (ours)
+    impact_max_s: 0.001            # s, [1e-5, 1]: events up to this long count as impacts in those
+                                   #   bands; longer ones are media pressed by the bed (ours)
   rank:                            # explain and model: candidates fitted by a bracketing search
     grid_points: 5                 # -, whole number in [3, 100]: coarse grid over a parameter's range
     refine_steps: 5                # -, whole number in [0, 100]: golden-section steps after it
@@ -32,9 +36,9 @@ diagnose:
                                    #   (successive parabolic interpolation)
     stiffness_scale: [0.2, 5.0]    # -, range of f_k / f_k baseline (the ordinary force parameter)
     coefficient_scale: [0.5, 2.0]  # -, range of the roughness law's coefficient / 61.315
-    fit_replicates: 3              # -, whole number, a multiple of population.runs: simulation
+    fit_replicates: 4              # -, whole number, a multiple of population.runs: simulation
                                    #   replicates per evaluation (replicate r from DEM run r mod runs)
-    uncertainty_replicates: 6      # -, whole number, a multiple of population.runs, at least twice it:
+    uncertainty_replicates: 8      # -, whole number, a multiple of population.runs, at least twice it:
                                    #   replicates for the simulation's uncertainty
     evidence_bic: 10.0             # -, >= 0: BIC gain over the baseline needed to name a mechanism
                                    #   (10: "very strong" on the Kass-Raftery scale)
@@ -65,6 +69,6 @@ diagnose:
     roughness_step_m: 0.001        # m: between Ra readings across the face (issue 5: 1 mm)
     population_seed: 100           # -, whole number: machine.seed of the truth's first DEM run; its
                                    #   seeds must not overlap the tool's (population.seed, runs)
-    population_runs: 3             # -, whole number >= 1: DEM runs merged into the truth's population
+    population_runs: 4             # -, whole number >= 1: DEM runs merged into the truth's population
                                    #   (real data come from a long process, not from one short run)
     conceal_tolerance: 0.005       # -, relative match of the headline figures after concealment

@@ -45,12 +45,27 @@ DiagnoseConfig load_diagnose_config(const std::string& path, const std::vector<s
   c.cache_dir = pop.text("cache").empty() ? "" : dem::resolve_path(path, pop.text("cache"));
 
   const dem::YamlReader rp = d.child("replay");
-  rp.only_keys({"window_s", "enduring_factor", "steps_per_impact", "kernel_m", "interval_m"});
+  rp.only_keys({"window_s", "enduring_factor", "steps_per_impact", "kernel_m", "interval_m", "peak_bands_n",
+                "impact_max_s"});
   c.forward.window_s = range(rp, "window_s", 0.01, 3600);
   c.forward.replay.enduring_factor = range(rp, "enduring_factor", 1, 1000);
   c.forward.replay.steps_per_impact = whole(rp, "steps_per_impact", 10, 10000);
   c.forward.kernel = range(rp, "kernel_m", 1e-5, 0.01);
-  c.forward.interval = range(rp, "interval_m", 1e-4, 0.02);
+  c.forward.analysis.interval = range(rp, "interval_m", 1e-4, 0.02);
+  c.forward.analysis.impact_max_duration = range(rp, "impact_max_s", 1e-5, 1);
+  {
+    const dem::YamlReader bands = rp.child("peak_bands_n");
+    const std::string rule = "must be a list of at least two increasing forces > 0 (N)";
+    if (!bands.node().IsSequence() || bands.size() < 2) rp.fail("peak_bands_n", rule);
+    c.forward.analysis.peak_bands.clear();
+    try {
+      for (std::size_t i = 0; i < bands.size(); ++i) c.forward.analysis.peak_bands.push_back(bands.node()[i].as<double>());
+    } catch (const YAML::Exception&) {
+      rp.fail("peak_bands_n", rule);
+    }
+    for (std::size_t i = 0; i < c.forward.analysis.peak_bands.size(); ++i)
+      if (!(c.forward.analysis.peak_bands[i] > (i ? c.forward.analysis.peak_bands[i - 1] : 0.0))) rp.fail("peak_bands_n", rule);
+  }
 
   const dem::YamlReader rk = d.child("rank");
   rk.only_keys({"grid_points", "refine_steps", "nuisance_steps", "stiffness_scale", "coefficient_scale", "fit_replicates",

@@ -22,6 +22,23 @@ std::string describe(const Difference& d) {
   return s.str();
 }
 
+// What the comparison says: agreement, or the differences beyond the uncertainty, most certain first.
+std::vector<std::string> located_findings(const Comparison& c, double alpha) {
+  std::vector<std::string> out;
+  if (c.significant == 0) {
+    out.push_back("Agreement: no observable differs beyond its uncertainty (family-wise alpha " + std::to_string(alpha).substr(0, 5) + ").");
+    return out;
+  }
+  out.push_back(std::to_string(c.significant) + " of " + std::to_string(c.differences.size()) +
+                " observables differ beyond their uncertainty (Holm-corrected):");
+  std::vector<const Difference*> sig;
+  for (const Difference& d : c.differences)
+    if (d.significant) sig.push_back(&d);
+  std::sort(sig.begin(), sig.end(), [](const Difference* a, const Difference* b) { return a->p < b->p; });
+  for (std::size_t i = 0; i < sig.size() && i < 12; ++i) out.push_back("  " + describe(*sig[i]));
+  return out;
+}
+
 std::string values_of(const Fit& f) {
   std::ostringstream s;
   s.precision(4);
@@ -34,14 +51,20 @@ std::string values_of(const Fit& f) {
 }  // namespace
 
 DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingData>& real, const DiagnoseConfig& config,
-                         std::uint64_t seed, std::function<void(const std::string&)> log) {
+                         std::uint64_t seed, std::function<void(const std::string&)> log, bool explain) {
   DiagnosisResult r;
   for (const SettingData& d : real) {
-    auto o = observables(d, model.settings().interval);
+    auto o = observables(d, model.settings().analysis);
     r.real.insert(r.real.end(), o.begin(), o.end());
   }
   Diagnoser diagnoser(model, r.real, config.rank, seed, std::move(log));
   r.before = compare(r.real, diagnoser.simulated(model.baseline()), diagnoser.variance(), config.alpha);
+  r.findings = located_findings(r.before, config.alpha);
+  if (!explain) {
+    r.best = "baseline";
+    r.after = r.before;
+    return r;
+  }
   r.ranking = diagnoser.rank(config.mechanisms);
   const Fit* baseline = nullptr;
   for (const Fit& f : r.ranking) {
@@ -60,17 +83,6 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
 
   std::ostringstream s;
   s.precision(3);
-  if (r.before.significant == 0) r.findings.push_back("Agreement: no observable differs beyond its uncertainty (family-wise alpha " +
-                                                       std::to_string(config.alpha).substr(0, 5) + ").");
-  else {
-    r.findings.push_back(std::to_string(r.before.significant) + " of " + std::to_string(r.before.differences.size()) +
-                         " observables differ beyond their uncertainty (Holm-corrected):");
-    std::vector<const Difference*> sig;
-    for (const Difference& d : r.before.differences)
-      if (d.significant) sig.push_back(&d);
-    std::sort(sig.begin(), sig.end(), [](const Difference* a, const Difference* b) { return a->p < b->p; });
-    for (std::size_t i = 0; i < sig.size() && i < 12; ++i) r.findings.push_back("  " + describe(*sig[i]));
-  }
   if (evidence) {
     s << "Best explanation: " << chosen.label << " (BIC better than the baseline by " << chosen.delta_bic
       << "), fitted " << values_of(chosen) << ".";

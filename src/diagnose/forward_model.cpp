@@ -37,6 +37,7 @@ ForwardModel::ForwardModel(std::vector<SettingRuns> runs, std::vector<SettingPla
   if (runs_.size() != plans_.size()) throw std::invalid_argument("ForwardModel: one set of DEM runs per setting");
   for (const SettingRuns& r : runs_)
     if (r.empty()) throw std::invalid_argument("ForwardModel: a setting without a DEM run");
+  for (const SettingRuns& r : runs_) pooled_.push_back(merge_runs(r));
   if (!(settings_.replay.reference_speed > 0)) settings_.replay.reference_speed = median_approach_speed(runs_);
 }
 
@@ -81,6 +82,11 @@ std::vector<double> ForwardModel::profile(int setting, int run, const ModelParam
   return dra_profile(runs_[setting][run % runs_[setting].size()], p, predictor_, plan.x_w, settings_.kernel, plan.process_length_h, pool_seed);
 }
 
+std::vector<double> ForwardModel::expected_profile(int setting, const ModelParameters& p) const {
+  const SettingPlan& plan = plans_[setting];
+  return dra_profile(pooled_[setting], p, predictor_, plan.x_w, settings_.kernel, plan.process_length_h, 0);
+}
+
 std::vector<SettingData> ForwardModel::simulate(const ModelParameters& p, int replicates, bool force, bool roughness,
                                                 std::uint64_t seed, bool keep_noise) const {
   std::vector<SettingData> out(plans_.size());
@@ -116,6 +122,7 @@ std::vector<SettingData> ForwardModel::simulate(const ModelParameters& p, int re
       if (plans_[s].x_w.empty()) continue;
       out[s].profile.x_w = plans_[s].x_w;
       out[s].profile.replicates = true;
+      out[s].profile.expected = expected_profile(static_cast<int>(s), p);
       for (int r = 0; r < replicates; ++r) out[s].profile.dra.push_back(profile(static_cast<int>(s), r, p, mix(seed, s, r, 7777)));
     }
   return out;
@@ -125,7 +132,7 @@ std::vector<Observable> ForwardModel::observe(const ModelParameters& p, int repl
                                               std::uint64_t seed, bool keep_noise) const {
   std::vector<Observable> out;
   for (const SettingData& d : simulate(p, replicates, force, roughness, seed, keep_noise)) {
-    auto o = observables(d, settings_.interval);
+    auto o = observables(d, settings_.analysis);
     out.insert(out.end(), o.begin(), o.end());
   }
   return out;

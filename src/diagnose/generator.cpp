@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <map>
 
 #include "virtual_finishing/dem/random.hpp"
 #include "virtual_finishing/sensor/sd_log.hpp"
@@ -113,9 +114,10 @@ GeneratedTruth generate_recordings(const ForwardModel& model, const DiagnoseConf
       rs.force_logs.push_back({file, plan.process_times_h[k] * 60.0});
     }
     rec.settings.push_back(rs);
-    // Each repetition is another workpiece: its own draw of the face contacts, and reading scatter.
+    // Each repetition is another workpiece after the whole process: the process's I_c (all the
+    // truth's DEM runs together), read with the instrument's scatter.
+    const auto dra = model.expected_profile(static_cast<int>(s), g.params);
     for (int r = 1; r <= config.generator.roughness_repetitions; ++r) {
-      const auto dra = model.profile(static_cast<int>(s), 0, g.params, seed * 1000 + s * 100 + 50 + r);
       for (std::size_t i = 0; i < plan.x_w.size(); ++i) {
         const double res = config.generator.ra_resolution_um;
         const double ra0 = std::max(res, model.predictor().ra0_um * (1 + config.generator.ra_noise * noise.normal()));
@@ -129,6 +131,17 @@ GeneratedTruth generate_recordings(const ForwardModel& model, const DiagnoseConf
   }
   write_roughness_csv((fs::path(dir) / rec.roughness_csv).string(), rows);
   write_recordings(rec);
+
+  std::map<std::string, const Observable*> expected_base;
+  for (const Observable& o : base) expected_base[o.key()] = &o;
+  std::map<std::string, const Observable*> expected_truth;
+  for (const Observable& o : concealed) expected_truth[o.key()] = &o;
+  for (const SettingData& d : load_recordings(read_recordings(rec.index), sensor))
+    for (const Observable& real : observables(d, model.settings().analysis)) {
+      const auto b = expected_base.find(real.key()), t = expected_truth.find(real.key());
+      if (b == expected_base.end() || t == expected_truth.end() || !(real.se > 0)) continue;
+      g.signal_chi2 += std::pow((t->second->value - b->second->value) / real.se, 2);
+    }
   return g;
 }
 

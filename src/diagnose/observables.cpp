@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <sstream>
 
 namespace vf::diagnose {
 
@@ -26,6 +27,7 @@ struct Statistic {
   const char* name;
   const char* unit;
   std::function<double(const ForceWindow&)> of;
+  std::string label = {};  // name made at run time (the bands), else empty
 };
 
 std::vector<double> field(const ForceWindow& w, double sensor::SensorEvent::*f, double scale) {
@@ -74,6 +76,24 @@ double follow_up_fraction(const ForceWindow& w, double gap) {
     n += w.events[i].start_time - (a.start_time + a.duration) < gap ? 1 : 0;
   }
   return static_cast<double>(n) / (w.events.size() - 1);
+}
+
+// Median impulse / peak (ms) of the impacts (events up to `longest` s) with peaks in [lo, hi) N;
+// NaN when the window has fewer than five. For a half-sine pulse it is 2/pi of its length: a
+// linear contact law gives the same in every band, a stiffening one shorter pulses in the strong
+// bands. Media pressed by the bed (the sensor's weight, ms long) would set the median of the band
+// of that weight by how often a run saw them, so they are left out.
+double impulse_over_peak(const ForceWindow& w, double lo, double hi, double longest) {
+  std::vector<double> v;
+  for (const auto& e : w.events)
+    if (e.peak_force >= lo && e.peak_force < hi && e.duration <= longest) v.push_back(1e3 * e.impulse / e.peak_force);
+  return v.size() >= 5 ? quantile(v, 0.5) : NAN;
+}
+
+std::string band_name(double lo, double hi) {
+  std::ostringstream s;
+  s << "impulse_over_peak_" << lo << "_" << hi << "N";
+  return s.str();
 }
 
 // Peak-force quantile over the median: the shape of the distribution, free of its scale (which
@@ -144,7 +164,9 @@ double simulation_se(const std::vector<double>& replicate_values, int runs) {
 
 }  // namespace
 
-std::vector<Observable> observables(const SettingData& d, double interval) {
+std::vector<Observable> observables(const SettingData& d, const Analysis& analysis) {
+  const std::vector<double>& peak_bands = analysis.peak_bands;
+  const double interval = analysis.interval;
   std::vector<Observable> out;
   // Group windows: each real window alone, simulation windows by replicate.
   std::map<int, std::vector<const ForceWindow*>> groups;
@@ -152,15 +174,25 @@ std::vector<Observable> observables(const SettingData& d, double interval) {
   for (const ForceWindow& w : d.windows) groups[w.replicate >= 0 ? w.replicate : next_real++].push_back(&w);
   const bool replicates = !d.windows.empty() && d.windows.front().replicate >= 0;
   if (!d.windows.empty()) {
-    for (const Statistic& s : statistics()) {
+    std::vector<Statistic> stats = statistics();
+    for (std::size_t b = 0; b + 1 < peak_bands.size(); ++b) {
+      const double lo = peak_bands[b], hi = peak_bands[b + 1], longest = analysis.impact_max_duration;
+      stats.push_back({"", "ms", [=](const ForceWindow& w) { return impulse_over_peak(w, lo, hi, longest); }});
+      stats.back().label = band_name(lo, hi);
+    }
+    for (const Statistic& s : stats) {
       std::vector<double> group_means, single;
       for (const auto& [id, ws] : groups) {
-        std::vector<double> v;
-        for (const ForceWindow* w : ws) v.push_back(s.of(*w));
+        std::vector<double> v;  // windows without a value (too few events in a band) are left out
+        for (const ForceWindow* w : ws)
+          if (const double x = s.of(*w); std::isfinite(x)) v.push_back(x);
+        if (v.empty()) continue;
         group_means.push_back(mean(v));
         single.insert(single.end(), v.begin(), v.end());
       }
-      Observable o{d.setting, s.name, s.unit, "force", 0, 0, mean(group_means), 0, sd(single), static_cast<int>(group_means.size())};
+      // A replicate without a value would leave the runs unequally weighted: no observable.
+      if (group_means.empty() || (replicates && group_means.size() != groups.size())) continue;
+      Observable o{d.setting, s.label.empty() ? s.name : s.label, s.unit, "force", 0, 0, mean(group_means), 0, sd(single), static_cast<int>(group_means.size())};
       o.se = replicates ? simulation_se(group_means, d.dem_runs) : o.spread / std::sqrt(std::max(1, o.n));
       out.push_back(o);
     }
@@ -194,15 +226,20 @@ std::vector<Observable> observables(const SettingData& d, double interval) {
     const double x_max = *std::max_element(p.x_w.begin(), p.x_w.end());
     for (int k = 0; k * interval <= x_max + 1e-9; ++k) {
       const double lo = k * interval;
-      std::vector<double> rows;
-      for (const auto& row : p.dra) {
+      auto in_interval = [&](const std::vector<double>& row) {
         std::vector<double> v;
         for (std::size_t i = 0; i < p.x_w.size(); ++i)
           if (p.x_w[i] >= lo - 1e-9 && p.x_w[i] < lo + interval - 1e-9) v.push_back(row[i]);
+        return v;
+      };
+      std::vector<double> rows;
+      for (const auto& row : p.dra) {
+        const std::vector<double> v = in_interval(row);
         if (!v.empty()) rows.push_back(mean(v));
       }
       if (rows.empty()) continue;
-      Observable o{d.setting, "dra", "%", "roughness", lo, lo + interval, mean(rows), 0, sd(rows), static_cast<int>(rows.size())};
+      const double value = p.expected.empty() ? mean(rows) : mean(in_interval(p.expected));
+      Observable o{d.setting, "dra", "%", "roughness", lo, lo + interval, value, 0, sd(rows), static_cast<int>(rows.size())};
       o.se = p.replicates ? simulation_se(rows, d.dem_runs) : o.spread / std::sqrt(std::max(1, o.n));
       out.push_back(o);
     }

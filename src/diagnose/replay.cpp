@@ -83,19 +83,16 @@ std::vector<double> replay_load(const ContactPopulation& population, const Model
                                 const ReplaySettings& s, const ReplayWindow& w, double rate, std::uint64_t seed,
                                 std::uint64_t pool_seed) {
   std::vector<double> out(static_cast<std::size_t>(std::llround(w.duration * rate)), 0.0);
-  // Two streams. Impacts: from anywhere on the case, at the case's rate times the contact body's
-  // share of its area (the sensor tumbles, so every face meets the flow alike). Lasting contacts:
-  // only the contact body's own, at their own rate - in a short run the case's lasting contacts
-  // are the sensor lying on one face, whose weight the contact body carries only when it faces down.
+  // Two streams, impacts and lasting contacts, both from anywhere on the case at the case's rate
+  // times the contact body's share of its area: the sensor tumbles, so over a measurement every
+  // face meets the flow and lies on the bed alike. The contact body's own few contacts would leave
+  // to chance whether a short run saw it pressed by the bed (0 or 70 lasting contacts a second).
   std::vector<const SensorContact*> impacts, lasting_here;
-  for (const SensorContact& c : population.sensor) {
-    if (!lasting(c, s)) impacts.push_back(&c);
-    else if (c.on_contact_body) lasting_here.push_back(&c);
-  }
+  for (const SensorContact& c : population.sensor) (lasting(c, s) ? lasting_here : impacts).push_back(&c);
   if (population.sensor.empty() || !(population.contact_body_rate > 0.0)) return out;
   const double share = population.contact_body_rate * population.simulated_time / population.sensor.size();
   const double impact_rate = impacts.size() * share / population.simulated_time;
-  const double lasting_rate = lasting_here.size() / population.simulated_time;
+  const double lasting_rate = lasting_here.size() * share / population.simulated_time;
   if (!(impact_rate + lasting_rate > 0.0)) return out;
   if (pool_seed != 0) {
     dem::Random r(pool_seed);

@@ -1,8 +1,9 @@
 // vf_diagnose: where, why and what to change when recordings disagree with the simulation.
-//   vf_diagnose RECORDINGS.yaml [--config FILE] [--out DIR] [--seed N] [--set key=value ...]
+//   vf_diagnose RECORDINGS.yaml [--config FILE] [--out DIR] [--seed N] [--compare-only] [--set key=value ...]
 // Runs the baseline's DEM once per recorded setting (cached), compares, locates, ranks the
 // mechanism library, fits the winner and writes DIR/report.json and DIR/report.md
 // (scripts/plot_diagnosis.py draws them) and DIR/regions.yaml (the diagnosis_markers node shows it).
+// --compare-only stops after compare and locate (seconds instead of minutes: no candidate is fitted).
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -16,6 +17,7 @@ int main(int argc, char** argv) {
   std::string recordings, out, config = VF_CONFIG_DIR "/diagnose.yaml";
   std::uint64_t seed = 1;
   std::vector<std::string> overrides;
+  bool explain = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--config" && i + 1 < argc) config = argv[++i];
@@ -29,15 +31,16 @@ int main(int argc, char** argv) {
         return 2;
       }
     }
+    else if (a == "--compare-only") explain = false;
     else if (a == "--set" && i + 1 < argc) overrides.push_back(argv[++i]);
     else if (recordings.empty() && a[0] != '-') recordings = a;
     else {
-      std::cerr << "usage: vf_diagnose RECORDINGS.yaml [--config FILE] [--out DIR] [--seed N] [--set key=value ...]\n";
+      std::cerr << "usage: vf_diagnose RECORDINGS.yaml [--config FILE] [--out DIR] [--seed N] [--compare-only] [--set key=value ...]\n";
       return 2;
     }
   }
   if (recordings.empty()) {
-    std::cerr << "usage: vf_diagnose RECORDINGS.yaml [--config FILE] [--out DIR] [--seed N] [--set key=value ...]\n";
+    std::cerr << "usage: vf_diagnose RECORDINGS.yaml [--config FILE] [--out DIR] [--seed N] [--compare-only] [--set key=value ...]\n";
     return 2;
   }
   if (out.empty()) out = (std::filesystem::path(recordings).parent_path() / "diagnosis").string();
@@ -50,7 +53,7 @@ int main(int argc, char** argv) {
     const auto real = d::load_recordings(rec, sensor);
     d::ForwardModel model(vf::tools::runs_of(c, rec.settings, c.population_seed, c.population_runs), d::plans_of(rec), sensor, predictor,
                           c.forward);
-    const d::DiagnosisResult r = d::diagnose(model, real, c, seed, [](const std::string& l) { std::cerr << l << '\n'; });
+    const d::DiagnosisResult r = d::diagnose(model, real, c, seed, [](const std::string& l) { std::cerr << l << '\n'; }, explain);
     std::filesystem::create_directories(out);
     d::write_report(r, out);
     const double face = model.runs().front().front().face_width;

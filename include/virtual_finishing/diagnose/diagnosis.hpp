@@ -25,8 +25,9 @@ struct DiagnosisResult {
   int evaluations = 0;             // forward-model runs
 };
 
+// `explain` false: compare and locate only (no candidates are fitted; `after` is `before`).
 DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingData>& real, const DiagnoseConfig& config,
-                         std::uint64_t seed, std::function<void(const std::string&)> log = nullptr);
+                         std::uint64_t seed, std::function<void(const std::string&)> log = nullptr, bool explain = true);
 
 // report.json and report.md in `dir`.
 void write_report(const DiagnosisResult& r, const std::string& dir);

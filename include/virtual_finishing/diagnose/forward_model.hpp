@@ -31,7 +31,7 @@ struct ForwardSettings {
   ReplaySettings replay;
   double window_s = 10;                 // s, simulated length of one measurement window
   double kernel = 0.001;                // m, width of the I_c kernel across the face
-  double interval = 0.002;              // m, analysis interval of the dRa profile
+  Analysis analysis;                    // how recordings and simulation are analysed alike
 };
 
 // The DEM runs of one setting (several seeds: a short run of a tumbling sensor depends on where
@@ -62,6 +62,10 @@ class ForwardModel {
                                            double process_time_h, std::uint64_t seed, std::uint64_t pool_seed,
                                            bool keep_noise = false) const;
   std::vector<double> profile(int setting, int run, const ModelParameters& p, std::uint64_t pool_seed) const;
+  // dRa from the face contacts of all the setting's DEM runs together, not resampled: the best
+  // estimate of the process's I_c. (The mean of single runs' profiles is biased low where
+  // contacts are few: the roughness law is concave in I_c.)
+  std::vector<double> expected_profile(int setting, const ModelParameters& p) const;
 
   const std::vector<SettingPlan>& plans() const { return plans_; }
   const ForwardSettings& settings() const { return settings_; }
@@ -71,6 +75,7 @@ class ForwardModel {
 
  private:
   std::vector<SettingRuns> runs_;
+  std::vector<ContactPopulation> pooled_;  // per setting, its runs merged
   std::vector<SettingPlan> plans_;
   sensor::SensorConfig sensor_;
   predict::PredictorConfig predictor_;

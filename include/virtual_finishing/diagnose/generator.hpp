@@ -28,6 +28,11 @@ struct GeneratedTruth {
   double headline_dra_baseline = 0, headline_dra = 0;       // %, face-average dRa over the settings
   bool concealed = true;           // both headlines matched within generator.conceal_tolerance (else the
                                    //   ordinary parameter ran into its range: the effect shows in them)
+  // What the hidden effect leaves in the recordings at best: chi^2 of the truth's expected
+  // observables against its own baseline's (the same DEM runs, so no simulation noise), over the
+  // recordings' own uncertainty. A tool with a perfect simulation could not name an effect whose
+  // signal is below its evidence level plus the parameter's BIC cost.
+  double signal_chi2 = 0;
 };
 
 // Writes recordings.yaml, the SD-card logs and roughness.csv into `dir` (the settings' names,

@@ -2,7 +2,10 @@
 // simulation: per setting, contact-event statistics of each 30 s measurement (event rate; peak
 // force mean, median and the shape of its distribution; mean duration; median impulse; how impulse
 // grows with peak across events; the share of events following another within 1 ms) and the drift
-// of the mean peak over the process time, and the dRa profile along x_w in analysis intervals.
+// of the mean peak over the process time; impulse / peak within fixed bands of peak force (how long
+// a pulse of a given strength lasts: set by the contact law and the instrument, not by how fast or
+// how often media arrive, so it does not vary with the DEM run as rates and peaks do); and the
+// dRa profile along x_w in analysis intervals.
 #pragma once
 
 #include <string>
@@ -25,6 +28,8 @@ struct Profile {
   std::vector<double> x_w;                 // m, position of each value
   std::vector<std::vector<double>> dra;    // %, [row][position]
   bool replicates = false;                 // rows are simulation replicates, not measured repetitions
+  std::vector<double> expected;            // %, simulation: the value at each position (all DEM runs'
+                                           //   contacts together); the rows give its uncertainty
 };
 
 struct SettingData {
@@ -32,6 +37,14 @@ struct SettingData {
   std::vector<ForceWindow> windows;
   Profile profile;
   int dem_runs = 0;              // simulation: the DEM runs its replicates came from (round robin)
+};
+
+// How the recordings are analysed (config/diagnose.yaml, replay:).
+struct Analysis {
+  double interval = 0.002;                              // m, analysis interval of the dRa profile
+  std::vector<double> peak_bands = {0.5, 1.5, 4, 10, 25};  // N, edges of the impulse / peak bands
+  double impact_max_duration = 1e-3;                    // s, events at most this long are impacts in
+                                                        //   the bands (longer: media pressed by the bed)
 };
 
 // One observable of one setting with its uncertainty.
@@ -50,7 +63,7 @@ struct Observable {
 // resampled the population of one DEM run, so the spread of the replicate means is the
 // uncertainty one finite DEM run leaves, and the mean over `dem_runs` runs has se = that spread
 // / sqrt(dem_runs).
-// `interval` (m) groups profile positions into analysis intervals.
-std::vector<Observable> observables(const SettingData& d, double interval);
+// A simulated profile's value is its `expected` row; its se comes from the replicate rows.
+std::vector<Observable> observables(const SettingData& d, const Analysis& analysis);
 
 }  // namespace vf::diagnose
