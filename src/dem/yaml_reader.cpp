@@ -122,6 +122,22 @@ Vec3 YamlReader::vec3(const std::string& key) const {
   }
 }
 
+std::vector<double> YamlReader::numbers(const std::string& key, std::size_t min_count, std::size_t max_count,
+                                        const std::string& what) const {
+  if (!has(key)) fail(key, "missing");
+  const YAML::Node n = node_[key];
+  if (!n.IsSequence() || n.size() < min_count || n.size() > max_count) fail(key, "must be " + what);
+  std::vector<double> out;
+  try {
+    for (const YAML::Node& v : n) out.push_back(v.as<double>());
+  } catch (const YAML::Exception&) {
+    fail(key, "must be " + what + " of numbers");
+  }
+  for (double v : out)
+    if (!std::isfinite(v)) fail(key, "must be " + what + " of finite numbers");
+  return out;
+}
+
 Vec3 YamlReader::vec3(const std::string& key, const Vec3& fallback) const {
   return has(key) ? vec3(key) : fallback;
 }

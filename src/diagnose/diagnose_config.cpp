@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include <yaml-cpp/yaml.h>
 
 #include "virtual_finishing/dem/yaml_reader.hpp"
 
@@ -53,19 +52,11 @@ DiagnoseConfig load_diagnose_config(const std::string& path, const std::vector<s
   c.forward.kernel = range(rp, "kernel_m", 1e-5, 0.01);
   c.forward.analysis.interval = range(rp, "interval_m", 1e-4, 0.02);
   c.forward.analysis.impact_max_duration = range(rp, "impact_max_s", 1e-5, 1);
-  {
-    const dem::YamlReader bands = rp.child("peak_bands_n");
-    const std::string rule = "must be a list of at least two increasing forces > 0 (N)";
-    if (!bands.node().IsSequence() || bands.size() < 2) rp.fail("peak_bands_n", rule);
-    c.forward.analysis.peak_bands.clear();
-    try {
-      for (std::size_t i = 0; i < bands.size(); ++i) c.forward.analysis.peak_bands.push_back(bands.node()[i].as<double>());
-    } catch (const YAML::Exception&) {
-      rp.fail("peak_bands_n", rule);
-    }
-    for (std::size_t i = 0; i < c.forward.analysis.peak_bands.size(); ++i)
-      if (!(c.forward.analysis.peak_bands[i] > (i ? c.forward.analysis.peak_bands[i - 1] : 0.0))) rp.fail("peak_bands_n", rule);
-  }
+  const std::string bands_rule = "a list of at least two increasing forces > 0 (N)";
+  c.forward.analysis.peak_bands = rp.numbers("peak_bands_n", 2, 1000, bands_rule);
+  for (std::size_t i = 0; i < c.forward.analysis.peak_bands.size(); ++i)
+    if (!(c.forward.analysis.peak_bands[i] > (i ? c.forward.analysis.peak_bands[i - 1] : 0.0)))
+      rp.fail("peak_bands_n", "must be " + bands_rule);
 
   const dem::YamlReader rk = d.child("rank");
   rk.only_keys({"grid_points", "refine_steps", "nuisance_steps", "stiffness_scale", "coefficient_scale", "fit_replicates",
@@ -74,14 +65,8 @@ DiagnoseConfig load_diagnose_config(const std::string& path, const std::vector<s
   c.rank.refine_steps = whole(rk, "refine_steps", 0, 100);
   c.rank.nuisance_steps = whole(rk, "nuisance_steps", 3, 100);
   for (const char* key : {"stiffness_scale", "coefficient_scale"}) {
-    const dem::YamlReader r = rk.child(key);
-    if (!r.node().IsSequence() || r.size() != 2) rk.fail(key, "must be a range [lo, hi] with 0 < lo < 1 < hi");
-    double lo = 0, hi = 0;
-    try {
-      lo = r.node()[0].as<double>(), hi = r.node()[1].as<double>();
-    } catch (const YAML::Exception&) {
-      rk.fail(key, "must be a range [lo, hi] of numbers");
-    }
+    const std::vector<double> r = rk.numbers(key, 2, 2, "a range [lo, hi] with 0 < lo < 1 < hi");
+    const double lo = r[0], hi = r[1];
     if (!(lo > 0 && lo < 1 && hi > 1)) rk.fail(key, "must be a range [lo, hi] with 0 < lo < 1 < hi");
     (std::string(key) == "stiffness_scale" ? c.rank.stiffness_scale_lo : c.rank.coefficient_scale_lo) = lo;
     (std::string(key) == "stiffness_scale" ? c.rank.stiffness_scale_hi : c.rank.coefficient_scale_hi) = hi;

@@ -1,6 +1,5 @@
 #include "virtual_finishing/diagnose/mechanisms.hpp"
 
-#include <yaml-cpp/yaml.h>
 
 #include "virtual_finishing/dem/config_error.hpp"
 #include "virtual_finishing/dem/yaml_reader.hpp"
@@ -68,14 +67,8 @@ std::vector<Mechanism> mechanism_library(const dem::YamlReader& section) {
     Mechanism mech{d.name, d.physics, d.acts_in, {}, d.forces, d.roughness};
     for (std::size_t i = 0; i < d.parameters.size(); ++i) {
       const std::string key = d.parameters[i].first;
-      const dem::YamlReader r = m.child(key);
-      if (!r.node().IsSequence() || r.size() != 2) m.fail(key, "must be a range [lo, hi]");
-      double lo = 0, hi = 0;
-      try {
-        lo = r.node()[0].as<double>(), hi = r.node()[1].as<double>();
-      } catch (const YAML::Exception&) {
-        m.fail(key, "must be a range [lo, hi] of numbers");
-      }
+      const std::vector<double> r = m.numbers(key, 2, 2, "a range [lo, hi]");
+      const double lo = r[0], hi = r[1];
       const std::string range = "range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
       if (!(lo < hi)) m.fail(key, range + ": lo must be < hi");
       const auto limits = d.limits[i];

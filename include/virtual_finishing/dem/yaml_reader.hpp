@@ -34,6 +34,10 @@ class YamlReader {
   std::string text(const std::string& key) const;
   std::string text(const std::string& key, const std::string& fallback) const;
   Vec3 vec3(const std::string& key) const;
+  // A required list of `min_count` .. `max_count` finite numbers; `what` says what the list is
+  // ("a range [lo, hi]") in the message of a bad one.
+  std::vector<double> numbers(const std::string& key, std::size_t min_count, std::size_t max_count,
+                              const std::string& what) const;
   Vec3 vec3(const std::string& key, const Vec3& fallback) const;
   bool flag(const std::string& key, bool fallback) const;
 
