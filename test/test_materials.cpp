@@ -11,6 +11,7 @@
 #include "virtual_finishing/dem/config_error.hpp"
 #include "virtual_finishing/dem/materials.hpp"
 #include "virtual_finishing/dem/settings.hpp"
+#include "virtual_finishing/dem/yaml_reader.hpp"
 
 using namespace vf::dem;
 namespace fs = std::filesystem;
@@ -185,3 +186,14 @@ TEST_F(BadFiles, SettingsFileLoadsAndRefusesBadKeys) {
 }
 
 }  // namespace
+
+// "--set machine.fill_cache=" must mean "no cache", not a folder called "null".
+TEST(YamlReader, AKeyWithoutAValueIsAnEmptyText) {
+  const fs::path file = fs::temp_directory_path() / ("vf_yaml_" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(file) << "machine:\n  fill_cache: ../results/fills\n  name:\n";
+  const YamlReader root = YamlReader::open(file.string(), {"machine.fill_cache="});
+  EXPECT_EQ(root.child("machine").text("fill_cache"), "");
+  EXPECT_EQ(root.child("machine").text("name", "fallback"), "");
+  EXPECT_EQ(YamlReader::open(file.string()).child("machine").text("fill_cache"), "../results/fills");
+  fs::remove(file);
+}

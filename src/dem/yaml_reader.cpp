@@ -100,6 +100,7 @@ double YamlReader::number(const std::string& key, double fallback) const {
 
 std::string YamlReader::text(const std::string& key) const {
   if (!has(key)) fail(key, "missing");
+  if (node_[key].IsNull()) return "";  // "key:" in a file, "key=" in an override: nothing
   try {
     return node_[key].as<std::string>();
   } catch (const YAML::Exception&) {

@@ -70,7 +70,7 @@ MachineSetup parse_machine_setup(const YamlReader& p) {
   s.settle_time = p.in_range("settle_time", 0.0, 100.0, 0.5);
   s.spin_up_time = p.in_range("spin_up_time", 0.0, 100.0, 1.0);
   s.duration = p.in_range("duration", 0.0, 1000.0, 1.0);
-  s.fill_cache = p.has("fill_cache") ? resolve_path(p.file(), p.text("fill_cache")) : "";
+  s.fill_cache = p.text("fill_cache", "").empty() ? "" : resolve_path(p.file(), p.text("fill_cache"));
   s.seed = static_cast<unsigned long>(p.in_range("seed", 0, 4e9, 1));
   s.layer_clearance = p.in_range("layer_clearance", 0.0, 0.1, 0.002);
   s.profile_bins = static_cast<int>(p.in_range("profile_bins", 1, 200, 10));

@@ -31,7 +31,7 @@ class YamlReader {
 
   double number(const std::string& key) const;                     // required
   double number(const std::string& key, double fallback) const;    // optional
-  std::string text(const std::string& key) const;
+  std::string text(const std::string& key) const;                  // a key without a value: ""
   std::string text(const std::string& key, const std::string& fallback) const;
   Vec3 vec3(const std::string& key) const;
   // A required list of `min_count` .. `max_count` finite numbers; `what` says what the list is
