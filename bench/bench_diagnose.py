@@ -4,7 +4,8 @@
 vf_diagnose_generate and, blind, vf_diagnose, and prints how often the concealed mechanism is ranked
 first, the error of the recovered parameter, the fit before and after, and false alarms on nulls.
 
-  bench/bench_diagnose.py [--out DIR] [--seeds N] [--nulls N] [--config FILE] [--quick]
+  bench/bench_diagnose.py [--out DIR] [--seeds N] [--nulls N] [--config FILE] [--settings "MEDIA:RPM,..."]
+                          [--truth-blocks N] [--quick]
 
 The machine is reduced (config/experiments/diagnose_machine.yaml: 1.5 kg of media, 1 s of DEM per
 setting); the output says so. Targets (issue 5): right mechanism first in >= 90 % of cases,
