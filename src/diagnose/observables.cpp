@@ -24,10 +24,9 @@ double quantile(std::vector<double> v, double q) {
 }
 
 struct Statistic {
-  const char* name;
+  std::string name;
   const char* unit;
   std::function<double(const ForceWindow&)> of;
-  std::string label = {};  // name made at run time (the bands), else empty
 };
 
 std::vector<double> field(const ForceWindow& w, double sensor::SensorEvent::*f, double scale) {
@@ -177,8 +176,7 @@ std::vector<Observable> observables(const SettingData& d, const Analysis& analys
     std::vector<Statistic> stats = statistics();
     for (std::size_t b = 0; b + 1 < peak_bands.size(); ++b) {
       const double lo = peak_bands[b], hi = peak_bands[b + 1], longest = analysis.impact_max_duration;
-      stats.push_back({"", "ms", [=](const ForceWindow& w) { return impulse_over_peak(w, lo, hi, longest); }});
-      stats.back().label = band_name(lo, hi);
+      stats.push_back({band_name(lo, hi), "ms", [=](const ForceWindow& w) { return impulse_over_peak(w, lo, hi, longest); }});
     }
     for (const Statistic& s : stats) {
       std::vector<double> group_means, single;
@@ -192,7 +190,7 @@ std::vector<Observable> observables(const SettingData& d, const Analysis& analys
       }
       // A replicate without a value would leave the runs unequally weighted: no observable.
       if (group_means.empty() || (replicates && group_means.size() != groups.size())) continue;
-      Observable o{d.setting, s.label.empty() ? s.name : s.label, s.unit, "force", 0, 0, mean(group_means), 0, sd(single), static_cast<int>(group_means.size())};
+      Observable o{d.setting, s.name, s.unit, "force", 0, 0, mean(group_means), 0, sd(single), static_cast<int>(group_means.size())};
       o.se = replicates ? simulation_se(group_means, d.dem_runs) : o.spread / std::sqrt(std::max(1, o.n));
       out.push_back(o);
     }
