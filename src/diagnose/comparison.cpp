@@ -6,6 +6,12 @@
 
 namespace vf::diagnose {
 
+std::map<std::string, const Observable*> by_key(const std::vector<Observable>& obs) {
+  std::map<std::string, const Observable*> m;
+  for (const Observable& o : obs) m[o.key()] = &o;
+  return m;
+}
+
 SimulationVariance simulation_variance(const std::vector<Observable>& sim, double factor) {
   // Pooled by what the observable is, whatever the setting: name and interval.
   std::map<std::string, std::pair<double, int>> pooled;
@@ -24,12 +30,6 @@ SimulationVariance simulation_variance(const std::vector<Observable>& sim, doubl
 }
 
 namespace {
-
-std::map<std::string, const Observable*> by_key(const std::vector<Observable>& obs) {
-  std::map<std::string, const Observable*> m;
-  for (const Observable& o : obs) m[o.key()] = &o;
-  return m;
-}
 
 double z_of(const Observable& real, const Observable& sim, const SimulationVariance& variance) {
   const auto v = variance.find(real.key());

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
-#include <map>
 
 #include "virtual_finishing/dem/random.hpp"
+#include "virtual_finishing/diagnose/comparison.hpp"
 #include "virtual_finishing/sensor/sd_log.hpp"
 
 namespace vf::diagnose {
@@ -132,10 +132,7 @@ GeneratedTruth generate_recordings(const ForwardModel& model, const DiagnoseConf
   write_roughness_csv((fs::path(dir) / rec.roughness_csv).string(), rows);
   write_recordings(rec);
 
-  std::map<std::string, const Observable*> expected_base;
-  for (const Observable& o : base) expected_base[o.key()] = &o;
-  std::map<std::string, const Observable*> expected_truth;
-  for (const Observable& o : concealed) expected_truth[o.key()] = &o;
+  const auto expected_base = by_key(base), expected_truth = by_key(concealed);
   for (const SettingData& d : load_recordings(read_recordings(rec.index), sensor))
     for (const Observable& real : observables(d, model.settings().analysis)) {
       const auto b = expected_base.find(real.key()), t = expected_truth.find(real.key());

@@ -87,16 +87,13 @@ std::vector<double> replay_load(const ContactPopulation& population, const Model
   // times the contact body's share of its area: the sensor tumbles, so over a measurement every
   // face meets the flow and lies on the bed alike. The contact body's own few contacts would leave
   // to chance whether a short run saw it pressed by the bed (0 or 70 lasting contacts a second).
-  std::vector<const SensorContact*> impacts, lasting_here;
-  for (const SensorContact& c : population.sensor) (lasting(c, s) ? lasting_here : impacts).push_back(&c);
+  std::vector<const SensorContact*> impacts, pressed;
+  for (const SensorContact& c : population.sensor) (lasting(c, s) ? pressed : impacts).push_back(&c);
   if (population.sensor.empty() || !(population.contact_body_rate > 0.0)) return out;
-  const double share = population.contact_body_rate * population.simulated_time / population.sensor.size();
-  const double impact_rate = impacts.size() * share / population.simulated_time;
-  const double lasting_rate = lasting_here.size() * share / population.simulated_time;
-  if (!(impact_rate + lasting_rate > 0.0)) return out;
+  const double impact_share = static_cast<double>(impacts.size()) / population.sensor.size();
   if (pool_seed != 0) {
     dem::Random r(pool_seed);
-    for (auto* pool : {&impacts, &lasting_here}) {
+    for (auto* pool : {&impacts, &pressed}) {
       std::vector<const SensorContact*> resampled(pool->size());
       for (auto& c : resampled) c = (*pool)[std::min(pool->size() - 1, static_cast<std::size_t>(r.uniform() * pool->size()))];
       pool->swap(resampled);
@@ -106,9 +103,9 @@ std::vector<double> replay_load(const ContactPopulation& population, const Model
   scaled.stiffness_scale *= population.stiffness_rescale;
   dem::Random r(seed);
   for (double t = 0.0;;) {
-    t += -std::log(std::max(1e-300, r.uniform())) / (impact_rate + lasting_rate);
+    t += -std::log(std::max(1e-300, r.uniform())) / population.contact_body_rate;
     if (t >= w.duration) break;
-    const auto& pool = r.uniform() * (impact_rate + lasting_rate) < impact_rate ? impacts : lasting_here;
+    const auto& pool = r.uniform() < impact_share ? impacts : pressed;
     const SensorContact& c = *pool[std::min(pool.size() - 1, static_cast<std::size_t>(r.uniform() * pool.size()))];
     const double mass_factor = wear_mass_factor(p, w.process_time_h + t / 3600.0);
     const double x = t * rate;

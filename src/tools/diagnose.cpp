@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   std::vector<std::string> overrides;
   bool explain = true;
+  const char* usage = "usage: vf_diagnose RECORDINGS.yaml [--config FILE] [--out DIR] [--seed N] [--compare-only] [--set key=value ...]\n";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--config" && i + 1 < argc) config = argv[++i];
@@ -35,12 +36,12 @@ int main(int argc, char** argv) {
     else if (a == "--set" && i + 1 < argc) overrides.push_back(argv[++i]);
     else if (recordings.empty() && a[0] != '-') recordings = a;
     else {
-      std::cerr << "usage: vf_diagnose RECORDINGS.yaml [--config FILE] [--out DIR] [--seed N] [--compare-only] [--set key=value ...]\n";
+      std::cerr << usage;
       return 2;
     }
   }
   if (recordings.empty()) {
-    std::cerr << "usage: vf_diagnose RECORDINGS.yaml [--config FILE] [--out DIR] [--seed N] [--compare-only] [--set key=value ...]\n";
+    std::cerr << usage;
     return 2;
   }
   if (out.empty()) out = (std::filesystem::path(recordings).parent_path() / "diagnosis").string();

@@ -17,6 +17,10 @@ namespace vf::diagnose {
 // recording differs from a finite simulation also by the simulation's model discrepancy, taken
 // to be of the same order (config: locate.simulation_variance_factor).
 using SimulationVariance = std::map<std::string, double>;
+
+// The observables by key (pointers into `obs`).
+std::map<std::string, const Observable*> by_key(const std::vector<Observable>& obs);
+
 SimulationVariance simulation_variance(const std::vector<Observable>& sim, double factor);
 
 struct Difference {
