@@ -63,7 +63,9 @@ add_library(vf_dem
 )
 target_include_directories(vf_dem PUBLIC include ${EIGEN3_INCLUDE_DIR})
 target_link_libraries(vf_dem PUBLIC yaml-cpp assimp::assimp OpenMP::OpenMP_CXX)
-target_compile_options(vf_dem PRIVATE -Wall -Wextra)
+# -fno-semantic-interposition: otherwise the engine's own helpers (drift, kick) are called
+# through the PLT, as if another library could replace them, and are never inlined.
+target_compile_options(vf_dem PRIVATE -Wall -Wextra -fno-semantic-interposition)
 
 # Virtual experiments (calibration tests, bowl fill), also ROS-free.
 add_library(vf_experiments

@@ -1,8 +1,10 @@
 // Reproducibility: the same scene gives bit-identical results for the same thread count (and,
 // as the force loops write only what their index owns, for different thread counts too);
-// the tangential history of a contact survives neighbour-list rebuilds.
+// the tangential history of a contact survives neighbour-list rebuilds, and the skin (how often
+// the list is rebuilt, how its rows are laid out) does not change the result.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -178,6 +180,51 @@ TEST(Determinism, TangentialHistorySurvivesNeighbourListRebuilds) {
   }
   // It slid 1.5 mm round A (0.15 rad).
   EXPECT_NEAR(sim.bodies().position[ib].y(), speed * n_steps * 5e-5, 0.05 * speed * n_steps * 5e-5);
+}
+
+// 1000 spheres thrown together in free space (no walls): a dense, churning cluster. With a
+// skin of 2 % of a diameter the list is rebuilt every few steps and the spheres change rows as
+// the grid order changes; with a skin of 100 % hardly ever. Each sphere's forces are summed in
+// partner order and the reactions in first-member order whatever the list holds, so the two
+// runs agree to the bit, unless a rebuild loses or misplaces a contact's history.
+std::vector<Vec3> run_cluster(double skin, int* rebuilds) {
+  MaterialTable t;
+  const int c = t.add({"ceramic", kDensity, 77e9, 0.19});
+  t.set_pair(c, c, {0.41, 0.72, 0.0, 0.0});
+  Settings s;
+  s.threads = 2;
+  s.gravity = Vec3::Zero();
+  s.skin = skin;
+  Simulation sim(t, s);
+  std::mt19937 rng(777u);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 10; ++k)
+    for (int j = 0; j < 10; ++j)
+      for (int i = 0; i < 10; ++i) {
+        const Vec3 p = 0.0115 * (Vec3(i, j, k) - Vec3::Constant(4.5)) + 0.0003 * Vec3(u(rng), u(rng), u(rng));
+        BodySpec b = solid_sphere(kRadius, kDensity, c, p);
+        b.velocity = -10.0 * p + 0.02 * Vec3(u(rng), u(rng), u(rng));  // m/s: inwards, 0.5 m/s at the edge
+        b.angular_velocity = 50.0 * Vec3(u(rng), u(rng), u(rng));
+        sim.add_body(b);
+      }
+  sim.initialize();
+  const int rebuilds0 = sim.neighbors().rebuild_count();
+  int most_contacts = 0;
+  for (int i = 0; i < 3000; ++i) {
+    sim.step();
+    most_contacts = std::max(most_contacts, sim.sphere_contact_count());
+  }
+  *rebuilds = sim.neighbors().rebuild_count() - rebuilds0;
+  EXPECT_GT(most_contacts, 1000);  // dense: more than one contact per sphere at its densest
+  return sim.bodies().position;
+}
+
+TEST(Determinism, TheSkinDoesNotChangeTheResult) {
+  int rebuilds_small = 0, rebuilds_large = 0;
+  const std::vector<Vec3> small = run_cluster(0.02, &rebuilds_small);
+  const std::vector<Vec3> large = run_cluster(1.0, &rebuilds_large);
+  EXPECT_GT(rebuilds_small, 10 * std::max(1, rebuilds_large));
+  EXPECT_TRUE(same_bits(small, large));
 }
 
 }  // namespace

@@ -98,35 +98,52 @@ ContactState Simulation::wall_state(int s, const WallContact& w) const {
   return c;
 }
 
-void Simulation::sphere_sphere_forces() {
+void Simulation::copy_sphere_motion() {
   const int n = spheres_.size();
   const int* order = neighbors_.spatial_order();
-  pair_force_.resize(neighbors_.pairs());
-  pair_torque_.resize(neighbors_.pairs());
+  motion_.resize(n);
+#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
+  for (int r = 0; r < n; ++r) {
+    const int s = order[r];
+    const int b = spheres_.body[s];
+    SphereMotion& m = motion_[r];
+    m.position = spheres_.position[s];
+    m.radius = spheres_.radius[s];
+    m.body_velocity = bodies_.velocity[b];
+    m.stiffness_length = spheres_.stiffness_length[s];
+    m.body_angular_velocity = bodies_.angular_velocity[b];
+    m.body_position = bodies_.position[b];
+    m.body = b;
+    m.sphere = s;
+  }
+}
+
+void Simulation::sphere_sphere_forces() {
+  const int n = spheres_.size();
+  copy_sphere_motion();
+  pair_reaction_.resize(neighbors_.pairs());
   const double dt = dt_;
   const double t = time_;
   double worst = 0.0;
 #pragma omp parallel for schedule(dynamic, 256) reduction(max : worst) if (n >= kMinParallelItems)
   for (int idx = 0; idx < n; ++idx) {
-    const int i = order[idx];
+    const SphereMotion& mi = motion_[idx];
+    const int i = mi.sphere;
     // Filled only while someone watches (clearing costs a cache miss per sphere otherwise).
     if (watching_) ended_per_sphere_[i].clear();
-    const Vec3 pi = spheres_.position[i];
-    const double ri = spheres_.radius[i];
-    const int bi = spheres_.body[i];
-    const Vec3 xi = bodies_.position[bi];
+    const Vec3 pi = mi.position;
+    const double ri = mi.radius;
     // The forces of the pairs where i is first are summed here, in pair order; those where it
     // is second are added by the gather below.
     Vec3 f_i = Vec3::Zero(), tq_i = Vec3::Zero();
-    for (int k = neighbors_.row_start(i); k < neighbors_.row_start(i + 1); ++k) {
-      const int j = neighbors_.partner(k);
-      const Vec3 d = pi - spheres_.position[j];
-      const double rj = spheres_.radius[j];
+    for (int k = neighbors_.row_start(idx); k < neighbors_.row_start(idx + 1); ++k) {
+      const SphereMotion& mj = motion_[neighbors_.partner_row(k)];
+      const Vec3 d = pi - mj.position;
+      const double reach = ri + mj.radius;
       const double dist2 = d.squaredNorm();
-      const double reach = ri + rj;
       if (dist2 >= reach * reach) {
         if (neighbors_.touching(k)) {
-          if (watching_ && watched_pair(i, j)) {
+          if (watching_ && watched_pair(i, mj.sphere)) {
             ContactRecord rec{pair_state(k), t};
             rec.last.overlap = 0.0;
             ended_per_sphere_[i].push_back(rec);
@@ -141,15 +158,16 @@ void Simulation::sphere_sphere_forces() {
       const Vec3 nrm = d / dist;
       const double overlap = reach - dist;
       // Measured against the bodies' sizes: a clump's small spheres may sink further than their own size.
-      worst = std::max(worst, overlap / std::min(spheres_.stiffness_length[i], spheres_.stiffness_length[j]));
+      worst = std::max(worst, overlap / std::min(mi.stiffness_length, mj.stiffness_length));
       const Vec3 p = pi - nrm * (ri - 0.5 * overlap);
-      const int bj = spheres_.body[j];
-      const Vec3 v = point_velocity(bodies_, bi, p) - point_velocity(bodies_, bj, p);
+      // The relative velocity of the material points at p (as point_velocity).
+      const Vec3 v = (mi.body_velocity + mi.body_angular_velocity.cross(p - mi.body_position)) -
+                     (mj.body_velocity + mj.body_angular_velocity.cross(p - mj.body_position));
       const double rate = -v.dot(nrm);
       const Vec3 slip = v + rate * nrm;
       if (!neighbors_.touching(k)) {
         neighbors_.set_touching(k, true);
-        h.coefficients = pair_coefficients(i, j);
+        h.coefficients = pair_coefficients(i, mj.sphere);
         h.start_time = t;
       }
       const ContactForce f = LinearSpringDashpot::apply(h.coefficients, overlap, rate, nrm, slip, dt, h.spring);
@@ -158,9 +176,8 @@ void Simulation::sphere_sphere_forces() {
       h.normal_force = f.normal;
       h.peak_force = std::max(h.peak_force, f.normal);
       f_i += f.force;
-      tq_i += (p - xi).cross(f.force);
-      pair_force_[k] = f.force;
-      pair_torque_[k] = (p - bodies_.position[bj]).cross(f.force);
+      tq_i += (p - mi.body_position).cross(f.force);
+      pair_reaction_[k] = {f.force, (p - mj.body_position).cross(f.force)};
     }
     spheres_.force[i] = f_i;
     spheres_.torque[i] = tq_i;
@@ -168,17 +185,18 @@ void Simulation::sphere_sphere_forces() {
   worst_overlap_ratio_ = std::max(worst_overlap_ratio_, worst);
 
   // Gather: -F (and its torque) of the pairs where the sphere is second, in pair order.
+  const int* order = neighbors_.spatial_order();
 #pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
   for (int idx = 0; idx < n; ++idx) {
-    const int i = order[idx];
-    const int r0 = neighbors_.reverse_start(i), r1 = neighbors_.reverse_start(i + 1);
+    const int r0 = neighbors_.reverse_start(idx), r1 = neighbors_.reverse_start(idx + 1);
     if (r0 == r1) continue;
+    const int i = order[idx];
     Vec3 f = spheres_.force[i], tq = spheres_.torque[i];
     for (int r = r0; r < r1; ++r) {
       const int k = neighbors_.reverse_pair(r);
       if (!neighbors_.touching(k)) continue;
-      f -= pair_force_[k];
-      tq -= pair_torque_[k];
+      f -= pair_reaction_[k].force;
+      tq -= pair_reaction_[k].torque;
     }
     spheres_.force[i] = f;
     spheres_.torque[i] = tq;

@@ -63,7 +63,11 @@ inline void Simulation::drift_body(int b, double dt) {
   const Quat q0 = bodies_.orientation[b];
   const Vec3 w0 = bodies_.angular_velocity[b];
   if (spin_only_[b]) {
-    bodies_.orientation[b] = (small_rotation_quaternion(w0, dt) * q0).normalized();
+    // A unit rotation of a unit quaternion is unit to rounding: the first-order correction
+    // (3 - |q|^2) / 2 keeps it there without the square root and division of normalized().
+    Quat q = small_rotation_quaternion(w0, dt) * q0;
+    q.coeffs() *= 0.5 * (3.0 - q.squaredNorm());
+    bodies_.orientation[b] = q;
     return;
   }
   if (isotropic(bodies_.inertia[b])) {

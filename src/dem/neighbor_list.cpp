@@ -78,23 +78,33 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
     std::sort(row.begin(), row.end());
   }
 
+  // Rows in spatial order: row r is sphere cell_items_[r]'s.
+  const std::vector<int>& order = cell_items_;
+  const bool had_rows = static_cast<int>(row_of_.size()) == n;
+  old_row_of_.swap(row_of_);
+  row_of_.resize(n);
   std::vector<int> new_start(n + 1, 0);
-  for (int i = 0; i < n; ++i) new_start[i + 1] = new_start[i] + static_cast<int>(rows[i].size());
+  for (int r = 0; r < n; ++r) {
+    row_of_[order[r]] = r;
+    new_start[r + 1] = new_start[r] + static_cast<int>(rows[order[r]].size());
+  }
   std::vector<int> new_partner(new_start[n]);
+  partner_row_.resize(new_start[n]);
   std::vector<int> new_first(new_start[n]);
   std::vector<PairHistory> new_history(new_start[n]);
   std::vector<unsigned char> new_touching(new_start[n], 0);
-  const bool had_rows = rows_match(n);
 
   // Carry the history of each pair still in the list over (both lists are sorted per row).
 #pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
-  for (int i = 0; i < n; ++i) {
-    int k_old = had_rows ? row_start_[i] : 0;
-    const int k_old_end = had_rows ? row_start_[i + 1] : 0;
+  for (int r = 0; r < n; ++r) {
+    const int i = order[r];
+    int k_old = had_rows ? row_start_[old_row_of_[i]] : 0;
+    const int k_old_end = had_rows ? row_start_[old_row_of_[i] + 1] : 0;
     for (int m = 0; m < static_cast<int>(rows[i].size()); ++m) {
-      const int k = new_start[i] + m;
+      const int k = new_start[r] + m;
       const int j = rows[i][m];
       new_partner[k] = j;
+      partner_row_[k] = row_of_[j];
       new_first[k] = i;
       while (k_old < k_old_end && partner_[k_old] < j) ++k_old;
       if (k_old < k_old_end && partner_[k_old] == j && touching_[k_old]) {
@@ -109,16 +119,16 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
   history_ = std::move(new_history);
   touching_ = std::move(new_touching);
 
-  // Reverse index: for each sphere, the pairs in which it is the second member, in pair order.
+  // Reverse index: for each row, the pairs in which its sphere is the second member, by first
+  // member's index (the gather then sums them in an order that does not depend on the grid).
   reverse_start_.assign(n + 1, 0);
-  for (int j : partner_) ++reverse_start_[j + 1];
-  for (int i = 0; i < n; ++i) reverse_start_[i + 1] += reverse_start_[i];
+  for (int r : partner_row_) ++reverse_start_[r + 1];
+  for (int r = 0; r < n; ++r) reverse_start_[r + 1] += reverse_start_[r];
   reverse_pair_.resize(partner_.size());
   std::vector<int> fill(reverse_start_.begin(), reverse_start_.end() - 1);
-  for (int k = 0; k < static_cast<int>(partner_.size()); ++k) reverse_pair_[fill[partner_[k]]++] = k;
+  for (int i = 0; i < n; ++i)
+    for (int k = row_start_[row_of_[i]]; k < row_start_[row_of_[i] + 1]; ++k) reverse_pair_[fill[partner_row_[k]]++] = k;
 }
-
-bool NeighborList::rows_match(int n) const { return static_cast<int>(row_start_.size()) == n + 1; }
 
 bool NeighborList::needs_rebuild(const SphereStore& spheres) const {
   const int n = spheres.size();

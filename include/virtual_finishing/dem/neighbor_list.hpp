@@ -39,11 +39,15 @@ class NeighborList {
   int pairs() const { return static_cast<int>(partner_.size()); }
   int rebuild_count() const { return rebuilds_; }
 
-  // Pairs of sphere i as first member: indices [row_start(i), row_start(i+1)).
-  int row_start(int i) const { return row_start_[i]; }
+  // The rows are stored in spatial order (see spatial_order): the pairs of sphere
+  // spatial_order()[r] as first member are [row_start(r), row_start(r+1)), so a loop over the
+  // spheres in that order reads the pair arrays front to back.
+  int row_start(int r) const { return row_start_[r]; }
   int partner(int k) const { return partner_[k]; }
-  // Pairs in which sphere j is the second member (for gathering reaction forces).
-  int reverse_start(int j) const { return reverse_start_[j]; }
+  int partner_row(int k) const { return partner_row_[k]; }  // the row of partner(k)
+  // Pairs in which the sphere of row r is the second member (for gathering reaction forces), in
+  // the order of their first member's index: [reverse_start(r), reverse_start(r+1)).
+  int reverse_start(int r) const { return reverse_start_[r]; }
   int reverse_pair(int k) const { return reverse_pair_[k]; }
   int first_of(int k) const { return first_[k]; }
 
@@ -58,20 +62,21 @@ class NeighborList {
   double skin() const { return skin_; }
 
  private:
-  bool rows_match(int n) const;
 
   double skin_ = 0.0;
   int rebuilds_ = 0;
   std::vector<Vec3> built_at_;
   std::vector<int> row_start_{0};
+  std::vector<int> row_of_;  // sphere -> its row (its place in spatial order)
   std::vector<int> partner_;
+  std::vector<int> partner_row_;
   std::vector<int> first_;
   std::vector<int> reverse_start_;
   std::vector<int> reverse_pair_;
   std::vector<PairHistory> history_;
   std::vector<unsigned char> touching_;
   // Scratch reused between builds.
-  std::vector<int> cell_of_, cell_start_, cell_items_;
+  std::vector<int> cell_of_, cell_start_, cell_items_, old_row_of_;
   std::vector<std::vector<int>> rows_;
 };
 

@@ -134,9 +134,29 @@ class Simulation {
   bool watching_ = false;
   bool has_body_surfaces_ = false;
 
+  // What the sphere-pair loop reads of a sphere, copied once per step into one 64-byte-aligned
+  // record per neighbour-list row: a partner then costs one or two cache lines instead of a
+  // line in each of seven arrays. Its body's velocities and centre are those of the first half
+  // kick, as in BodyStore, so the forces are the same to the bit.
+  struct alignas(64) SphereMotion {
+    Vec3 position;          // m, sphere centre, world
+    double radius;          // m
+    Vec3 body_velocity;     // m/s
+    double stiffness_length;  // m, L in k = f_k E L
+    Vec3 body_angular_velocity;  // rad/s, world
+    Vec3 body_position;     // m, the body's centre of mass
+    int body;
+    int sphere;
+  };
+  void copy_sphere_motion();
+  std::vector<SphereMotion> motion_;  // by neighbour-list row (spatial order)
+
   // Per-pair results of the force loop, gathered onto spheres without atomics.
-  std::vector<Vec3> pair_force_;    // N, on the first sphere
-  std::vector<Vec3> pair_torque_;   // N m, of -F on the second sphere's body, about its centre
+  struct PairReaction {
+    Vec3 force;   // N, on the first sphere (the second gets -force)
+    Vec3 torque;  // N m, of -force on the second sphere's body, about its centre (with the sign of force)
+  };
+  std::vector<PairReaction> pair_reaction_;
   std::vector<WallPose> wall_poses_;  // this step's pose of every wall
   WallProximity wall_proximity_;
   bool wall_set_changed_ = true;      // walls added or their motion changed since the last prepare
