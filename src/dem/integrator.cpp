@@ -25,8 +25,10 @@ inline Quat small_rotation_quaternion(const Vec3& w, double dt) {
   const double half_dt = 0.5 * dt;
   const double x2 = w.squaredNorm() * half_dt * half_dt;
   if (!(x2 < 1e-4)) return rotation_quaternion(w, dt);
-  const double c = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0)));
-  const double sinc = 1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0)));
+  // Products with the reciprocals: seven chained divisions were most of a body's drift.
+  const double c = 1.0 - x2 * 0.5 * (1.0 - x2 * (1.0 / 12.0) * (1.0 - x2 * (1.0 / 30.0) * (1.0 - x2 * (1.0 / 56.0))));
+  const double sinc =
+      1.0 - x2 * (1.0 / 6.0) * (1.0 - x2 * (1.0 / 20.0) * (1.0 - x2 * (1.0 / 42.0) * (1.0 - x2 * (1.0 / 72.0))));
   const Vec3 v = w * (sinc * half_dt);
   return Quat(c, v.x(), v.y(), v.z());
 }
