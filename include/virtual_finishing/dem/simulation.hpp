@@ -154,7 +154,7 @@ class Simulation {
   // Per-pair results of the force loop, gathered onto spheres without atomics.
   struct PairReaction {
     Vec3 force;   // N, on the first sphere (the second gets -force)
-    Vec3 torque;  // N m, of -force on the second sphere's body, about its centre (with the sign of force)
+    Vec3 torque;  // N m, (contact point - second body's centre) x force: the second body gets its negative
   };
   std::vector<PairReaction> pair_reaction_;
   std::vector<WallPose> wall_poses_;  // this step's pose of every wall
