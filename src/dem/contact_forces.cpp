@@ -53,6 +53,7 @@ void Simulation::compute_forces() {
 
 ContactState Simulation::pair_state(int k) const {
   const PairHistory& h = neighbors_.history(k);
+  const PairObservation& o = neighbors_.observation(k);
   const int a = neighbors_.first_of(k), b = neighbors_.partner(k);
   ContactState c;
   c.body_a = spheres_.body[a];
@@ -70,10 +71,10 @@ ContactState Simulation::pair_state(int k) const {
   const Vec3 v = point_velocity(bodies_, c.body_a, c.point) - point_velocity(bodies_, c.body_b, c.point);
   c.overlap_rate = -v.dot(c.normal);
   c.slip_velocity = v + c.overlap_rate * c.normal;
-  c.start_time = h.start_time;
-  c.work_loading = h.work_loading;
-  c.work_total = h.work_total;
-  c.peak_normal_force = h.peak_force;
+  c.start_time = o.start_time;
+  c.work_loading = o.work_loading;
+  c.work_total = o.work_total;
+  c.peak_normal_force = o.peak_force;
   return c;
 }
 
@@ -115,6 +116,7 @@ void Simulation::copy_sphere_motion() {
     m.body_position = bodies_.position[b];
     m.body = b;
     m.sphere = s;
+    m.watched = body_watched_[b] != 0;
   }
 }
 
@@ -149,6 +151,7 @@ void Simulation::sphere_sphere_forces() {
             ended_per_sphere_[i].push_back(rec);
           }
           neighbors_.history(k) = PairHistory();
+          neighbors_.observation(k) = PairObservation();
           neighbors_.set_touching(k, false);
         }
         continue;
@@ -168,13 +171,16 @@ void Simulation::sphere_sphere_forces() {
       if (!neighbors_.touching(k)) {
         neighbors_.set_touching(k, true);
         h.coefficients = pair_coefficients(i, mj.sphere);
-        h.start_time = t;
       }
       const ContactForce f = LinearSpringDashpot::apply(h.coefficients, overlap, rate, nrm, slip, dt, h.spring);
-      add_work(h.normal_force, f.normal, overlap - h.overlap, h.work_loading, h.work_total);
+      if (watching_ && (mi.watched || mj.watched)) {
+        PairObservation& o = neighbors_.observation(k);
+        if (o.start_time < 0.0) o.start_time = t;
+        add_work(h.normal_force, f.normal, overlap - h.overlap, o.work_loading, o.work_total);
+        o.peak_force = std::max(o.peak_force, f.normal);
+      }
       h.overlap = overlap;
       h.normal_force = f.normal;
-      h.peak_force = std::max(h.peak_force, f.normal);
       f_i += f.force;
       tq_i += (p - mi.body_position).cross(f.force);
       pair_reaction_[k] = {f.force, (p - mj.body_position).cross(f.force)};

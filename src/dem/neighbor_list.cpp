@@ -92,6 +92,7 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
   partner_row_.resize(new_start[n]);
   std::vector<int> new_first(new_start[n]);
   std::vector<PairHistory> new_history(new_start[n]);
+  std::vector<PairObservation> new_observation(new_start[n]);
   std::vector<unsigned char> new_touching(new_start[n], 0);
 
   // Carry the history of each pair still in the list over (both lists are sorted per row).
@@ -109,6 +110,7 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
       while (k_old < k_old_end && partner_[k_old] < j) ++k_old;
       if (k_old < k_old_end && partner_[k_old] == j && touching_[k_old]) {
         new_history[k] = history_[k_old];
+        new_observation[k] = observation_[k_old];
         new_touching[k] = 1;
       }
     }
@@ -117,6 +119,7 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
   partner_ = std::move(new_partner);
   first_ = std::move(new_first);
   history_ = std::move(new_history);
+  observation_ = std::move(new_observation);
   touching_ = std::move(new_touching);
 
   // Reverse index: for each row, the pairs in which its sphere is the second member, by first

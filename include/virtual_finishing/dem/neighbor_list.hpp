@@ -12,13 +12,18 @@ namespace vf::dem {
 
 // History of one sphere-sphere pair, kept while the spheres touch (whether they touch is
 // NeighborList::touching, kept apart so that the force loop reads one byte for a pair that
-// does not touch).
-struct PairHistory {
+// does not touch). One cache line: what the force needs from the last step.
+struct alignas(64) PairHistory {
   ContactCoefficients coefficients{};  // of this pair, set when the contact starts
   Vec3 spring = Vec3::Zero();   // m, accumulated tangential displacement
   double overlap = 0.0;         // m, overlap at the previous step (0: not touching)
   double normal_force = 0.0;    // N, F_n at the previous step
-  double start_time = 0.0;      // s
+};
+
+// What observers are told of a pair beyond its history, kept only while one of its bodies is
+// watched (the force never reads it, and most pairs of a machine run are never watched).
+struct PairObservation {
+  double start_time = -1.0;     // s, first step the contact was watched (< 0: not yet)
   double work_loading = 0.0;    // J
   double work_total = 0.0;      // J
   double peak_force = 0.0;      // N
@@ -53,6 +58,8 @@ class NeighborList {
 
   PairHistory& history(int k) { return history_[k]; }
   const PairHistory& history(int k) const { return history_[k]; }
+  PairObservation& observation(int k) { return observation_[k]; }
+  const PairObservation& observation(int k) const { return observation_[k]; }
   bool touching(int k) const { return touching_[k] != 0; }
   void set_touching(int k, bool on) { touching_[k] = on ? 1 : 0; }
   // All spheres, cell by cell of the last build's grid: neighbours in space are near in this order.
@@ -74,6 +81,7 @@ class NeighborList {
   std::vector<int> reverse_start_;
   std::vector<int> reverse_pair_;
   std::vector<PairHistory> history_;
+  std::vector<PairObservation> observation_;
   std::vector<unsigned char> touching_;
   // Scratch reused between builds.
   std::vector<int> cell_of_, cell_start_, cell_items_, old_row_of_;

@@ -147,6 +147,7 @@ class Simulation {
     Vec3 body_position;     // m, the body's centre of mass
     int body;
     int sphere;
+    bool watched;           // its body is watched: the pair's observation is kept
   };
   void copy_sphere_motion();
   std::vector<SphereMotion> motion_;  // by neighbour-list row (spatial order)
