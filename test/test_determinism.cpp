@@ -132,18 +132,31 @@ struct ContactLog : ContactObserver {
   }
 };
 
+// Ceramic media (SPEC 4) alone; *c is its material.
+MaterialTable ceramic(int* c) {
+  MaterialTable t;
+  *c = t.add({"ceramic", kDensity, 77e9, 0.19});
+  t.set_pair(*c, *c, {0.41, 0.72, 0.0, 0.0});
+  return t;
+}
+
+// No gravity, 2 threads, the given skin (fraction of a diameter).
+Settings weightless(double skin) {
+  Settings s;
+  s.threads = 2;
+  s.gravity = Vec3::Zero();
+  s.skin = skin;
+  return s;
+}
+
 TEST(Determinism, TangentialHistorySurvivesNeighbourListRebuilds) {
   // A heavy, non-rotating sphere B slides slowly round a fixed sphere A at constant overlap
   // (held by a distance constraint about A's centre). With a skin of 1 % of a diameter the
   // neighbour list is rebuilt every ~100 steps, while the tangential spring needs ~8 steps to
   // reach the Coulomb limit: if a rebuild lost the history, F_t would drop far below mu F_n.
-  MaterialTable t;
-  const int c = t.add({"ceramic", kDensity, 77e9, 0.19});
-  t.set_pair(c, c, {0.41, 0.72, 0.0, 0.0});
-  Settings s;
-  s.threads = 2;
-  s.gravity = Vec3::Zero();
-  s.skin = 0.01;
+  int c = 0;
+  const MaterialTable t = ceramic(&c);
+  Settings s = weightless(0.01);
   s.timestep = 5e-5;
   Simulation sim(t, s);
   BodySpec a = solid_sphere(kRadius, kDensity, c, Vec3::Zero());
@@ -188,13 +201,9 @@ TEST(Determinism, TangentialHistorySurvivesNeighbourListRebuilds) {
 // partner order and the reactions in first-member order whatever the list holds, so the two
 // runs agree to the bit, unless a rebuild loses or misplaces a contact's history.
 std::vector<Vec3> run_cluster(double skin, int* rebuilds) {
-  MaterialTable t;
-  const int c = t.add({"ceramic", kDensity, 77e9, 0.19});
-  t.set_pair(c, c, {0.41, 0.72, 0.0, 0.0});
-  Settings s;
-  s.threads = 2;
-  s.gravity = Vec3::Zero();
-  s.skin = skin;
+  int c = 0;
+  const MaterialTable t = ceramic(&c);
+  const Settings s = weightless(skin);
   Simulation sim(t, s);
   std::mt19937 rng(777u);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
