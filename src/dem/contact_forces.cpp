@@ -14,9 +14,13 @@ namespace vf::dem {
 
 namespace {
 
-// Velocity of the material point p of a body.
+// Velocity of the material point p of a body moving at v and turning at w about its centre.
+inline Vec3 point_velocity(const Vec3& v, const Vec3& w, const Vec3& centre, const Vec3& p) {
+  return v + w.cross(p - centre);
+}
+
 inline Vec3 point_velocity(const BodyStore& b, int body, const Vec3& p) {
-  return b.velocity[body] + b.angular_velocity[body].cross(p - b.position[body]);
+  return point_velocity(b.velocity[body], b.angular_velocity[body], b.position[body], p);
 }
 
 // Work of F_n over the overlap change ds (trapezoid), split into loading and total.
@@ -114,7 +118,6 @@ void Simulation::copy_sphere_motion() {
     m.stiffness_length = spheres_.stiffness_length[s];
     m.body_angular_velocity = bodies_.angular_velocity[b];
     m.body_position = bodies_.position[b];
-    m.body = b;
     m.sphere = s;
     m.watched = body_watched_[b] != 0;
   }
@@ -140,12 +143,13 @@ void Simulation::sphere_sphere_forces() {
     Vec3 f_i = Vec3::Zero(), tq_i = Vec3::Zero();
     for (int k = neighbors_.row_start(idx); k < neighbors_.row_start(idx + 1); ++k) {
       const SphereMotion& mj = motion_[neighbors_.partner_row(k)];
+      const bool watched = watching_ && (mi.watched || mj.watched);
       const Vec3 d = pi - mj.position;
       const double reach = ri + mj.radius;
       const double dist2 = d.squaredNorm();
       if (dist2 >= reach * reach) {
         if (neighbors_.touching(k)) {
-          if (watching_ && watched_pair(i, mj.sphere)) {
+          if (watched) {
             ContactRecord rec{pair_state(k), t};
             rec.last.overlap = 0.0;
             ended_per_sphere_[i].push_back(rec);
@@ -163,9 +167,8 @@ void Simulation::sphere_sphere_forces() {
       // Measured against the bodies' sizes: a clump's small spheres may sink further than their own size.
       worst = std::max(worst, overlap / std::min(mi.stiffness_length, mj.stiffness_length));
       const Vec3 p = pi - nrm * (ri - 0.5 * overlap);
-      // The relative velocity of the material points at p (as point_velocity).
-      const Vec3 v = (mi.body_velocity + mi.body_angular_velocity.cross(p - mi.body_position)) -
-                     (mj.body_velocity + mj.body_angular_velocity.cross(p - mj.body_position));
+      const Vec3 v = point_velocity(mi.body_velocity, mi.body_angular_velocity, mi.body_position, p) -
+                     point_velocity(mj.body_velocity, mj.body_angular_velocity, mj.body_position, p);
       const double rate = -v.dot(nrm);
       const Vec3 slip = v + rate * nrm;
       if (!neighbors_.touching(k)) {
@@ -173,7 +176,7 @@ void Simulation::sphere_sphere_forces() {
         h.coefficients = pair_coefficients(i, mj.sphere);
       }
       const ContactForce f = LinearSpringDashpot::apply(h.coefficients, overlap, rate, nrm, slip, dt, h.spring);
-      if (watching_ && (mi.watched || mj.watched)) {
+      if (watched) {
         PairObservation& o = neighbors_.observation(k);
         if (o.start_time < 0.0) o.start_time = t;
         add_work(h.normal_force, f.normal, overlap - h.overlap, o.work_loading, o.work_total);

@@ -145,7 +145,6 @@ class Simulation {
     double stiffness_length;  // m, L in k = f_k E L
     Vec3 body_angular_velocity;  // rad/s, world
     Vec3 body_position;     // m, the body's centre of mass
-    int body;
     int sphere;
     bool watched;           // its body is watched: the pair's observation is kept
   };
