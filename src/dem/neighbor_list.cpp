@@ -91,8 +91,12 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
   std::vector<int> new_partner(new_start[n]);
   partner_row_.resize(new_start[n]);
   std::vector<int> new_first(new_start[n]);
-  std::vector<PairHistory> new_history(new_start[n]);
-  std::vector<PairObservation> new_observation(new_start[n]);
+  // The histories are built in buffers kept from build to build: a fresh aligned vector per
+  // build fragmented the heap (peak memory doubled on a small machine run).
+  std::vector<PairHistory>& new_history = history_next_;
+  std::vector<PairObservation>& new_observation = observation_next_;
+  new_history.assign(new_start[n], PairHistory());
+  new_observation.assign(new_start[n], PairObservation());
   std::vector<unsigned char> new_touching(new_start[n], 0);
 
   // Carry the history of each pair still in the list over (both lists are sorted per row).
@@ -118,8 +122,8 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
   row_start_ = std::move(new_start);
   partner_ = std::move(new_partner);
   first_ = std::move(new_first);
-  history_ = std::move(new_history);
-  observation_ = std::move(new_observation);
+  history_.swap(new_history);
+  observation_.swap(new_observation);
   touching_ = std::move(new_touching);
 
   // Reverse index: for each row, the pairs in which its sphere is the second member, by first

@@ -85,6 +85,8 @@ class NeighborList {
   std::vector<unsigned char> touching_;
   // Scratch reused between builds.
   std::vector<int> cell_of_, cell_start_, cell_items_, old_row_of_;
+  std::vector<PairHistory> history_next_;
+  std::vector<PairObservation> observation_next_;
   std::vector<std::vector<int>> rows_;
 };
 
