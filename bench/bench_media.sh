@@ -3,25 +3,45 @@
 # type at 140 min^-1 (issues 3 and 6), on the threads OpenMP is given (default: all cores).
 # Each media type first needs its settled 30 kg fill: poured and saved under results/fills on
 # the first run (long: minutes for the spheres, hours for the clumps on 2 cores), reused
-# afterwards.
-#   bench/bench_media.sh [MEDIA ...]      e.g. bench/bench_media.sh "RS 11 G"
+# afterwards. --mass KG runs a smaller fill of every media type (same bowl, disc and protocol),
+# for the cost of a clump body against a sphere body when the 30 kg clump fills are not poured.
+#   bench/bench_media.sh [--mass KG] [MEDIA ...]      e.g. bench/bench_media.sh "RS 11 G"
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 ./scripts/build.sh vf_run > /dev/null
+mass=30.0
+if [ "${1:-}" = "--mass" ]; then mass=$2; shift 2; fi
 media=("$@")
 [ ${#media[@]} -gt 0 ] || media=("RS 11 G" "RS 07/15 ZS" "RS 10/15 S")
 out=results/bench_media
+summaries=()
 mkdir -p "$out"
 for m in "${media[@]}"; do
   slug=$(echo "$m" | tr -c 'A-Za-z0-9\n' '_')
+  [ "$mass" = "30.0" ] || slug="${slug}_${mass}kg"
   cfg="$out/$slug.yaml"
-  /usr/bin/python3 scripts/machine_config.py "$cfg" media="$m" media_mass=30.0 disc_speed_rpm=140 \
+  /usr/bin/python3 scripts/machine_config.py "$cfg" media="$m" media_mass="$mass" disc_speed_rpm=140 \
     spin_up_time=0.1 duration=0.2 profile_window=0.1 'workpieces=[]'
   ./build/devel/lib/virtual_finishing/vf_run "$cfg" --out "$out/$slug" --no-bag > "$out/$slug.log"
-  printf '%-12s %s spheres, %s bodies: %s s of computation per simulated second, peak memory %s MB\n' "$m" \
+  printf '%-12s %s kg, %s spheres, %s bodies: %s s of computation per simulated second, peak memory %s MB\n' "$m" "$mass" \
     "$(awk '$1 == "spheres" {print $2}' "$out/$slug/summary.txt")" \
     "$(awk '$1 == "media_bodies" {print $2}' "$out/$slug/summary.txt")" \
     "$(awk '$1 == "compute_seconds_per_simulated_second" {print $2}' "$out/$slug/summary.txt")" \
     "$(awk '$1 == "peak_resident_memory_MB" {print $2}' "$out/$slug/summary.txt")"
+  summaries+=("$m|$out/$slug/summary.txt")
+done
+# Issue 6: a clump body should cost no more than 1.5 times its sub-sphere count times a sphere
+# body (both figures from this run, the same mass and machine).
+sphere_cost=""
+for entry in "${summaries[@]}"; do
+  file=${entry#*|}
+  read -r spheres bodies cost < <(awk '$1 == "spheres" {s = $2} $1 == "media_bodies" {b = $2}
+    $1 == "compute_seconds_per_simulated_second" {c = $2} END {print s, b, c}' "$file")
+  if [ "$spheres" = "$bodies" ] && [ -z "$sphere_cost" ]; then sphere_cost=$(awk -v c="$cost" -v b="$bodies" 'BEGIN {print c / b}'); fi
+  if [ -n "$sphere_cost" ] && [ "$spheres" != "$bodies" ]; then
+    awk -v m="${entry%%|*}" -v c="$cost" -v b="$bodies" -v s="$spheres" -v one="$sphere_cost" 'BEGIN {
+      per = (c / b) / one; n = s / b
+      printf "%-12s a body costs %.2f sphere bodies; %g sub-spheres: %.2f times a sphere body per sub-sphere (target <= 1.5)\n", m, per, n, per / n }'
+  fi
 done

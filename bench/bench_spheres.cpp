@@ -1,12 +1,17 @@
 // Speed benchmark of the DEM core on the case "cdf-spheres" (/work/shared/bench/CASE.md):
 // monodisperse spheres in a cylindrical wall on a flat disc that turns at 140 min^-1.
 //
-//   vf_bench_spheres [--n N ...] [--threads T ...] [--meshes DIR] [--scale S]
+//   vf_bench_spheres [--n N ...] [--threads T ...] [--meshes DIR] [--scale S] [--same-depth]
 //
 // For every N (default 5000 and 17000) and every thread count (default 1 and 2): fill, settle
 // 14,000 steps with the disc at rest, spin up 28,000 steps, then time 20,000 steps and report
 // particle-steps per second = N x steps / wall time of the timed phase, plus the physics check
 // quantities of CASE.md. --scale S multiplies all three step counts (0.05 for a smoke run).
+// --same-depth leaves the case for the flat-cost question (issue 6: cost per particle-step
+// flat from N = 5,000 to 100,000): wall, disc and fill radius are widened across by
+// sqrt(N / 17,000), so that every N has the bed of N = 17,000 in the case's bowl (same depth),
+// and the disc turns slower by the same factor, so that its rim moves at the case's speed (at
+// 140 min^-1 a 0.34 m disc throws spheres so hard that they sink half their size into it).
 //
 // The LIGGGHTS figures printed for comparison were measured on another day (CASE.md), not in
 // this run; the ratios against them are only indicative on a shared machine.
@@ -59,6 +64,7 @@ constexpr long kSettleSteps = 14000;
 constexpr long kSpinSteps = 28000;
 constexpr long kTimedSteps = 20000;
 constexpr std::uint64_t kSeed = 20261213;
+constexpr int kSameDepthN = 17000;            // --same-depth: the bed every N copies
 
 // LIGGGHTS 3.8 on the 2-core development machine, measured 2026-12-13 (CASE.md).
 struct SpeedRef { int n; int ranks; double median; double best; };
@@ -82,15 +88,15 @@ const FlowRef* flow_ref(int n) {
 
 // Lowest N sites of the simple-cubic lattice inside r <= 0.194 m: layer by layer from the
 // bottom; within the (partial) top layer the sites nearest the axis first (ties by j, then i).
-std::vector<Vec3> lattice_sites(int n) {
+std::vector<Vec3> lattice_sites(int n, double fill_radius) {
   struct Site { int i, j; double r2; };
   std::vector<Site> layer;
-  const int m = static_cast<int>(std::floor(kFillRadius / kLattice)) + 1;
+  const int m = static_cast<int>(std::floor(fill_radius / kLattice)) + 1;
   for (int j = -m; j <= m; ++j)
     for (int i = -m; i <= m; ++i) {
       const double x = i * kLattice, y = j * kLattice;
       const double r2 = x * x + y * y;
-      if (r2 <= kFillRadius * kFillRadius * (1.0 + 1e-12)) layer.push_back({i, j, r2});
+      if (r2 <= fill_radius * fill_radius * (1.0 + 1e-12)) layer.push_back({i, j, r2});
     }
   std::sort(layer.begin(), layer.end(), [](const Site& a, const Site& b) {
     if (a.r2 != b.r2) return a.r2 < b.r2;
@@ -107,13 +113,13 @@ std::vector<Vec3> lattice_sites(int n) {
   return sites;
 }
 
-int sites_per_layer() {
+int sites_per_layer(double fill_radius) {
   int count = 0;
-  const int m = static_cast<int>(std::floor(kFillRadius / kLattice)) + 1;
+  const int m = static_cast<int>(std::floor(fill_radius / kLattice)) + 1;
   for (int j = -m; j <= m; ++j)
     for (int i = -m; i <= m; ++i) {
       const double x = i * kLattice, y = j * kLattice;
-      if (x * x + y * y <= kFillRadius * kFillRadius * (1.0 + 1e-12)) ++count;
+      if (x * x + y * y <= fill_radius * fill_radius * (1.0 + 1e-12)) ++count;
     }
   return count;
 }
@@ -163,6 +169,22 @@ fs::path find_mesh_dir(const std::string& given, std::string& tried) {
   return {};
 }
 
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+// Across-scale of the bowl for N: 1 in the case, sqrt(N / 17,000) with --same-depth.
+double lateral_scale(int n, bool same_depth) { return same_depth ? std::sqrt(double(n) / kSameDepthN) : 1.0; }
+
+// The mesh widened across (x and y) by `lateral`; heights and normals' z stay.
+vf::dem::TriangleMesh widened(vf::dem::TriangleMesh mesh, double lateral) {
+  if (lateral == 1.0) return mesh;
+  for (Vec3& v : mesh.vertices) v.head<2>() *= lateral;
+  return vf::dem::make_mesh(mesh.name, mesh.vertices, mesh.triangles);
+}
+
 // ---- One run ----
 struct Result {
   int n = 0;
@@ -185,6 +207,7 @@ struct Options {
   std::vector<int> threads;
   std::string meshes;
   double scale = 1.0;
+  bool same_depth = false;
 };
 
 // The 1-minute load average: on a 2-core machine other jobs spoil the 2-thread figures.
@@ -197,7 +220,7 @@ std::string load_average() {
 
 long scaled(long steps, double scale) { return std::max(1L, std::lround(steps * scale)); }
 
-void measure_state(const vf::dem::Simulation& sim, int disc, int wall, Result& r) {
+void measure_state(const vf::dem::Simulation& sim, int disc, int wall, double wall_radius, Result& r) {
   const auto& b = sim.bodies();
   const auto& s = sim.spheres();
   const int nb = b.size();
@@ -220,7 +243,7 @@ void measure_state(const vf::dem::Simulation& sim, int disc, int wall, Result& r
     r.z_min = std::min(r.z_min, x.z());
     r.r_max = std::max(r.r_max, rho);
     if (x.z() < 0.0) ++r.below_disc;
-    if (rho > kWallRadius) ++r.outside_wall;
+    if (rho > wall_radius) ++r.outside_wall;
   }
   r.mean_speed = sum_v / nb;
   r.mean_vt = sum_vt / nb;
@@ -236,8 +259,9 @@ void measure_state(const vf::dem::Simulation& sim, int disc, int wall, Result& r
   r.sphere_contacts = sim.sphere_contact_count();
 }
 
-Result run_case(int n, int threads, const fs::path& mesh_dir, double scale) {
+Result run_case(int n, int threads, const fs::path& mesh_dir, double scale, bool same_depth) {
   Result r;
+  const double lateral = lateral_scale(n, same_depth);
   r.n = n;
   r.threads = threads;
   const long n_settle = scaled(kSettleSteps, scale), n_spin = scaled(kSpinSteps, scale),
@@ -263,7 +287,7 @@ Result run_case(int n, int threads, const fs::path& mesh_dir, double scale) {
     vf::dem::Simulation sim(materials, settings);
 
     vf::dem::Random rng(kSeed);
-    const std::vector<Vec3> sites = lattice_sites(n);
+    const std::vector<Vec3> sites = lattice_sites(n, kFillRadius * lateral);
     for (const Vec3& site : sites) {
       const Vec3 jitter(rng.uniform(-kJitter, kJitter), rng.uniform(-kJitter, kJitter), rng.uniform(-kJitter, kJitter));
       vf::dem::BodySpec spec = vf::dem::solid_sphere(kRadius, kDensity, media, site + jitter);
@@ -271,21 +295,24 @@ Result run_case(int n, int threads, const fs::path& mesh_dir, double scale) {
       sim.add_body(spec);
     }
 
-    const vf::dem::TriangleMesh wall_mesh = vf::dem::load_stl((mesh_dir / "wall.stl").string(), vf::dem::MeshTransform{});
-    const vf::dem::TriangleMesh disc_mesh = vf::dem::load_stl((mesh_dir / "disc.stl").string(), vf::dem::MeshTransform{});
+    const vf::dem::TriangleMesh wall_mesh =
+        widened(vf::dem::load_stl((mesh_dir / "wall.stl").string(), vf::dem::MeshTransform{}), lateral);
+    const vf::dem::TriangleMesh disc_mesh =
+        widened(vf::dem::load_stl((mesh_dir / "disc.stl").string(), vf::dem::MeshTransform{}), lateral);
     const int wall = sim.add_wall(wall_mesh, pu);  // at rest
     vf::dem::MeshMotion spin;
     spin.kind = vf::dem::MeshMotion::Kind::Rotation;
     spin.axis_point = Vec3::Zero();
     spin.axis = Vec3::UnitZ();
-    spin.speed_rpm = kDiscRpm;
+    spin.speed_rpm = kDiscRpm / lateral;
     spin.start_time = n_settle * kTimestep;  // at rest while settling
     const int disc = sim.add_wall(disc_mesh, pu, spin);
 
     sim.initialize();
-    std::printf("  N = %d, %d thread(s) (omp max %d): dt = %.4g s (critical %.4g s, %s); %d + %d triangles; "
+    std::printf("  N = %d, %d thread(s) (omp max %d)%s: dt = %.4g s (critical %.4g s, %s); %d + %d triangles; "
                 "load average %s\n",
-                n, threads, omp_get_max_threads(), sim.timestep(), sim.timestep_limit().timestep,
+                n, threads, omp_get_max_threads(),
+                same_depth ? fmt(", bowl widened %.3f times, disc at the case's rim speed", lateral).c_str() : "", sim.timestep(), sim.timestep_limit().timestep,
                 sim.timestep_limit().pair.c_str(), wall_mesh.size(), disc_mesh.size(), load_average().c_str());
     std::fflush(stdout);
 
@@ -320,13 +347,13 @@ Result run_case(int n, int threads, const fs::path& mesh_dir, double scale) {
                 n_timed, r.timed_s, r.rate, r.rebuilds_timed,
                 r.rebuilds_timed > 0 ? double(n_timed) / r.rebuilds_timed : 0.0, load_average().c_str());
 
-    measure_state(sim, disc, wall, r);
+    measure_state(sim, disc, wall, kWallRadius * lateral, r);
     std::printf("    state at t = %.4f s: mean speed %.4f m/s, mean tangential %.4f m/s, KE %.4g J (rot %.4g J), "
                 "z_max %.4f m, z_com %.4f m\n",
                 sim.time(), r.mean_speed, r.mean_vt, r.ke, r.ke_rot, r.z_max, r.z_com);
     std::printf("    sanity: centre z_min %.4f m, centre r_max %.4f m (+ radius = %.4f m; wall at %.3f m, disc edge %.3f m), "
                 "below disc %d, outside wall %d, max overlap disc %.3f mm / wall %.3f mm, %d sphere contacts\n",
-                r.z_min, r.r_max, r.r_max + kRadius, kWallRadius, kDiscRadius, r.below_disc, r.outside_wall,
+                r.z_min, r.r_max, r.r_max + kRadius, kWallRadius * lateral, kDiscRadius * lateral, r.below_disc, r.outside_wall,
                 1e3 * r.disc_overlap_max, 1e3 * r.wall_overlap_max, r.sphere_contacts);
     std::fflush(stdout);
     r.ok = true;
@@ -346,12 +373,15 @@ Result run_case(int n, int threads, const fs::path& mesh_dir, double scale) {
 
 [[noreturn]] void usage(int code) {
   std::printf(
-      "usage: vf_bench_spheres [--n N ...] [--threads T ...] [--meshes DIR] [--scale S]\n"
+      "usage: vf_bench_spheres [--n N ...] [--threads T ...] [--meshes DIR] [--scale S] [--same-depth]\n"
       "  --n N        sphere count (repeatable, or a comma list; default 5000 17000)\n"
       "  --threads T  OpenMP threads (repeatable, or a comma list; default 1 2)\n"
       "  --meshes DIR directory with wall.stl and disc.stl\n"
       "               (default: ../shared/bench/meshes relative to the repository root)\n"
-      "  --scale S    multiplies the settle/spin-up/timed step counts 14000/28000/20000 (default 1)\n");
+      "  --scale S    multiplies the settle/spin-up/timed step counts 14000/28000/20000 (default 1)\n"
+      "  --same-depth widens wall, disc and fill across by sqrt(N / 17000) and slows the disc by as much:\n"
+      "               every N gets the bed depth and rim speed of N = 17000 (for the cost per\n"
+      "               particle-step against N; not the case any more)\n");
   std::exit(code);
 }
 
@@ -398,6 +428,8 @@ Options parse(int argc, char** argv) {
         std::fprintf(stderr, "vf_bench_spheres: --scale needs a number > 0, got '%s'\n", argv[i]);
         std::exit(2);
       }
+    } else if (a == "--same-depth") {
+      o.same_depth = true;
     } else if (a == "-h" || a == "--help") {
       usage(0);
     } else {
@@ -408,12 +440,6 @@ Options parse(int argc, char** argv) {
   if (o.n.empty()) o.n = {5000, 17000};
   if (o.threads.empty()) o.threads = {1, 2};
   return o;
-}
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
 }
 
 }  // namespace
@@ -432,12 +458,15 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  const int per_layer = sites_per_layer();
-  for (int n : opt.n)
-    if (n > per_layer * 25) {  // 25 layers reach z = 0.29 m of the 0.3 m wall
-      std::fprintf(stderr, "vf_bench_spheres: N = %d does not fit in the wall (%d sites per layer)\n", n, per_layer);
+  const int per_layer = sites_per_layer(kFillRadius);
+  for (int n : opt.n) {
+    const int layer = sites_per_layer(kFillRadius * lateral_scale(n, opt.same_depth));
+    if (n > layer * 25) {  // 25 layers reach z = 0.29 m of the 0.3 m wall
+      std::fprintf(stderr, "vf_bench_spheres: N = %d does not fit in the wall (%d sites per layer; --same-depth widens it)\n",
+                   n, layer);
       return 2;
     }
+  }
 
   const long n_settle = scaled(kSettleSteps, opt.scale), n_spin = scaled(kSpinSteps, opt.scale),
              n_timed = scaled(kTimedSteps, opt.scale);
@@ -452,7 +481,7 @@ int main(int argc, char** argv) {
 
   std::vector<Result> results;
   for (int n : opt.n)
-    for (int t : opt.threads) results.push_back(run_case(n, t, mesh_dir, opt.scale));
+    for (int t : opt.threads) results.push_back(run_case(n, t, mesh_dir, opt.scale, opt.same_depth));
 
   std::printf("\n=== vf_bench_spheres summary (timed phase: %ld steps; scale %g) ===\n", n_timed, opt.scale);
   std::printf("%7s %3s %9s %12s | %12s %8s | %7s %7s %8s %8s %7s %7s | %7s %7s\n", "N", "thr", "wall_s",

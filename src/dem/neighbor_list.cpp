@@ -44,10 +44,8 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
   }
   for (long c = 0; c < n_cells; ++c) cell_start_[c + 1] += cell_start_[c];
   cell_items_.resize(n);
-  {
-    std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (int i = 0; i < n; ++i) cell_items_[fill[cell_of_[i]]++] = i;
-  }
+  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (int i = 0; i < n; ++i) cell_items_[fill_[cell_of_[i]]++] = i;
 
   // New rows: partners j > i within the cutoff, sorted by j (the row buffers keep their
   // capacity from build to build).
@@ -83,21 +81,23 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
   const bool had_rows = static_cast<int>(row_of_.size()) == n;
   old_row_of_.swap(row_of_);
   row_of_.resize(n);
-  std::vector<int> new_start(n + 1, 0);
+  std::vector<int>& new_start = row_start_next_;
+  new_start.assign(n + 1, 0);
   for (int r = 0; r < n; ++r) {
     row_of_[order[r]] = r;
     new_start[r + 1] = new_start[r] + static_cast<int>(rows[order[r]].size());
   }
-  std::vector<int> new_partner(new_start[n]);
+  std::vector<int>& new_partner = partner_next_;
+  new_partner.resize(new_start[n]);
   partner_row_.resize(new_start[n]);
-  std::vector<int> new_first(new_start[n]);
-  // The histories are built in buffers kept from build to build: a fresh aligned vector per
-  // build fragmented the heap (peak memory doubled on a small machine run).
+  std::vector<int>& new_first = first_next_;
+  new_first.resize(new_start[n]);
   std::vector<PairHistory>& new_history = history_next_;
   std::vector<PairObservation>& new_observation = observation_next_;
   new_history.assign(new_start[n], PairHistory());
   new_observation.assign(new_start[n], PairObservation());
-  std::vector<unsigned char> new_touching(new_start[n], 0);
+  std::vector<unsigned char>& new_touching = touching_next_;
+  new_touching.assign(new_start[n], 0);
 
   // Carry the history of each pair still in the list over (both lists are sorted per row).
 #pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
@@ -119,12 +119,12 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
       }
     }
   }
-  row_start_ = std::move(new_start);
-  partner_ = std::move(new_partner);
-  first_ = std::move(new_first);
+  row_start_.swap(new_start);
+  partner_.swap(new_partner);
+  first_.swap(new_first);
   history_.swap(new_history);
   observation_.swap(new_observation);
-  touching_ = std::move(new_touching);
+  touching_.swap(new_touching);
 
   // Reverse index: for each row, the pairs in which its sphere is the second member, by first
   // member's index (the gather then sums them in an order that does not depend on the grid).
@@ -132,9 +132,9 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
   for (int r : partner_row_) ++reverse_start_[r + 1];
   for (int r = 0; r < n; ++r) reverse_start_[r + 1] += reverse_start_[r];
   reverse_pair_.resize(partner_.size());
-  std::vector<int> fill(reverse_start_.begin(), reverse_start_.end() - 1);
+  fill_.assign(reverse_start_.begin(), reverse_start_.end() - 1);
   for (int i = 0; i < n; ++i)
-    for (int k = row_start_[row_of_[i]]; k < row_start_[row_of_[i] + 1]; ++k) reverse_pair_[fill[partner_row_[k]]++] = k;
+    for (int k = row_start_[row_of_[i]]; k < row_start_[row_of_[i] + 1]; ++k) reverse_pair_[fill_[partner_row_[k]]++] = k;
 }
 
 bool NeighborList::needs_rebuild(const SphereStore& spheres) const {

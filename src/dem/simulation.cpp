@@ -3,6 +3,7 @@
 #include "virtual_finishing/dem/parallel.hpp"
 #include "virtual_finishing/dem/simulation.hpp"
 
+#include <malloc.h>
 #include <omp.h>
 
 #include <algorithm>
@@ -15,8 +16,23 @@
 
 namespace vf::dem {
 
+namespace {
+
+// Large arrays are mapped and given back to the system when freed. glibc otherwise raises its
+// mmap threshold after the first large free, and the engine's arrays, which grow with every
+// layer of a pour, fragment the heap: a 3 kg prism pour kept 1.8 GB resident for 90 MB of data.
+void return_large_arrays_to_the_system() {
+#ifdef __GLIBC__
+  static const int set = mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+  (void)set;
+#endif
+}
+
+}  // namespace
+
 Simulation::Simulation(MaterialTable materials, Settings settings)
     : materials_(std::move(materials)), settings_(settings) {
+  return_large_arrays_to_the_system();
   if (settings_.threads > 0) omp_set_num_threads(settings_.threads);
 }
 
@@ -83,14 +99,17 @@ void Simulation::join_running(int b) {
 
 int Simulation::add_body_surface(int body, TriangleMesh mesh, int material) {
   if (body < 0 || body >= bodies_.size()) throw ConfigError("surface " + mesh.name + ": no body " + std::to_string(body));
-  const int w = add_wall(std::move(mesh), material);
-  walls_[w].body = body;
+  const int w = add_wall(std::move(mesh), material, MeshMotion{}, body);
   has_body_surfaces_ = true;
   spin_only_[body] = 0;   // its surface turns with it
   return w;
 }
 
 int Simulation::add_wall(TriangleMesh mesh, int material, MeshMotion motion) {
+  return add_wall(std::move(mesh), material, motion, -1);
+}
+
+int Simulation::add_wall(TriangleMesh mesh, int material, MeshMotion motion, int body) {
   if (material < 0 || material >= materials_.size()) throw ConfigError("wall " + mesh.name + ": unknown material id");
   if (motion.kind == MeshMotion::Kind::Rotation) {
     if (!(motion.axis.norm() > 0.0)) throw ConfigError("wall " + mesh.name + ": rotation axis must not be zero");
@@ -100,6 +119,7 @@ int Simulation::add_wall(TriangleMesh mesh, int material, MeshMotion motion) {
   w.mesh = std::move(mesh);
   w.material = material;
   w.motion = motion;
+  w.body = body;
   if (initialized_) {
     w.build_lookup(max_radius_);
     wall_poses_.emplace_back();

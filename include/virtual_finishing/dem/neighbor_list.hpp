@@ -85,8 +85,12 @@ class NeighborList {
   std::vector<unsigned char> touching_;
   // Scratch reused between builds.
   std::vector<int> cell_of_, cell_start_, cell_items_, old_row_of_;
+  // The next build's arrays, swapped in: no allocation in the step loop once the list has
+  // reached its size.
+  std::vector<int> row_start_next_, partner_next_, first_next_, fill_;
   std::vector<PairHistory> history_next_;
   std::vector<PairObservation> observation_next_;
+  std::vector<unsigned char> touching_next_;
   std::vector<std::vector<int>> rows_;
 };
 

@@ -93,6 +93,8 @@ class Simulation {
   static constexpr int kMaxWallContacts = 6;
 
  private:
+  // A machine wall (body -1) or the surface of a body.
+  int add_wall(TriangleMesh mesh, int material, MeshMotion motion, int body);
   void choose_timestep(bool at_start);
   void join_running(int body);
   void update_sphere_positions();

@@ -23,14 +23,14 @@ struct PackedTriangle {
 // of a free body (workpiece, sensor) and moves with it; then `motion` is unused.
 struct Wall {
   TriangleMesh mesh;
-  MeshGrid grid;
-  std::vector<PackedTriangle> packed;   // per triangle of mesh, built with the grid
+  MeshGrid grid;                        // body surfaces only (machine walls: WallProximity)
+  std::vector<PackedTriangle> packed;   // per triangle of mesh
   int material = 0;
   MeshMotion motion;
   int body = -1;                 // the free body whose surface this is, or -1
   bool watched = false;          // contacts with it go to the observers
 
-  // Builds the grid and the packed triangles for spheres of radius up to r_max.
+  // Builds the packed triangles and, for a body surface, the grid for spheres of radius up to r_max.
   void build_lookup(double r_max);
 };
 
