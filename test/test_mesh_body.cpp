@@ -98,3 +98,27 @@ TEST(MeshBody, AWorkpieceDroppedIntoARunningSimulationJoinsIt) {
   EXPECT_NEAR(-sim.wall_load(plate).z(), weight, 0.005 * weight);  // the bodies press down on it
   EXPECT_NEAR(sim.bodies().position[b].z(), 0.010, 0.001);  // resting on a 20 mm face
 }
+
+TEST(MeshBody, MediaLandOnTheSurfaceOfABodyThatJoinedTheRun) {
+  Scene s;
+  Simulation sim(s.materials, Settings());
+  // Falls from 0.2 m onto the place where the workpiece is dropped at t = 0.05 s.
+  const int m = sim.add_body(solid_sphere(0.005, 2520.0, s.ceramic, Vec3(0.1, 0.0, 0.2)));
+  sim.add_wall(make_plate("plate", 0.3, 0.3, 0.0, 4, 4), s.pu);
+  sim.initialize();
+  sim.run_until(0.05);
+  const TriangleMesh wp = load_stl(kRoot + "/meshes/workpiece_a.stl", {});
+  add_mesh_body(sim, make_mesh_body(wp, s.materials.id("steel"), 5930.0, 0.001, Vec3(0.1, 0.0, 0.03)));
+  // It bounces on the 20 mm high block (ceramic on steel: e = 0.95) and never falls through its
+  // surface onto the plate.
+  double lowest = 1.0;
+  int bounces = 0;
+  for (double t = 0.1; t < 0.8; t += 0.002) {
+    const double vz = sim.bodies().velocity[m].z();
+    sim.run_until(t);
+    lowest = std::min(lowest, sim.bodies().position[m].z());
+    if (vz < 0.0 && sim.bodies().velocity[m].z() > 0.0) ++bounces;
+  }
+  EXPECT_GT(lowest, 0.020 + 0.005 - 0.001);
+  EXPECT_GE(bounces, 1);
+}
