@@ -4,7 +4,7 @@ the sensor's path and the contact forces against disc speed.
 
 usage: /usr/bin/python3 scripts/validation_report.py [--out DIR] [--media NAME ...]
                                                    [--speeds 120 140 160] [--mass KG] [--duration S]
-                                                   [--spin-up S] [--report-only]
+                                                   [--spin-up S] [--stiffness-factor F] [--report-only]
 
 Long: the first run of each media type pours and settles its fill (saved under results/fills and
 reused); each run then simulates spin-up and the measurement window. Every run is an ordinary
@@ -17,6 +17,7 @@ import pathlib
 import subprocess
 import sys
 
+import yaml
 from machine_config import write_machine_config
 
 import matplotlib
@@ -40,7 +41,12 @@ def write_config(folder, media, speed, args):
         changes["duration"] = args.duration
     if args.spin_up is not None:
         changes["spin_up_time"] = args.spin_up
-    return write_machine_config(folder / "config.yaml", **changes)
+    path = write_machine_config(folder / "config.yaml", **changes)
+    if args.stiffness_factor is not None:
+        cfg = yaml.safe_load(path.read_text())
+        cfg.setdefault("dem_overrides", {})["stiffness_factor"] = args.stiffness_factor
+        path.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    return path
 
 
 def read_summary(folder):
@@ -127,6 +133,9 @@ def main():
     p.add_argument("--mass", type=float, help="kg of media (default: the template's 30 kg)")
     p.add_argument("--duration", type=float, help="s measured after the drop (default: the template's)")
     p.add_argument("--spin-up", type=float, help="s of disc before the drop (default: the template's)")
+    p.add_argument("--stiffness-factor", type=float,
+                   help="f_k of the runs (default: dem.yaml's); a bed of a few kg needs 0.01, or the sensor "
+                        "presses media half their size into the disc (as on the diagnosis machine)")
     p.add_argument("--report-only", action="store_true", help="reuse runs already in the output folder")
     args = p.parse_args()
     out = pathlib.Path(args.out)
@@ -149,7 +158,11 @@ def main():
     plot_forces(forces, out / "forces_vs_speed.png")
 
     lines = ["# Validation report: machine model", "",
-             f"Media {', '.join(args.media)}; disc speeds {', '.join(f'{s:g}' for s in args.speeds)} min^-1.", "",
+             f"Media {', '.join(args.media)}; disc speeds {', '.join(f'{s:g}' for s in args.speeds)} min^-1; "
+             f"{args.mass if args.mass is not None else 30:g} kg of media"
+             + (f", f_k = {args.stiffness_factor:g}" if args.stiffness_factor is not None else "")
+             + (f", {args.spin_up:g} s of disc before the drop" if args.spin_up is not None else "")
+             + (f", {args.duration:g} s measured after it" if args.duration is not None else "") + ".", "",
              "| media | speed [min^-1] | contacts on the contact body | mean peak F_n there [N] "
              "| contacts on the whole sensor | mean peak F_n [N] | bed top at centre / wall [mm] |",
              "|---|---|---|---|---|---|---|"]
