@@ -12,8 +12,10 @@ import yaml
 TEMPLATE = pathlib.Path(__file__).resolve().parent.parent / "config/experiments/machine_sensor.yaml"
 
 
-def write_machine_config(path, **changes):
+def write_machine_config(path, dem_overrides=None, **changes):
+    """`changes` go into the `machine:` section, `dem_overrides` (a dict) into `dem_overrides:`."""
     cfg = yaml.safe_load(TEMPLATE.read_text())
+    cfg.setdefault("dem_overrides", {}).update(dem_overrides or {})
     for key in ("materials", "dem"):
         cfg[key] = str((TEMPLATE.parent / cfg[key]).resolve())
     m = cfg["machine"]

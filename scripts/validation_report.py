@@ -17,7 +17,6 @@ import pathlib
 import subprocess
 import sys
 
-import yaml
 from machine_config import write_machine_config
 
 import matplotlib
@@ -41,12 +40,8 @@ def write_config(folder, media, speed, args):
         changes["duration"] = args.duration
     if args.spin_up is not None:
         changes["spin_up_time"] = args.spin_up
-    path = write_machine_config(folder / "config.yaml", **changes)
-    if args.stiffness_factor is not None:
-        cfg = yaml.safe_load(path.read_text())
-        cfg.setdefault("dem_overrides", {})["stiffness_factor"] = args.stiffness_factor
-        path.write_text(yaml.safe_dump(cfg, sort_keys=False))
-    return path
+    dem = {} if args.stiffness_factor is None else {"stiffness_factor": args.stiffness_factor}
+    return write_machine_config(folder / "config.yaml", dem_overrides=dem, **changes)
 
 
 def read_summary(folder):

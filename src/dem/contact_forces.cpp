@@ -155,7 +155,8 @@ void Simulation::sphere_sphere_forces() {
             ended_per_sphere_[i].push_back(rec);
           }
           neighbors_.history(k) = PairHistory();
-          neighbors_.observation(k) = PairObservation();
+          // Observations are only ever written for watched pairs: the others stay at the default.
+          if (watched) neighbors_.observation(k) = PairObservation();
           neighbors_.set_touching(k, false);
         }
         continue;
