@@ -2,7 +2,7 @@
 # Seconds of computation per simulated second and peak resident memory for 30 kg of each media
 # type at 140 min^-1 (issues 3 and 6), on the threads OpenMP is given (default: all cores).
 # Each media type first needs its settled 30 kg fill: poured and saved under results/fills on
-# the first run (long: minutes for the spheres, hours for the clumps on 2 cores), reused
+# the first run (long: minutes for the spheres, one to three hours for the clumps on 2 cores), reused
 # afterwards. --mass KG runs a smaller fill of every media type (same bowl, disc and protocol),
 # for the cost of a clump body against a sphere body when the 30 kg clump fills are not poured.
 #   bench/bench_media.sh [--mass KG] [MEDIA ...]      e.g. bench/bench_media.sh "RS 11 G"
@@ -29,6 +29,9 @@ for m in "${media[@]}"; do
     "$(awk '$1 == "media_bodies" {print $2}' "$out/$slug/summary.txt")" \
     "$(awk '$1 == "compute_seconds_per_simulated_second" {print $2}' "$out/$slug/summary.txt")" \
     "$(awk '$1 == "peak_resident_memory_MB" {print $2}' "$out/$slug/summary.txt")"
+  awk -v m="$m" '$1 == "fill_compute_seconds" {c = $2} $1 == "pour_simulated_seconds" {p = $2}
+    END {if (c != "") printf "%-12s fill poured (%.2f s simulated) and settled in %.0f s of computation\n", m, p, c}' \
+    "$out/$slug/summary.txt"
   summaries+=("$m|$out/$slug/summary.txt")
 done
 # Issue 6: a clump body should cost no more than 1.5 times its sub-sphere count times a sphere

@@ -20,8 +20,12 @@ std::map<std::string, double> figures(const ExperimentResult& r) {
   return {r.figures.begin(), r.figures.end()};
 }
 
-std::string write_config(const fs::path& dir) {
-  const fs::path file = dir / "machine_small.yaml";
+std::string write_config(const fs::path& dir, const std::string& name = "machine_small.yaml",
+                         const std::string& fill = "  media: RS 11 G\n  media_mass: 2.0\n",
+                         const std::string& run = "  settle_time: 0.3\n  spin_up_time: 0.2\n  duration: 0.3\n"
+                                                  "  workpieces: [{type: A, position: [0.10, 0.0, 0.05], "
+                                                  "collision_radius: 0.001}]\n") {
+  const fs::path file = dir / name;
   std::ofstream(file) << "experiment: machine\n"
                       << "materials: " << kRoot << "/config/materials.yaml\n"
                       << "dem: " << kRoot << "/config/dem.yaml\n"
@@ -29,11 +33,9 @@ std::string write_config(const fs::path& dir) {
                       << "  machine: " << kRoot << "/config/machine.yaml\n"
                       << "  meshes_dir: " << kRoot << "/meshes\n"
                       << "  media_file: " << kRoot << "/config/media.yaml\n"
-                      << "  media: RS 11 G\n  media_mass: 2.0\n  disc_speed_rpm: 140\n"
+                      << fill << "  disc_speed_rpm: 140\n"
                       << "  workpieces_file: " << kRoot << "/config/workpieces.yaml\n"
-                      << "  workpieces: [{type: A, position: [0.10, 0.0, 0.05], collision_radius: 0.001}]\n"
-                      << "  settle_time: 0.3\n  spin_up_time: 0.2\n  duration: 0.3\n"
-                      << "  fill_cache: " << (dir / "fills").string() << "\n";
+                      << run << "  fill_cache: " << (dir / "fills").string() << "\n";
   return file.string();
 }
 
@@ -62,5 +64,45 @@ TEST(MachineRun, FillIsSavedReusedAndTheWorkpieceIsHitInTheBulk) {
   const auto second = figures(vf::experiments::run_experiment(cfg, (dir / "b").string()));
   EXPECT_EQ(second.at("fill_reused"), 1.0);
   EXPECT_EQ(second.at("media_bodies"), first.at("media_bodies"));
+  fs::remove_all(dir);
+}
+
+// Released five layers at a time, a fill of five layers is in the bowl in well under half the
+// simulated time of one layer at a time, without deep overlaps although each layer falls
+// further, and settles into a bed as dense within 3 % (mean height of the media; seen 2 %
+// higher, a layer landing on one still moving, against 0.03 % between seeds of single layers).
+TEST(MachineRun, PouringLayersTogetherSettlesTheSameBedFaster) {
+  const fs::path dir = fs::temp_directory_path() / ("vf_pour_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string run = "  settle_time: 0.3\n  spin_up_time: 0.0\n  duration: 0.0\n";
+  const std::string fill = "  media: RS 11 G\n  media_mass: 5.0\n";
+  const auto one = figures(vf::experiments::run_experiment(write_config(dir, "one.yaml", fill, run), (dir / "a").string()));
+  const auto batch = figures(vf::experiments::run_experiment(
+      write_config(dir, "five.yaml", fill + "  pour_layers: 5\n", run), (dir / "b").string()));
+  EXPECT_EQ(batch.at("fill_reused"), 0.0);  // a fill poured differently is not the same fill
+  EXPECT_EQ(batch.at("media_bodies"), one.at("media_bodies"));
+  EXPECT_LT(batch.at("pour_simulated_seconds"), 0.5 * one.at("pour_simulated_seconds"));
+  EXPECT_NEAR(batch.at("settled_mean_media_height_m"), one.at("settled_mean_media_height_m"),
+              0.03 * one.at("settled_mean_media_height_m"));
+  EXPECT_LT(one.at("largest_media_overlap_fraction"), 0.01);
+  EXPECT_LT(batch.at("largest_media_overlap_fraction"), 0.01);
+  fs::remove_all(dir);
+}
+
+TEST(MachineRun, BadPourSettingsAreRefusedByName) {
+  const fs::path dir = fs::temp_directory_path() / ("vf_pour_bad_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string fill = "  media: RS 11 G\n  media_mass: 2.0\n";
+  for (const std::string& bad : {"  pour_layers: 2.5\n", "  pour_layers: 0\n", "  profile_bins: 7.5\n"}) {
+    const std::string cfg = write_config(dir, "bad.yaml", fill + bad);
+    try {
+      vf::experiments::run_experiment(cfg, (dir / "out").string());
+      ADD_FAILURE() << "accepted: " << bad;
+    } catch (const std::exception& e) {
+      const std::string key = bad.substr(2, bad.find(':') - 2);
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_FALSE(fs::exists(dir / "fills"));  // refused before anything was poured
   fs::remove_all(dir);
 }

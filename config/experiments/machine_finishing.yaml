@@ -29,5 +29,7 @@ machine:
   fill_cache: ../../results/fills     # folder for settled fills (default: none, never saved)
   seed: 1                             # -, default 1: lattice jitter and orientations of the fill
   layer_clearance: 0.002              # m, [0, 0.1], default 0.002: gap between poured bodies
+  pour_layers: 10                     # -, [1, 50], default 1: layers released together while pouring;
+                                      # more pour a large fill faster (each falls further, up to k + 1 layer spacings)
   profile_bins: 10                    # -, [1, 200], default 10: radial bins of flow_profile.csv
   profile_window: 0.5                 # s, default 0.5: time at the end averaged in flow_profile.csv

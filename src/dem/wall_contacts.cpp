@@ -46,9 +46,7 @@ bool touch(const Vec3& c, double r, const PackedTriangle& t, WallHit& hit) {
 }  // namespace
 
 void Wall::build_lookup(double r_max) {
-  // Machine walls are searched through the wall lists (WallProximity, which has its own grid);
-  // only a body's surface is searched here.
-  grid = body >= 0 ? MeshGrid(mesh, 2.0 * r_max, r_max) : MeshGrid();
+  grid = is_body_surface() ? MeshGrid(mesh, 2.0 * r_max, r_max) : MeshGrid();
   packed.resize(mesh.size());
   for (int t = 0; t < mesh.size(); ++t) {
     PackedTriangle& p = packed[t];

@@ -20,7 +20,7 @@ void WallProximity::prepare(const std::vector<Wall>& walls, double r_max, double
   surface_radius_.assign(nw, 0.0);
   for (int w = 0; w < nw; ++w) {
     const Wall& wall = walls[w];
-    if (wall.body >= 0) {
+    if (wall.is_body_surface()) {
       // The mesh of a body surface is given about the body's centre of mass.
       for (const Vec3& v : wall.mesh.vertices) surface_radius_[w] = std::max(surface_radius_[w], v.norm());
       surface_radius_[w] *= 1.0 + 1e-9;
@@ -44,10 +44,10 @@ void WallProximity::update(const std::vector<Wall>& walls, double time, const Sp
                            const std::vector<Vec3>& at) {
   const int n = static_cast<int>(at.size());
   const int nw = static_cast<int>(walls.size());
-  std::vector<WallPose> poses(nw);
+  poses_.resize(nw);
   for (int w = 0; w < nw; ++w)
     if (listed_[w]) {
-      poses[w] = WallPose::of_motion(walls[w].motion, time);
+      poses_[w] = WallPose::of_motion(walls[w].motion, time);
       angle_at_update_[w] = walls[w].motion.angle(time);
     }
   sphere_groups_.resize(n);
@@ -62,7 +62,7 @@ void WallProximity::update(const std::vector<Wall>& walls, double time, const Sp
     const double limit = (spheres.radius[s] + 2.0 * travel_) * (1.0 + 1e-9);
     for (int w = 0; w < nw; ++w) {
       if (!listed_[w]) continue;
-      const Vec3 p = poses[w].to_reference(at[s]);
+      const Vec3 p = poses_[w].to_reference(at[s]);
       const MeshGrid::Range range = grid_[w].candidates(p);
       const int first = static_cast<int>(tris.size());
       for (const int* it = range.begin; it != range.end; ++it) {
@@ -76,18 +76,18 @@ void WallProximity::update(const std::vector<Wall>& walls, double time, const Sp
   group_start_.assign(n + 1, 0);
   for (int s = 0; s < n; ++s) group_start_[s + 1] = group_start_[s] + static_cast<int>(sphere_groups_[s].size());
   groups_.resize(group_start_[n]);
-  std::vector<int> tri_start(n + 1, 0);
-  for (int s = 0; s < n; ++s) tri_start[s + 1] = tri_start[s] + static_cast<int>(sphere_triangles_[s].size());
-  triangles_.resize(tri_start[n]);
+  tri_start_.assign(n + 1, 0);
+  for (int s = 0; s < n; ++s) tri_start_[s + 1] = tri_start_[s] + static_cast<int>(sphere_triangles_[s].size());
+  triangles_.resize(tri_start_[n]);
 #pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
   for (int s = 0; s < n; ++s) {
     int g = group_start_[s];
     for (Group x : sphere_groups_[s]) {
-      x.first += tri_start[s];
-      x.last += tri_start[s];
+      x.first += tri_start_[s];
+      x.last += tri_start_[s];
       groups_[g++] = x;
     }
-    std::copy(sphere_triangles_[s].begin(), sphere_triangles_[s].end(), triangles_.begin() + tri_start[s]);
+    std::copy(sphere_triangles_[s].begin(), sphere_triangles_[s].end(), triangles_.begin() + tri_start_[s]);
   }
 }
 

@@ -129,9 +129,13 @@ ExperimentResult run_machine(const ExperimentInput& in) {
     reused = true;
     r.notes.push_back("fill reused from " + fill_file);
   } else {
+    const auto pour_start = std::chrono::steady_clock::now();
     pour_fill(sim, media.shape, media_mat, density, static_cast<int>(count), setup, in.sink, in.sink_period, in.log);
+    r.figures.push_back({"pour_simulated_seconds", sim.time()});
     if (in.log) in.log("settling for " + std::to_string(setup.settle_time) + " s");
     sim.run_until(sim.time() + setup.settle_time);
+    r.figures.push_back({"fill_compute_seconds",
+                         std::chrono::duration<double>(std::chrono::steady_clock::now() - pour_start).count()});
     if (!fill_file.empty()) {
       save_states(fill_file, fill_key, sim.time(), body_states(sim, 0, static_cast<int>(count)));
       r.notes.push_back("settled fill saved to " + fill_file);
@@ -140,6 +144,9 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   r.figures.push_back({"media_bodies", static_cast<double>(count)});
   r.figures.push_back({"fill_mass_kg", count * media_mass});
   r.figures.push_back({"largest_media_overlap_fraction", sim.largest_sphere_overlap()});
+  double height_sum = 0.0;  // how densely the bed has settled
+  for (int b = 0; b < count; ++b) height_sum += sim.bodies().position[b].z();
+  r.figures.push_back({"settled_mean_media_height_m", height_sum / count});
   r.figures.push_back({"fill_reused", reused ? 1.0 : 0.0});
 
   // Start the disc, let the flow develop, drop the workpieces in.

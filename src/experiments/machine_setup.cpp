@@ -32,6 +32,16 @@ WorkpieceDrop parse_drop(const YamlReader& w, const YamlReader& pieces, const st
   return d;
 }
 
+int whole_in_range(const YamlReader& p, const std::string& key, int lo, int hi, int fallback) {
+  const double v = p.in_range(key, lo, hi, fallback);
+  if (v != std::floor(v)) {
+    std::ostringstream shown;
+    shown << v;
+    p.fail(key, "= " + shown.str() + ": must be a whole number");
+  }
+  return static_cast<int>(v);
+}
+
 // The largest distance of a clump's surface from its centre of mass (m).
 double bounding_radius(const MediaShape& shape) {
   double r = 0.0;
@@ -44,7 +54,7 @@ double bounding_radius(const MediaShape& shape) {
 MachineSetup parse_machine_setup(const YamlReader& p) {
   p.only_keys({"machine", "meshes_dir", "media_file", "media", "media_mass", "disc_speed_rpm", "workpieces_file",
                "workpieces", "settle_time", "spin_up_time", "duration", "fill_cache", "seed", "layer_clearance",
-               "profile_bins", "profile_window"});
+               "pour_layers", "profile_bins", "profile_window"});
   MachineSetup s;
   const std::string machine_file = resolve_path(p.file(), p.text("machine"));
   const std::string meshes_dir = resolve_path(p.file(), p.text("meshes_dir"));
@@ -73,7 +83,8 @@ MachineSetup parse_machine_setup(const YamlReader& p) {
   s.fill_cache = p.text("fill_cache", "").empty() ? "" : resolve_path(p.file(), p.text("fill_cache"));
   s.seed = static_cast<unsigned long>(p.in_range("seed", 0, 4e9, 1));
   s.layer_clearance = p.in_range("layer_clearance", 0.0, 0.1, 0.002);
-  s.profile_bins = static_cast<int>(p.in_range("profile_bins", 1, 200, 10));
+  s.pour_layers = whole_in_range(p, "pour_layers", 1, 50, 1);
+  s.profile_bins = whole_in_range(p, "profile_bins", 1, 200, 10);
   s.profile_window = p.in_range("profile_window", 0.0, 1000.0, 0.5);
   return s;
 }
@@ -83,6 +94,7 @@ std::string fill_cache_key(const MachineSetup& s, const std::string& media, long
   k << media << " x" << count << " in " << std::filesystem::path(s.bowl.mesh_file).filename().string() << "+"
     << std::filesystem::path(s.disc.mesh_file).filename().string() << " (" << std::filesystem::file_size(s.bowl.mesh_file)
     << "+" << std::filesystem::file_size(s.disc.mesh_file) << " bytes) seed " << s.seed;
+  if (s.pour_layers != 1) k << " poured " << s.pour_layers << " layers at a time";
   return k.str();
 }
 
@@ -104,31 +116,35 @@ void pour_fill(Simulation& sim, const MediaShape& shape, int material, double de
     for (int i = -n; i <= n; ++i)
       if (std::hypot(i * spacing, j * spacing) <= reach) sites.emplace_back(i * spacing, j * spacing);
   const double g = sim.settings().gravity.norm();
-  // A layer has fallen clear of the next one's place after dropping two spacings from rest.
-  const double layer_interval = std::sqrt(4.0 * spacing / g);
   Random rng(s.seed);
   int added = 0;
   double next_frame = sim.time();
   while (added < count) {
     double top = 0.0;
     for (int b = 0; b < sim.bodies().size(); ++b) top = std::max(top, sim.bodies().position[b].z());
-    const double z = std::max(top + spacing, s.disc.transform.translation.z() + 0.05 + rb);
-    if (z + rb > s.wall_height)
+    const double z0 = std::max(top + spacing, s.disc.transform.translation.z() + 0.05 + rb);
+    if (z0 + rb > s.wall_height)
       throw ConfigError("machine: the bed reaches the top of the bowl wall (" + std::to_string(s.wall_height) +
                         " m) before " + std::to_string(count) + " media bodies are in; reduce media_mass");
-    for (std::size_t k = 0; k < sites.size() && added < count; ++k, ++added) {
-      const Vec3 jitter(0.1 * s.layer_clearance * rng.uniform(-1, 1), 0.1 * s.layer_clearance * rng.uniform(-1, 1), 0.0);
-      sim.add_body(make_media_body(shape, material, density, Vec3(sites[k].x(), sites[k].y(), z) + jitter,
-                                   rng.orientation()));
-    }
-    sim.initialize();  // the first layer starts the run; later layers join it
+    // Near the top of the wall a batch holds fewer layers.
+    int layers = 0;
+    for (double z = z0; layers < s.pour_layers && added < count && z + rb <= s.wall_height; ++layers, z += spacing)
+      for (std::size_t k = 0; k < sites.size() && added < count; ++k, ++added) {
+        const Vec3 jitter(0.1 * s.layer_clearance * rng.uniform(-1, 1), 0.1 * s.layer_clearance * rng.uniform(-1, 1),
+                          0.0);
+        sim.add_body(make_media_body(shape, material, density, Vec3(sites[k].x(), sites[k].y(), z) + jitter,
+                                     rng.orientation()));
+      }
+    sim.initialize();  // the first batch starts the run; later ones join it
     if (log) {
       char line[160];
-      std::snprintf(line, sizeof line, "pouring: %d of %d bodies in, layer at z = %.3f m, t = %.3f s", added, count, z,
-                    sim.time());
+      std::snprintf(line, sizeof line, "pouring: %d of %d bodies in, %d layer(s) from z = %.3f m, t = %.3f s", added,
+                    count, layers, z0, sim.time());
       log(line);
     }
-    const double t_next = sim.time() + layer_interval;
+    // A batch of k layers, stacked one spacing apart, has fallen clear of the next batch's place
+    // after dropping k + 1 spacings from rest (two for a single layer).
+    const double t_next = sim.time() + std::sqrt(2.0 * (layers + 1) * spacing / g);
     while (sim.time() < t_next) {
       sim.step();
       if (sink && sim.time() >= next_frame) {

@@ -30,6 +30,10 @@ struct Wall {
   int body = -1;                 // the free body whose surface this is, or -1
   bool watched = false;          // contacts with it go to the observers
 
+  // A body surface moves with its body and is searched on its own grid; a machine wall is
+  // searched through the wall lists (WallProximity).
+  bool is_body_surface() const { return body >= 0; }
+
   // Builds the packed triangles and, for a body surface, the grid for spheres of radius up to r_max.
   void build_lookup(double r_max);
 };

@@ -56,9 +56,11 @@ class WallProximity {
   std::vector<int> group_start_;             // CSR over spheres
   std::vector<Group> groups_;
   std::vector<int> triangles_;
-  // Per-sphere scratch of the build, reused.
+  // Scratch of the build, reused: per sphere, and the walls' poses at the update.
   std::vector<std::vector<Group>> sphere_groups_;
   std::vector<std::vector<int>> sphere_triangles_;
+  std::vector<int> tri_start_;
+  std::vector<WallPose> poses_;
 };
 
 }  // namespace vf::dem

@@ -34,6 +34,7 @@ struct MachineSetup {
   std::string fill_cache;         // folder for settled fills; empty: never saved
   unsigned long seed = 1;
   double layer_clearance = 0.0;   // m, gap between a new layer and the bed below
+  int pour_layers = 1;            // layers released together while pouring (fewer near the wall top)
   int profile_bins = 0;           // radial bins of the flow profile
   double profile_window = 0.0;    // s, averaging time at the end
 };
@@ -44,9 +45,9 @@ MachineSetup parse_machine_setup(const dem::YamlReader& params);
 std::string fill_cache_key(const MachineSetup& s, const std::string& media, long count);
 std::string fill_file_name(const std::string& key);
 
-// Pours `count` media bodies in layers (random orientations, from a seed), each layer added when
-// the one before has fallen clear; initialises the simulation with the first layer. Reports
-// each layer through `log` (may be empty).
+// Pours `count` media bodies in layers (random orientations, from a seed), `pour_layers` at a
+// time, each batch added when the one before has fallen clear; initialises the simulation with
+// the first batch. Reports each batch through `log` (may be empty).
 void pour_fill(dem::Simulation& sim, const dem::MediaShape& shape, int material, double density, int count,
                const MachineSetup& s, FrameSink* sink, double sink_period,
                const std::function<void(const std::string&)>& log);
