@@ -176,6 +176,20 @@ double YamlReader::in_range(const std::string& key, double lo, double hi, double
   return v;
 }
 
+int YamlReader::whole(const std::string& key, int lo, int hi) const {
+  const double v = number(key);
+  std::ostringstream shown;
+  shown.precision(12);
+  shown << "= " << v << ": must be ";
+  if (v != std::floor(v)) fail(key, shown.str() + "a whole number");
+  if (v < lo || v > hi) fail(key, shown.str() + "in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return static_cast<int>(v);
+}
+
+int YamlReader::whole(const std::string& key, int lo, int hi, int fallback) const {
+  return has(key) ? whole(key, lo, hi) : fallback;
+}
+
 void YamlReader::only_keys(std::initializer_list<const char*> allowed) const {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {

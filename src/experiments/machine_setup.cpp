@@ -32,16 +32,6 @@ WorkpieceDrop parse_drop(const YamlReader& w, const YamlReader& pieces, const st
   return d;
 }
 
-int whole_in_range(const YamlReader& p, const std::string& key, int lo, int hi, int fallback) {
-  const double v = p.in_range(key, lo, hi, fallback);
-  if (v != std::floor(v)) {
-    std::ostringstream shown;
-    shown << v;
-    p.fail(key, "= " + shown.str() + ": must be a whole number");
-  }
-  return static_cast<int>(v);
-}
-
 // The largest distance of a clump's surface from its centre of mass (m).
 double bounding_radius(const MediaShape& shape) {
   double r = 0.0;
@@ -83,8 +73,8 @@ MachineSetup parse_machine_setup(const YamlReader& p) {
   s.fill_cache = p.text("fill_cache", "").empty() ? "" : resolve_path(p.file(), p.text("fill_cache"));
   s.seed = static_cast<unsigned long>(p.in_range("seed", 0, 4e9, 1));
   s.layer_clearance = p.in_range("layer_clearance", 0.0, 0.1, 0.002);
-  s.pour_layers = whole_in_range(p, "pour_layers", 1, 50, 1);
-  s.profile_bins = whole_in_range(p, "profile_bins", 1, 200, 10);
+  s.pour_layers = p.whole("pour_layers", 1, 50, 1);
+  s.profile_bins = p.whole("profile_bins", 1, 200, 10);
   s.profile_window = p.in_range("profile_window", 0.0, 1000.0, 0.5);
   return s;
 }

@@ -54,13 +54,6 @@ std::optional<Problem> first_problem(const SensorConfig& c) {
   return std::nullopt;
 }
 
-int whole_number(const vf::dem::YamlReader& r, const std::string& key, int lo, int hi) {
-  const double v = r.number(key);
-  if (v != std::floor(v)) r.fail(key, "= " + show(v) + ": must be a whole number");
-  if (v < lo || v > hi) r.fail(key, "= " + show(v) + ": must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  return static_cast<int>(v);
-}
-
 unsigned long seed_value(const vf::dem::YamlReader& r, const std::string& key) {
   const std::string s = r.text(key);
   const bool digits = !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
@@ -81,14 +74,14 @@ SensorConfig parse_sensor_config(const vf::dem::YamlReader& r) {
   SensorConfig c;
   c.sample_rate_hz = r.number("sample_rate_hz");
   c.range_n = r.number("range_n");
-  c.adc_bits = whole_number(r, "adc_bits", 1, kMaxAdcBits);
+  c.adc_bits = r.whole("adc_bits", 1, kMaxAdcBits);
   c.threshold_n = r.number("threshold_n");
   c.oscillation_rms_n = r.number("oscillation_rms_n");
   c.oscillation_frequency_hz = r.number("oscillation_frequency_hz");
   c.oscillation_damping_ratio = r.number("oscillation_damping_ratio");
   c.noise_rms_n = r.number("noise_rms_n");
   c.measurement_duration_s = r.number("measurement_duration_s");
-  c.repetitions = whole_number(r, "repetitions", 1, kMaxRepetitions);
+  c.repetitions = r.whole("repetitions", 1, kMaxRepetitions);
   c.contact_region = r.text("contact_region");
   c.seed = seed_value(r, "seed");
   if (const auto p = first_problem(c)) r.fail(p->key, p->why);

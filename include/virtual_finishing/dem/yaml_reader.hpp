@@ -45,6 +45,9 @@ class YamlReader {
   double positive(const std::string& key) const;
   double positive(const std::string& key, double fallback) const;
   double in_range(const std::string& key, double lo, double hi, double fallback) const;
+  // A whole number in [lo, hi] (a fraction is refused, not cut), required or with a fallback.
+  int whole(const std::string& key, int lo, int hi) const;
+  int whole(const std::string& key, int lo, int hi, int fallback) const;
   // Refuses keys that are not in the given list (catches typos).
   void only_keys(std::initializer_list<const char*> allowed) const;
 
