@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <map>
+#include <set>
 #include <vector>
 
 #include "virtual_finishing/dem/parallel.hpp"
@@ -200,22 +202,27 @@ TEST(Determinism, TangentialHistorySurvivesNeighbourListRebuilds) {
 // the grid order changes; with a skin of 100 % hardly ever. Each sphere's forces are summed in
 // partner order and the reactions in first-member order whatever the list holds, so the two
 // runs agree to the bit, unless a rebuild loses or misplaces a contact's history.
-std::vector<Vec3> run_cluster(double skin, int* rebuilds) {
-  int c = 0;
-  const MaterialTable t = ceramic(&c);
-  const Settings s = weightless(skin);
-  Simulation sim(t, s);
+// 1000 spheres at the corners of a 10 x 10 x 10 lattice, all moving inwards and spinning.
+void add_cluster(Simulation& sim, int material) {
   std::mt19937 rng(777u);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int k = 0; k < 10; ++k)
     for (int j = 0; j < 10; ++j)
       for (int i = 0; i < 10; ++i) {
         const Vec3 p = 0.0115 * (Vec3(i, j, k) - Vec3::Constant(4.5)) + 0.0003 * Vec3(u(rng), u(rng), u(rng));
-        BodySpec b = solid_sphere(kRadius, kDensity, c, p);
+        BodySpec b = solid_sphere(kRadius, kDensity, material, p);
         b.velocity = -10.0 * p + 0.02 * Vec3(u(rng), u(rng), u(rng));  // m/s: inwards, 0.5 m/s at the edge
         b.angular_velocity = 50.0 * Vec3(u(rng), u(rng), u(rng));
         sim.add_body(b);
       }
+}
+
+std::vector<Vec3> run_cluster(double skin, int* rebuilds) {
+  int c = 0;
+  const MaterialTable t = ceramic(&c);
+  const Settings s = weightless(skin);
+  Simulation sim(t, s);
+  add_cluster(sim, c);
   sim.initialize();
   const int rebuilds0 = sim.neighbors().rebuild_count();
   int most_contacts = 0;
@@ -237,3 +244,65 @@ TEST(Determinism, TheSkinDoesNotChangeTheResult) {
 }
 
 }  // namespace
+
+// Observers hear of exactly the pair contacts of watched bodies: every step, each touching pair
+// with a watched member once (counted here from the positions), and when a pair stops
+// touching, its record once. In the churning cluster on 2 threads with a small skin (rows
+// change at every rebuild), every third body watched.
+class PairAudit : public ContactObserver {
+ public:
+  explicit PairAudit(const Simulation& sim) : sim_(sim) {}
+  void on_step(double, const std::vector<ContactState>& active) override {
+    std::set<std::pair<int, int>> now;
+    for (const ContactState& c : active) {
+      ASSERT_GE(c.sphere_b, 0) << "a wall contact in a scene without walls";
+      EXPECT_TRUE(now.insert(key(c.sphere_a, c.sphere_b)).second) << "a pair told twice";
+    }
+    EXPECT_EQ(now, touching_pairs());
+    for (const auto& p : previous_)
+      if (!now.count(p)) ++expected_ended_[p];
+    previous_ = now;
+  }
+  void on_contact_ended(const ContactRecord& r) override { ++ended_[key(r.last.sphere_a, r.last.sphere_b)]; }
+  // How often each pair's contact ended so far: (told, seen here).
+  using Ends = std::map<std::pair<int, int>, int>;
+  std::pair<Ends, Ends> ends() const { return {ended_, expected_ended_}; }
+  std::size_t most_active = 0;
+
+ private:
+  static std::pair<int, int> key(int a, int b) { return {std::min(a, b), std::max(a, b)}; }
+  std::set<std::pair<int, int>> touching_pairs() {
+    std::set<std::pair<int, int>> out;
+    const SphereStore& sp = sim_.spheres();
+    for (int i = 0; i < sp.size(); ++i) {
+      if (sp.body[i] % 3 != 0) continue;
+      for (int j = 0; j < sp.size(); ++j) {
+        if (j == i || sp.body[j] == sp.body[i]) continue;
+        const double reach = sp.radius[i] + sp.radius[j];
+        if ((sp.position[i] - sp.position[j]).squaredNorm() < reach * reach) out.insert(key(i, j));
+      }
+    }
+    most_active = std::max(most_active, out.size());
+    return out;
+  }
+  const Simulation& sim_;
+  std::set<std::pair<int, int>> previous_;
+  Ends expected_ended_, ended_;
+};
+
+TEST(Determinism, ObserversHearOfEveryWatchedPairOnce) {
+  int c = 0;
+  const MaterialTable t = ceramic(&c);
+  Simulation sim(t, weightless(0.02));
+  add_cluster(sim, c);
+  for (int b = 0; b < sim.bodies().size(); b += 3) sim.watch_body(b);
+  PairAudit audit(sim);
+  sim.add_observer(&audit);
+  sim.initialize();
+  // The cluster collapses (contacts start) and rebounds (they end) within 1500 steps.
+  for (int i = 0; i < 1500 && !HasFailure(); ++i) sim.step();
+  const auto [told, expected] = audit.ends();
+  EXPECT_GT(audit.most_active, 300u);
+  EXPECT_GT(expected.size(), 300u);
+  EXPECT_EQ(told, expected);
+}

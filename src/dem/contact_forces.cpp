@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <omp.h>
+
 #include "virtual_finishing/dem/parallel.hpp"
 #include "virtual_finishing/dem/simulation.hpp"
 
@@ -127,6 +129,8 @@ void Simulation::sphere_sphere_forces() {
   const int n = spheres_.size();
   copy_sphere_motion();
   pair_reaction_.resize(neighbors_.pairs());
+  ended_by_thread_.resize(std::max<std::size_t>(ended_by_thread_.size(), omp_get_max_threads()));
+  for (auto& ended : ended_by_thread_) ended.clear();
   const double dt = dt_;
   const double t = time_;
   double worst = 0.0;
@@ -134,8 +138,6 @@ void Simulation::sphere_sphere_forces() {
   for (int idx = 0; idx < n; ++idx) {
     const SphereMotion& mi = motion_[idx];
     const int i = mi.sphere;
-    // Filled only while someone watches (clearing costs a cache miss per sphere otherwise).
-    if (watching_) ended_per_sphere_[i].clear();
     const Vec3 pi = mi.position;
     const double ri = mi.radius;
     // The forces of the pairs where i is first are summed here, in pair order; those where it
@@ -152,7 +154,7 @@ void Simulation::sphere_sphere_forces() {
           if (watched) {
             ContactRecord rec{pair_state(k), t};
             rec.last.overlap = 0.0;
-            ended_per_sphere_[i].push_back(rec);
+            ended_by_thread_[omp_get_thread_num()].emplace_back(2L * i, rec);
           }
           neighbors_.history(k) = PairHistory();
           // Observations are only ever written for watched pairs: the others stay at the default.
@@ -297,7 +299,7 @@ void Simulation::sphere_wall_forces() {
         if (!old_used[o] && watched_wall_contact(s, old[o].mesh)) {
           ContactRecord rec{wall_state(s, old[o]), t};
           rec.last.overlap = 0.0;
-          ended_per_sphere_[s].push_back(rec);
+          ended_by_thread_[omp_get_thread_num()].emplace_back(2L * s + 1, rec);
         }
     wall_count_[s] = n_new;
     if (n_new > 0) {
@@ -339,17 +341,33 @@ void Simulation::add_surface_reactions() {
 
 void Simulation::notify_observers() {
   if (observers_.empty() || !watching_) return;
+  // Pairs: only those of the watched bodies' spheres, found through their rows, told in pair
+  // order as a scan of every pair would tell them (a bed has hundreds of thousands of pairs).
+  watched_pairs_.clear();
+  for (int b : watched_bodies_)
+    for (int s = bodies_.first_sphere[b], s1 = s + bodies_.sphere_count[b]; s < s1; ++s) {
+      const int r = neighbors_.row_of(s);
+      for (int k = neighbors_.row_start(r); k < neighbors_.row_start(r + 1); ++k)
+        if (neighbors_.touching(k)) watched_pairs_.push_back(k);
+      for (int q = neighbors_.reverse_start(r); q < neighbors_.reverse_start(r + 1); ++q)
+        if (neighbors_.touching(neighbors_.reverse_pair(q))) watched_pairs_.push_back(neighbors_.reverse_pair(q));
+    }
+  std::sort(watched_pairs_.begin(), watched_pairs_.end());
+  watched_pairs_.erase(std::unique(watched_pairs_.begin(), watched_pairs_.end()), watched_pairs_.end());
   active_.clear();
-  for (int k = 0; k < neighbors_.pairs(); ++k)
-    if (neighbors_.touching(k) && watched_pair(neighbors_.first_of(k), neighbors_.partner(k)))
-      active_.push_back(pair_state(k));
+  for (int k : watched_pairs_) active_.push_back(pair_state(k));
   for (int s = 0; s < spheres_.size(); ++s)
     for (int k = 0; k < wall_count_[s]; ++k)
       if (watched_wall_contact(s, wall_contact(s, k).mesh)) active_.push_back(wall_state(s, wall_contact(s, k)));
   for (ContactObserver* o : observers_) o->on_step(time_, active_);
-  for (int s = 0; s < spheres_.size(); ++s)
-    for (const ContactRecord& r : ended_per_sphere_[s])
-      for (ContactObserver* o : observers_) o->on_contact_ended(r);
+  ended_.clear();
+  for (const auto& by_thread : ended_by_thread_) ended_.insert(ended_.end(), by_thread.begin(), by_thread.end());
+  // A sphere's key is in one thread's list only, in the order it was found: a stable sort
+  // keeps that order.
+  std::stable_sort(ended_.begin(), ended_.end(),
+                   [](const EndedContact& a, const EndedContact& b) { return a.first < b.first; });
+  for (const EndedContact& e : ended_)
+    for (ContactObserver* o : observers_) o->on_contact_ended(e.second);
 }
 
 }  // namespace vf::dem

@@ -91,7 +91,6 @@ void Simulation::join_running(int b) {
   const int n = spheres_.size();
   wall_slots_.resize(static_cast<std::size_t>(n) * kMaxWallContacts, WallContact{});
   wall_count_.resize(n, 0);
-  ended_per_sphere_.resize(n);
   bodies_.force[b] = bodies_.mass[b] * settings_.gravity;
   bodies_.torque[b].setZero();
   update_sphere_positions();
@@ -226,7 +225,6 @@ void Simulation::initialize() {
   const int n = spheres_.size();
   wall_slots_.assign(static_cast<std::size_t>(n) * kMaxWallContacts, WallContact{});
   wall_count_.assign(n, 0);
-  ended_per_sphere_.assign(n, {});
   wall_poses_.resize(walls_.size());
   initialized_ = true;
   update_sphere_positions();

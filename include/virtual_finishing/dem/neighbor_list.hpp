@@ -50,6 +50,7 @@ class NeighborList {
   int row_start(int r) const { return row_start_[r]; }
   int partner(int k) const { return partner_[k]; }
   int partner_row(int k) const { return partner_row_[k]; }  // the row of partner(k)
+  int row_of(int s) const { return row_of_[s]; }              // the row of sphere s
   // Pairs in which the sphere of row r is the second member (for gathering reaction forces), in
   // the order of their first member's index: [reverse_start(r), reverse_start(r+1)).
   int reverse_start(int r) const { return reverse_start_[r]; }

@@ -41,7 +41,11 @@ class Simulation {
   int add_body_surface(int body, TriangleMesh mesh, int material);
   void add_constraint(const DistanceConstraint& c) { constraints_.push_back(c); }
   void add_observer(ContactObserver* observer) { observers_.push_back(observer); }
-  void watch_body(int b) { body_watched_[b] = 1; watching_ = true; }
+  void watch_body(int b) {
+    if (!body_watched_[b]) watched_bodies_.push_back(b);
+    body_watched_[b] = 1;
+    watching_ = true;
+  }
   void watch_wall(int w) { walls_[w].watched = true; watching_ = true; }
   // Where initialize() reports the timestep it chose (nothing is printed without one).
   void set_logger(std::function<void(const std::string&)> log) { log_ = std::move(log); }
@@ -129,6 +133,7 @@ class Simulation {
   NeighborList neighbors_;
   std::vector<ContactObserver*> observers_;
   std::vector<unsigned char> body_watched_;
+  std::vector<int> watched_bodies_;
   std::vector<double> body_length_;   // m, L of a body's surface in k = f_k E L
   // Bodies whose orientation does not act on the dynamics (a centred sphere without a surface):
   // it is integrated with a cheaper rotation that agrees with the exact one to rounding.
@@ -166,10 +171,14 @@ class Simulation {
   // Wall contacts: kMaxWallContacts slots per sphere.
   std::vector<WallContact> wall_slots_;
   std::vector<int> wall_count_;
-  // Contacts that ended this step (only for watched bodies/walls), and active ones.
-  std::vector<ContactRecord> ended_;
+  // Contacts of watched bodies or walls that ended this step, collected by each thread of the
+  // force loops under the key 2 x sphere + (0: pair, 1: wall); sorted by it, observers hear of
+  // them in sphere order whatever the schedule. And the active ones, told every step.
+  using EndedContact = std::pair<long, ContactRecord>;
+  std::vector<std::vector<EndedContact>> ended_by_thread_;
+  std::vector<EndedContact> ended_;
   std::vector<ContactState> active_;
-  std::vector<std::vector<ContactRecord>> ended_per_sphere_;
+  std::vector<int> watched_pairs_;  // scratch of notify_observers
   // Worst overlap / diameter this step, for the stability check.
   double worst_overlap_ratio_ = 0.0;
 
