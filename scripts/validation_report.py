@@ -4,7 +4,14 @@ the sensor's path and the contact forces against disc speed.
 
 usage: /usr/bin/python3 scripts/validation_report.py [--out DIR] [--media NAME ...]
                                                    [--speeds 120 140 160] [--mass KG] [--duration S]
-                                                   [--spin-up S] [--stiffness-factor F] [--report-only]
+                                                   [--spin-up S] [--stiffness-factor F] [--windows N]
+                                                   [--report-only]
+
+Forces are reported twice: every DEM contact on the contact body (no threshold), and what the
+emulated instrument measures (config/sensor.yaml: 0.3 N threshold, simultaneous contacts merged),
+in N measurement windows that split the time after the drop as the study's six 30 s measurements
+split its process time. The first window holds the sensor's fall into the bed and is left out
+of the means.
 
 Long: the first run of each media type pours and settles its fill (saved under results/fills and
 reused); each run then simulates spin-up and the measurement window. Every run is an ordinary
@@ -15,7 +22,10 @@ import csv
 import math
 import pathlib
 import subprocess
+import statistics
 import sys
+
+import yaml
 
 from machine_config import write_machine_config
 
@@ -33,6 +43,7 @@ def slug(text):
 
 
 def write_config(folder, media, speed, args):
+    """The run's machine config; returns its path and its measured duration (s)."""
     changes = {"media": media, "disc_speed_rpm": speed}
     if args.mass is not None:
         changes["media_mass"] = args.mass
@@ -41,7 +52,8 @@ def write_config(folder, media, speed, args):
     if args.spin_up is not None:
         changes["spin_up_time"] = args.spin_up
     dem = {} if args.stiffness_factor is None else {"stiffness_factor": args.stiffness_factor}
-    return write_machine_config(folder / "config.yaml", dem_overrides=dem, **changes)
+    path = write_machine_config(folder / "config.yaml", dem_overrides=dem, **changes)
+    return path, yaml.safe_load(path.read_text())["machine"]["duration"]
 
 
 def read_summary(folder):
@@ -69,6 +81,48 @@ def region_force(folder, region=None):
     if n == 0:
         return 0.0, 0
     return sum(float(r["mean_peak_normal_force_N"]) * int(r["contacts"]) for r in rows) / n, n
+
+
+def sensor_windows(folder):
+    """The instrument's measurement windows of one run (sensor_summary.csv rows)."""
+    path = folder / "sensor_summary.csv"
+    if not path.exists():
+        return []
+    return [{k: float(v) for k, v in row.items()} for row in read_csv(path)]
+
+
+def path_stats(folder, windows):
+    """Height and radius (mm) of the sensor centre after the first window: min, mean, max."""
+    rows = read_csv(folder / "workpiece_path.csv")
+    if not rows:
+        return None
+    t_from = windows[0]["end_s"] if windows else float(rows[0]["time_s"])
+    rows = [r for r in rows if float(r["time_s"]) >= t_from] or rows
+    z = [1e3 * float(r["z_m"]) for r in rows]
+    radius = [1e3 * math.hypot(float(r["x_m"]), float(r["y_m"])) for r in rows]
+    return [(min(v), statistics.mean(v), max(v)) for v in (z, radius)]
+
+
+def window_stats(windows, key):
+    """Mean and standard error over the windows after the first (the first holds the fall)."""
+    values = [w[key] for w in windows[1:]]
+    if len(values) < 2:
+        return float("nan"), float("nan")
+    return statistics.mean(values), statistics.stdev(values) / math.sqrt(len(values))
+
+
+def rises(by_speed):
+    """Whether (mean, standard error) values by speed rise at every step, and by more than 2 errors."""
+    speeds = sorted(by_speed)
+    values = [by_speed[s] for s in speeds]
+    if any(math.isnan(m) for m, _ in values):
+        return "no data"
+    if all(m == 0 for m, _ in values):
+        return "no contacts"
+    if not all(b[0] > a[0] for a, b in zip(values, values[1:])):
+        return "NO"
+    (lo, e_lo), (hi, e_hi) = values[0], values[-1]
+    return "yes" if hi - lo > 2 * math.hypot(e_lo, e_hi) else "yes, within 2 standard errors"
 
 
 def plot_flow(runs, out):
@@ -107,14 +161,37 @@ def plot_paths(runs, out):
     plt.close(fig)
 
 
-def plot_forces(forces, out):
-    fig, ax = plt.subplots(figsize=(6, 4.5))
+def plot_forces(forces, measured, out):
+    fig, ax = plt.subplots(1, 3, figsize=(15, 4.5))
     for media, by_speed in forces.items():
         speeds = sorted(by_speed)
-        ax.plot(speeds, [by_speed[s][0] for s in speeds], "o-", label=media)
-    ax.set(xlabel="disc speed [min^-1]", ylabel="mean peak contact normal force [N]",
-           title="Contact body of the force sensor")
-    ax.legend()
+        ax[0].plot(speeds, [by_speed[s][0] for s in speeds], "o-", label=media)
+        for k, key in ((1, "mean_force_N"), (2, "contact_frequency_Hz")):
+            stats = [measured[media][s][key] for s in speeds]
+            ax[k].errorbar(speeds, [m for m, _ in stats], yerr=[e for _, e in stats], fmt="o-", capsize=3,
+                           label=media)
+    ax[0].set(xlabel="disc speed [min^-1]", ylabel="mean peak normal force [N]",
+              title="Every DEM contact on the contact body")
+    ax[1].set(xlabel="disc speed [min^-1]", ylabel="mean contact force [N]",
+              title="Measured (0.3 N threshold), +- 1 standard error")
+    ax[2].set(xlabel="disc speed [min^-1]", ylabel="contact frequency [Hz]", title="Measured contact frequency")
+    ax[0].legend()
+    fig.tight_layout()
+    fig.savefig(out, dpi=90)
+    plt.close(fig)
+
+
+def plot_windows(windows, out):
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4.5))
+    for (media, speed), rows in windows.items():
+        if not rows:
+            continue
+        t = [0.5 * (w["start_s"] + w["end_s"]) - rows[0]["start_s"] for w in rows]
+        ax[0].plot(t, [w["mean_force_N"] for w in rows], "o-", label=f"{media}, {speed:g}")
+        ax[1].plot(t, [w["contact_frequency_Hz"] for w in rows], "o-")
+    ax[0].set(xlabel="time after the drop [s]", ylabel="mean contact force [N]", title="Measured, per window")
+    ax[1].set(xlabel="time after the drop [s]", ylabel="contact frequency [Hz]", title="Measured, per window")
+    ax[0].legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(out, dpi=90)
     plt.close(fig)
@@ -131,10 +208,14 @@ def main():
     p.add_argument("--stiffness-factor", type=float,
                    help="f_k of the runs (default: dem.yaml's); a bed of a few kg needs 0.01, or the sensor "
                         "presses media half their size into the disc (as on the diagnosis machine)")
+    p.add_argument("--windows", type=int, default=6,
+                   help="measurement windows the time after the drop is split into (default 6, as SPEC 7)")
     p.add_argument("--report-only", action="store_true", help="reuse runs already in the output folder")
     args = p.parse_args()
     out = pathlib.Path(args.out)
-    runs, forces, whole = {}, {}, {}
+    if args.windows < 2:
+        p.error("--windows: at least 2 (the first holds the sensor's fall and is left out)")
+    runs, forces, whole, windows, measured = {}, {}, {}, {}, {}
     for media in args.media:
         for speed in args.speeds:
             folder = out / f"{slug(media)}-{speed:g}"
@@ -142,15 +223,21 @@ def main():
             if args.report_only and (folder / "summary.txt").exists():
                 print(f"using the earlier run in {folder}", flush=True)
             else:
-                cfg = write_config(folder, media, speed, args)
+                cfg, duration = write_config(folder, media, speed, args)
                 print(f"running {media} at {speed:g} min^-1 -> {folder}", flush=True)
-                subprocess.run([str(RUNNER), str(cfg), "--out", str(folder), "--no-bag"], check=True)
+                subprocess.run([str(RUNNER), str(cfg), "--out", str(folder), "--no-bag",
+                                "--sensor-set", f"sensor.measurement_duration_s={duration / args.windows!r}",
+                                "--sensor-set", f"sensor.repetitions={args.windows}"], check=True)
             runs[(media, speed)] = folder
             forces.setdefault(media, {})[speed] = region_force(folder, "contact_body")
             whole.setdefault(media, {})[speed] = region_force(folder)
+            windows[(media, speed)] = sensor_windows(folder)
+            measured.setdefault(media, {})[speed] = {
+                key: window_stats(windows[(media, speed)], key) for key in ("mean_force_N", "contact_frequency_Hz")}
     plot_flow(runs, out / "flow_field.png")
     plot_paths(runs, out / "sensor_path.png")
-    plot_forces(forces, out / "forces_vs_speed.png")
+    plot_forces(forces, measured, out / "forces_vs_speed.png")
+    plot_windows(windows, out / "sensor_windows.png")
 
     lines = ["# Validation report: machine model", "",
              f"Media {', '.join(args.media)}; disc speeds {', '.join(f'{s:g}' for s in args.speeds)} min^-1; "
@@ -158,28 +245,49 @@ def main():
              + (f", f_k = {args.stiffness_factor:g}" if args.stiffness_factor is not None else "")
              + (f", {args.spin_up:g} s of disc before the drop" if args.spin_up is not None else "")
              + (f", {args.duration:g} s measured after it" if args.duration is not None else "") + ".", "",
-             "| media | speed [min^-1] | contacts on the contact body | mean peak F_n there [N] "
-             "| contacts on the whole sensor | mean peak F_n [N] | bed top at centre / wall [mm] |",
-             "|---|---|---|---|---|---|---|"]
+             f"The instrument's figures are means over measurement windows 2 to {args.windows} of {args.windows} "
+             "(the first holds the sensor's fall into the bed), +- one standard error over the windows.", "",
+             "| media | speed [min^-1] | DEM contacts on the contact body | their mean peak F_n [N] "
+             "| measured mean contact force [N] | measured contact frequency [Hz] "
+             "| contacts on the whole sensor | their mean peak F_n [N] | bed top at centre / wall [mm] |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for (media, speed), folder in runs.items():
         f, n = forces[media][speed]
         fw, nw = whole[media][speed]
+        mf, ef = measured[media][speed]["mean_force_N"]
+        mq, eq = measured[media][speed]["contact_frequency_Hz"]
         s = read_summary(folder)
-        lines.append(f"| {media} | {speed:g} | {n} | {f:.3f} | {nw} | {fw:.3f} | "
-                     f"{1e3 * s.get('bed_top_centre_m', float('nan')):.0f} / {1e3 * s.get('bed_top_wall_m', float('nan')):.0f} |")
-    for title, table in (("on the contact body", forces), ("on the whole sensor", whole)):
-        lines += ["", f"Forces {title} grow with disc speed:"]
-        for media, by_speed in table.items():
-            values = [by_speed[s][0] for s in sorted(by_speed)]
-            counts = [by_speed[s][1] for s in sorted(by_speed)]
-            rising = all(b > a for a, b in zip(values, values[1:]))
-            verdict = "no contacts" if 0 in counts else "yes" if rising else "NO"
-            lines.append(f"- {media}: {verdict} ({', '.join(f'{v:.3f}' for v in values)} N)")
-    mean = {m: sum(v[0] for v in by.values()) / len(by) for m, by in forces.items()}
-    order = " > ".join(sorted(mean, key=mean.get, reverse=True))
-    lines += ["", f"Order of the mean contact normal force across media types (as found, not tuned): {order}", "",
+        lines.append(f"| {media} | {speed:g} | {n} | {f:.3f} | {mf:.3f} +- {ef:.3f} | {mq:.1f} +- {eq:.1f} "
+                     f"| {nw} | {fw:.3f} | {1e3 * s.get('bed_top_centre_m', float('nan')):.0f} / "
+                     f"{1e3 * s.get('bed_top_wall_m', float('nan')):.0f} |")
+    lines += ["", "Forces grow with disc speed (rising at every step; 'yes' when lowest to highest speed "
+                  "differ by more than 2 standard errors):"]
+    for media in measured:
+        speeds = sorted(measured[media])
+        dem = [forces[media][s][0] for s in speeds]
+        dem_verdict = "no contacts" if 0 in [forces[media][s][1] for s in speeds] else \
+            "yes" if all(b > a for a, b in zip(dem, dem[1:])) else "NO"
+        force = {s: measured[media][s]["mean_force_N"] for s in speeds}
+        rate = {s: measured[media][s]["contact_frequency_Hz"] for s in speeds}
+        lines += [f"- {media}, measured mean contact force: {rises(force)} "
+                  f"({', '.join(f'{force[s][0]:.3f}' for s in speeds)} N)",
+                  f"- {media}, measured contact frequency: {rises(rate)} "
+                  f"({', '.join(f'{rate[s][0]:.1f}' for s in speeds)} Hz)",
+                  f"- {media}, every DEM contact on the contact body: {dem_verdict} "
+                  f"({', '.join(f'{v:.3f}' for v in dem)} N)"]
+    mean = {m: statistics.mean(v["mean_force_N"][0] for v in by.values()) for m, by in measured.items()}
+    order = " > ".join(f"{m} ({mean[m]:.3f} N)" for m in sorted(mean, key=mean.get, reverse=True))
+    lines += ["", "Where the sensor went after its fall (its centre; bed top and bowl radius in the flow field below):", "",
+              "| media | speed [min^-1] | height min / mean / max [mm] | radius min / mean / max [mm] |",
+              "|---|---|---|---|"]
+    for (media, speed), folder in runs.items():
+        stats = path_stats(folder, windows[(media, speed)])
+        if stats:
+            (z0, z1, z2), (r0, r1, r2) = stats
+            lines.append(f"| {media} | {speed:g} | {z0:.0f} / {z1:.0f} / {z2:.0f} | {r0:.0f} / {r1:.0f} / {r2:.0f} |")
+    lines += ["", f"Order of the measured mean contact force across media types (as found, not tuned): {order}", "",
               "![flow field](flow_field.png)", "", "![sensor path](sensor_path.png)", "",
-              "![forces vs speed](forces_vs_speed.png)", ""]
+              "![forces vs speed](forces_vs_speed.png)", "", "![measurement windows](sensor_windows.png)", ""]
     (out / "report.md").write_text("\n".join(lines))
     print(out / "report.md")
 
