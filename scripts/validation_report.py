@@ -125,6 +125,12 @@ def rises(by_speed):
     return "yes" if hi - lo > 2 * math.hypot(e_lo, e_hi) else "yes, within 2 standard errors"
 
 
+def save(fig, out):
+    fig.tight_layout()
+    fig.savefig(out, dpi=90)
+    plt.close(fig)
+
+
 def plot_flow(runs, out):
     fig, ax = plt.subplots(1, 3, figsize=(15, 4.5))
     for (media, speed), folder in runs.items():
@@ -138,13 +144,18 @@ def plot_flow(runs, out):
     ax[1].set(xlabel="radius [mm]", ylabel="mean vertical speed [m/s]", title="Up at the wall, down at the centre")
     ax[2].set(xlabel="radius [mm]", ylabel="bed top [mm]", title="Bed height")
     ax[0].legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(out, dpi=90)
-    plt.close(fig)
+    save(fig, out)
+
+
+def bowl_radius_mm(folder):
+    """Wall radius of the run's machine (its machine file's bowl inner_diameter)."""
+    machine_file = yaml.safe_load((folder / "config.yaml").read_text())["machine"]["machine"]
+    return 500.0 * yaml.safe_load(pathlib.Path(machine_file).read_text())["bowl"]["inner_diameter"]
 
 
 def plot_paths(runs, out):
     fig, ax = plt.subplots(1, 2, figsize=(11, 5))
+    radius = max(bowl_radius_mm(folder) for folder in runs.values())
     for (media, speed), folder in runs.items():
         rows = read_csv(folder / "workpiece_path.csv")
         x = [1e3 * float(p["x_m"]) for p in rows]
@@ -152,13 +163,11 @@ def plot_paths(runs, out):
         z = [1e3 * float(p["z_m"]) for p in rows]
         ax[0].plot(x, y, lw=0.8, label=f"{media}, {speed}")
         ax[1].plot([math.hypot(a, b) for a, b in zip(x, y)], z, lw=0.8)
-    ax[0].add_patch(plt.Circle((0, 0), 200, fill=False, color="k"))
+    ax[0].add_patch(plt.Circle((0, 0), radius, fill=False, color="k"))
     ax[0].set(xlabel="x [mm]", ylabel="y [mm]", title="Sensor path, top view", aspect="equal")
-    ax[1].set(xlabel="radius [mm]", ylabel="z [mm]", title="Sensor path, radius and height", xlim=(0, 210))
+    ax[1].set(xlabel="radius [mm]", ylabel="z [mm]", title="Sensor path, radius and height", xlim=(0, 1.05 * radius))
     ax[0].legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(out, dpi=90)
-    plt.close(fig)
+    save(fig, out)
 
 
 def plot_forces(forces, measured, out):
@@ -176,9 +185,7 @@ def plot_forces(forces, measured, out):
               title="Measured (0.3 N threshold), +- 1 standard error")
     ax[2].set(xlabel="disc speed [min^-1]", ylabel="contact frequency [Hz]", title="Measured contact frequency")
     ax[0].legend()
-    fig.tight_layout()
-    fig.savefig(out, dpi=90)
-    plt.close(fig)
+    save(fig, out)
 
 
 def plot_windows(windows, out):
@@ -192,9 +199,7 @@ def plot_windows(windows, out):
     ax[0].set(xlabel="time after the drop [s]", ylabel="mean contact force [N]", title="Measured, per window")
     ax[1].set(xlabel="time after the drop [s]", ylabel="contact frequency [Hz]", title="Measured, per window")
     ax[0].legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(out, dpi=90)
-    plt.close(fig)
+    save(fig, out)
 
 
 def main():
