@@ -8,3 +8,5 @@ max_speed: 50.0              # m/s, > 0: a faster body stops the run as unstable
 max_overlap_fraction: 0.5    # -, [0.01, 1]: an overlap above this share of the smaller body size L stops the run
 mesh_merge_angle_deg: 15.0   # deg, [0, 60]: wall contacts of one sphere whose normals differ less are one contact
 threads: 0                   # -, [0, 256]: OpenMP threads, 0 = all cores (results are identical for a fixed count)
+                             #   Runs sharing the cores should split them (e.g. 1 each): a thread waiting for a
+                             #   descheduled partner spins, and two 2-thread runs on 2 cores ran 7 to 9 times slower
