@@ -34,10 +34,6 @@ inline void add_work(double fn_old, double fn_new, double ds, double& loading, d
 
 }  // namespace
 
-bool Simulation::watched_pair(int sa, int sb) const {
-  return body_watched_[spheres_.body[sa]] || body_watched_[spheres_.body[sb]];
-}
-
 bool Simulation::watched_wall_contact(int s, int wall) const {
   const int surface_of = walls_[wall].body;
   return body_watched_[spheres_.body[s]] || walls_[wall].watched || (surface_of >= 0 && body_watched_[surface_of]);

@@ -118,7 +118,6 @@ class Simulation {
   void apply_constraints_velocity();
   void check_stability();
   void notify_observers();
-  bool watched_pair(int sa, int sb) const;
   bool watched_wall_contact(int s, int wall) const;
   ContactState pair_state(int k) const;
   ContactState wall_state(int s, const WallContact& c) const;
