@@ -25,6 +25,9 @@ inline Vec3 point_velocity(const BodyStore& b, int body, const Vec3& p) {
   return point_velocity(b.velocity[body], b.angular_velocity[body], b.position[body], p);
 }
 
+// How many pairs ahead the force loop prefetches.
+constexpr int kPrefetchPairs = 4;
+
 // Work of F_n over the overlap change ds (trapezoid), split into loading and total.
 inline void add_work(double fn_old, double fn_new, double ds, double& loading, double& total) {
   const double w = 0.5 * (fn_old + fn_new) * ds;
@@ -125,10 +128,13 @@ void Simulation::sphere_sphere_forces() {
   const int n = spheres_.size();
   copy_sphere_motion();
   pair_reaction_.resize(neighbors_.pairs());
+  row_force_.resize(n);
+  row_torque_.resize(n);
   ended_by_thread_.resize(std::max<std::size_t>(ended_by_thread_.size(), omp_get_max_threads()));
   for (auto& ended : ended_by_thread_) ended.clear();
   const double dt = dt_;
   const double t = time_;
+  const int n_pairs = neighbors_.pairs();
   double worst = 0.0;
 #pragma omp parallel for schedule(dynamic, 256) reduction(max : worst) if (n >= kMinParallelItems)
   for (int idx = 0; idx < n; ++idx) {
@@ -140,6 +146,14 @@ void Simulation::sphere_sphere_forces() {
     // is second are added by the gather below.
     Vec3 f_i = Vec3::Zero(), tq_i = Vec3::Zero();
     for (int k = neighbors_.row_start(idx); k < neighbors_.row_start(idx + 1); ++k) {
+      // The partner's record and the pair's history are the loop's cache misses: ask for
+      // those of a pair a few ahead while this one is computed.
+      if (k + kPrefetchPairs < n_pairs) {
+        const char* ahead = reinterpret_cast<const char*>(&motion_[neighbors_.partner_row(k + kPrefetchPairs)]);
+        __builtin_prefetch(ahead);
+        __builtin_prefetch(ahead + 64);  // a record is two cache lines
+        __builtin_prefetch(&neighbors_.history(k + kPrefetchPairs));
+      }
       const SphereMotion& mj = motion_[neighbors_.partner_row(k)];
       const bool watched = watching_ && (mi.watched || mj.watched);
       const Vec3 d = pi - mj.position;
@@ -185,10 +199,10 @@ void Simulation::sphere_sphere_forces() {
       h.normal_force = f.normal;
       f_i += f.force;
       tq_i += (p - mi.body_position).cross(f.force);
-      pair_reaction_[k] = {f.force, (p - mj.body_position).cross(f.force)};
+      pair_reaction_[neighbors_.reverse_slot(k)] = {f.force, (p - mj.body_position).cross(f.force)};
     }
-    spheres_.force[i] = f_i;
-    spheres_.torque[i] = tq_i;
+    row_force_[idx] = f_i;
+    row_torque_[idx] = tq_i;
   }
   worst_overlap_ratio_ = std::max(worst_overlap_ratio_, worst);
 
@@ -196,16 +210,14 @@ void Simulation::sphere_sphere_forces() {
   const int* order = neighbors_.spatial_order();
 #pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
   for (int idx = 0; idx < n; ++idx) {
-    const int r0 = neighbors_.reverse_start(idx), r1 = neighbors_.reverse_start(idx + 1);
-    if (r0 == r1) continue;
-    const int i = order[idx];
-    Vec3 f = spheres_.force[i], tq = spheres_.torque[i];
-    for (int r = r0; r < r1; ++r) {
-      const int k = neighbors_.reverse_pair(r);
-      if (!neighbors_.touching(k)) continue;
-      f -= pair_reaction_[k].force;
-      tq -= pair_reaction_[k].torque;
+    const int q0 = neighbors_.reverse_start(idx), q1 = neighbors_.reverse_start(idx + 1);
+    Vec3 f = row_force_[idx], tq = row_torque_[idx];
+    for (int q = q0; q < q1; ++q) {
+      if (!neighbors_.touching(neighbors_.reverse_pair(q))) continue;
+      f -= pair_reaction_[q].force;
+      tq -= pair_reaction_[q].torque;
     }
+    const int i = order[idx];
     spheres_.force[i] = f;
     spheres_.torque[i] = tq;
   }
@@ -222,13 +234,15 @@ void Simulation::sphere_wall_forces() {
 #pragma omp parallel for schedule(dynamic, 256) reduction(max : worst) if (n >= kMinParallelItems)
   for (int idx = 0; idx < n; ++idx) {
     const int s = order[idx];
+    const int n_old = wall_count_[s];
+    // Far from every wall (most spheres of a bed): nothing to do. Decided before anything
+    // else of the sphere is read: the spheres come in spatial order, so each read here is a
+    // cache miss.
+    if (n_old == 0 && !has_body_surfaces_ && !wall_proximity_.near_listed_wall(s)) continue;
     const Vec3 c = spheres_.position[s];
     const double r = spheres_.radius[s];
     const int b = spheres_.body[s];
     WallContact* slots = &wall_slots_[static_cast<std::size_t>(s) * kMaxWallContacts];
-    const int n_old = wall_count_[s];
-    // Far from every wall (most spheres of a bed): nothing to do.
-    if (n_old == 0 && !has_body_surfaces_ && !wall_proximity_.near_listed_wall(s)) continue;
     WallContact old[kMaxWallContacts];
     std::copy(slots, slots + n_old, old);
     bool old_used[kMaxWallContacts] = {};

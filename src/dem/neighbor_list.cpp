@@ -132,9 +132,14 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
   for (int r : partner_row_) ++reverse_start_[r + 1];
   for (int r = 0; r < n; ++r) reverse_start_[r + 1] += reverse_start_[r];
   reverse_pair_.resize(partner_.size());
+  reverse_slot_.resize(partner_.size());
   fill_.assign(reverse_start_.begin(), reverse_start_.end() - 1);
   for (int i = 0; i < n; ++i)
-    for (int k = row_start_[row_of_[i]]; k < row_start_[row_of_[i] + 1]; ++k) reverse_pair_[fill_[partner_row_[k]]++] = k;
+    for (int k = row_start_[row_of_[i]]; k < row_start_[row_of_[i] + 1]; ++k) {
+      const int q = fill_[partner_row_[k]]++;
+      reverse_pair_[q] = k;
+      reverse_slot_[k] = q;
+    }
 }
 
 bool NeighborList::needs_rebuild(const SphereStore& spheres) const {

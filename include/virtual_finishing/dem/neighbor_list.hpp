@@ -54,7 +54,9 @@ class NeighborList {
   // Pairs in which the sphere of row r is the second member (for gathering reaction forces), in
   // the order of their first member's index: [reverse_start(r), reverse_start(r+1)).
   int reverse_start(int r) const { return reverse_start_[r]; }
-  int reverse_pair(int k) const { return reverse_pair_[k]; }
+  int reverse_pair(int q) const { return reverse_pair_[q]; }
+  // Where pair k stands in that order: reaction data stored there is gathered front to back.
+  int reverse_slot(int k) const { return reverse_slot_[k]; }
   int first_of(int k) const { return first_[k]; }
 
   PairHistory& history(int k) { return history_[k]; }
@@ -81,6 +83,7 @@ class NeighborList {
   std::vector<int> first_;
   std::vector<int> reverse_start_;
   std::vector<int> reverse_pair_;
+  std::vector<int> reverse_slot_;  // inverse of reverse_pair_
   std::vector<PairHistory> history_;
   std::vector<PairObservation> observation_;
   std::vector<unsigned char> touching_;

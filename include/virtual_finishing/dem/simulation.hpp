@@ -156,13 +156,16 @@ class Simulation {
   };
   void copy_sphere_motion();
   std::vector<SphereMotion> motion_;  // by neighbour-list row (spatial order)
+  // A row's own side of its pairs (N, N m), summed by the force loop in row order so that the
+  // gather reads it front to back; the gather writes the sphere's total to SphereStore.
+  std::vector<Vec3> row_force_, row_torque_;
 
   // Per-pair results of the force loop, gathered onto spheres without atomics.
   struct PairReaction {
     Vec3 force;   // N, on the first sphere (the second gets -force)
     Vec3 torque;  // N m, (contact point - second body's centre) x force: the second body gets its negative
   };
-  std::vector<PairReaction> pair_reaction_;
+  std::vector<PairReaction> pair_reaction_;  // by the pair's reverse slot (gather order)
   std::vector<WallPose> wall_poses_;  // this step's pose of every wall
   WallProximity wall_proximity_;
   bool wall_set_changed_ = true;      // walls added or their motion changed since the last prepare
