@@ -127,14 +127,14 @@ void Simulation::copy_sphere_motion() {
 void Simulation::sphere_sphere_forces() {
   const int n = spheres_.size();
   copy_sphere_motion();
-  pair_reaction_.resize(neighbors_.pairs());
+  const int n_pairs = neighbors_.pairs();
+  pair_reaction_.resize(n_pairs);
   row_force_.resize(n);
   row_torque_.resize(n);
   ended_by_thread_.resize(std::max<std::size_t>(ended_by_thread_.size(), omp_get_max_threads()));
   for (auto& ended : ended_by_thread_) ended.clear();
   const double dt = dt_;
   const double t = time_;
-  const int n_pairs = neighbors_.pairs();
   double worst = 0.0;
 #pragma omp parallel for schedule(dynamic, 256) reduction(max : worst) if (n >= kMinParallelItems)
   for (int idx = 0; idx < n; ++idx) {
@@ -150,8 +150,7 @@ void Simulation::sphere_sphere_forces() {
       // those of a pair a few ahead while this one is computed.
       if (k + kPrefetchPairs < n_pairs) {
         const char* ahead = reinterpret_cast<const char*>(&motion_[neighbors_.partner_row(k + kPrefetchPairs)]);
-        __builtin_prefetch(ahead);
-        __builtin_prefetch(ahead + 64);  // a record is two cache lines
+        for (std::size_t line = 0; line < sizeof(SphereMotion); line += 64) __builtin_prefetch(ahead + line);
         __builtin_prefetch(&neighbors_.history(k + kPrefetchPairs));
       }
       const SphereMotion& mj = motion_[neighbors_.partner_row(k)];
