@@ -109,24 +109,15 @@ void Simulation::copy_sphere_motion() {
   const int* order = neighbors_.spatial_order();
   motion_.resize(n);
 #pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
-  for (int r = 0; r < n; ++r) {
-    const int s = order[r];
-    const int b = spheres_.body[s];
-    SphereMotion& m = motion_[r];
-    m.position = spheres_.position[s];
-    m.radius = spheres_.radius[s];
-    m.body_velocity = bodies_.velocity[b];
-    m.stiffness_length = spheres_.stiffness_length[s];
-    m.body_angular_velocity = bodies_.angular_velocity[b];
-    m.body_position = bodies_.position[b];
-    m.sphere = s;
-    m.watched = body_watched_[b] != 0;
-  }
+  for (int r = 0; r < n; ++r) fill_motion(motion_[r], order[r]);
 }
 
 void Simulation::sphere_sphere_forces() {
   const int n = spheres_.size();
-  copy_sphere_motion();
+  // kick_drift_place wrote the records as it moved the bodies, unless the rows or the
+  // positions changed since.
+  if (!motion_current_) copy_sphere_motion();
+  motion_current_ = false;
   const int n_pairs = neighbors_.pairs();
   pair_reaction_.resize(n_pairs);
   row_force_.resize(n);

@@ -46,6 +46,26 @@ inline Vec3 momentum_from_omega(const Quat& q, const Vec3& inertia, const Vec3& 
   return q * inertia.cwiseProduct(q.conjugate() * w);
 }
 
+// Kick and drift of a spin-only body (a centred sphere: isotropic, its orientation acts on
+// nothing), written out so that the loops over the media - nearly all of them such bodies -
+// run without calls or the general body's branches. The same operations in the same order as
+// kick_body and drift_body: the result is the same to the bit.
+inline void kick_sphere_body(Vec3& velocity, Vec3& angular_velocity, const Vec3& force, const Vec3& torque,
+                             double inv_mass, double inv_inertia, double h) {
+  velocity += force * (inv_mass * h);
+  angular_velocity += torque * (inv_inertia * h);
+}
+
+inline void drift_sphere_body(Vec3& position, Quat& orientation, const Vec3& velocity, const Vec3& angular_velocity,
+                              double dt) {
+  position += velocity * dt;
+  // A unit rotation of a unit quaternion is unit to rounding: the first-order correction
+  // (3 - |q|^2) / 2 keeps it there without the square root and division of normalized().
+  Quat q = small_rotation_quaternion(angular_velocity, dt) * orientation;
+  q.coeffs() *= 0.5 * (3.0 - q.squaredNorm());
+  orientation = q;
+}
+
 }  // namespace
 
 // The half kick of body b: momentum from this step's force and torque over h.
@@ -64,14 +84,6 @@ inline void Simulation::drift_body(int b, double dt) {
   bodies_.position[b] += bodies_.velocity[b] * dt;
   const Quat q0 = bodies_.orientation[b];
   const Vec3 w0 = bodies_.angular_velocity[b];
-  if (spin_only_[b]) {
-    // A unit rotation of a unit quaternion is unit to rounding: the first-order correction
-    // (3 - |q|^2) / 2 keeps it there without the square root and division of normalized().
-    Quat q = small_rotation_quaternion(w0, dt) * q0;
-    q.coeffs() *= 0.5 * (3.0 - q.squaredNorm());
-    bodies_.orientation[b] = q;
-    return;
-  }
   if (isotropic(bodies_.inertia[b])) {
     bodies_.orientation[b] = (rotation_quaternion(w0, dt) * q0).normalized();
     return;
@@ -92,8 +104,14 @@ inline void Simulation::drift_body(int b, double dt) {
 void Simulation::kick(double h) {
   const int nb = bodies_.size();
 #pragma omp parallel for schedule(static) if (nb >= kMinParallelItems)
-  for (int b = 0; b < nb; ++b)
-    if (bodies_.inv_mass[b] != 0.0) kick_body(b, h);
+  for (int b = 0; b < nb; ++b) {
+    if (bodies_.inv_mass[b] == 0.0) continue;
+    if (spin_only_[b])
+      kick_sphere_body(bodies_.velocity[b], bodies_.angular_velocity[b], bodies_.force[b], bodies_.torque[b],
+                       bodies_.inv_mass[b], bodies_.inv_inertia[b].x(), h);
+    else
+      kick_body(b, h);
+  }
 }
 
 // The first half of a step in one pass over the bodies (each body's data is read once):
@@ -102,18 +120,36 @@ void Simulation::kick(double h) {
 bool Simulation::kick_drift_place(double h, double dt) {
   const int nb = bodies_.size();
   const bool check = neighbors_.built_for(spheres_.size());
+  const bool records = check && motion_.size() == static_cast<std::size_t>(spheres_.size());
   int moved = check ? 0 : 1;
 #pragma omp parallel for schedule(static) reduction(max : moved) if (nb >= kMinParallelItems)
   for (int b = 0; b < nb; ++b) {
+    if (spin_only_[b]) {
+      if (bodies_.inv_mass[b] != 0.0) {
+        kick_sphere_body(bodies_.velocity[b], bodies_.angular_velocity[b], bodies_.force[b], bodies_.torque[b],
+                         bodies_.inv_mass[b], bodies_.inv_inertia[b].x(), h);
+        drift_sphere_body(bodies_.position[b], bodies_.orientation[b], bodies_.velocity[b],
+                          bodies_.angular_velocity[b], dt);
+      }
+      const int s = bodies_.first_sphere[b];
+      spheres_.position[s] = bodies_.position[b];
+      if (check && neighbors_.moved_too_far(s, spheres_.position[s])) moved = 1;
+      if (records) fill_motion(motion_[neighbors_.row_of(s)], s);
+      continue;
+    }
     if (bodies_.inv_mass[b] != 0.0) {
       kick_body(b, h);
       drift_body(b, dt);
     }
     place_spheres(b);
     if (check)
-      for (int s = bodies_.first_sphere[b], s1 = s + bodies_.sphere_count[b]; s < s1; ++s)
+      for (int s = bodies_.first_sphere[b], s1 = s + bodies_.sphere_count[b]; s < s1; ++s) {
         if (neighbors_.moved_too_far(s, spheres_.position[s])) moved = 1;
+        if (records) fill_motion(motion_[neighbors_.row_of(s)], s);
+      }
   }
+  // A rebuild reorders the rows: the force loop then copies the records anew.
+  motion_current_ = records && moved == 0;
   return moved != 0;
 }
 

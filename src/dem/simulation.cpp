@@ -250,6 +250,7 @@ void Simulation::step() {
   if (!constraints_.empty()) {
     apply_constraints_position();
     update_sphere_positions();
+    motion_current_ = false;
     moved = neighbors_.needs_rebuild(spheres_);
   }
   if (moved)

@@ -155,7 +155,22 @@ class Simulation {
     bool watched;           // its body is watched: the pair's observation is kept
   };
   void copy_sphere_motion();
+  // The record of sphere s from this step's sphere and body state.
+  void fill_motion(SphereMotion& m, int s) const {
+    const int b = spheres_.body[s];
+    m.position = spheres_.position[s];
+    m.radius = spheres_.radius[s];
+    m.body_velocity = bodies_.velocity[b];
+    m.stiffness_length = spheres_.stiffness_length[s];
+    m.body_angular_velocity = bodies_.angular_velocity[b];
+    m.body_position = bodies_.position[b];
+    m.sphere = s;
+    m.watched = body_watched_[b] != 0;
+  }
   std::vector<SphereMotion> motion_;  // by neighbour-list row (spatial order)
+  // motion_ holds this step's records: kick_drift_place writes them while each body's data is
+  // in cache (the copy by rows reads seven arrays in scattered order), when the rows stay.
+  bool motion_current_ = false;
   // A row's own side of its pairs (N, N m), summed by the force loop in row order so that the
   // gather reads it front to back; the gather writes the sphere's total to SphereStore.
   std::vector<Vec3> row_force_, row_torque_;
