@@ -3,7 +3,10 @@
 // own index owns, so the result does not depend on the thread schedule (no atomics). The
 // loops over spheres visit them in the neighbour list's spatial order: consecutive spheres are
 // neighbours, so their partners' data and the wall triangles they touch are still in cache
-// (the result does not depend on the order either).
+// (the result does not depend on the order either). The loops over rows split them alike
+// among the threads (schedule(static)), so each core reads in the gather and the next step what
+// it wrote itself: chunks handed out dynamically passed lines between the cores and cost a
+// quarter of the two-thread rate (measured: bench/run_bench.sh, N = 17,000).
 #include <algorithm>
 #include <cmath>
 
@@ -127,7 +130,7 @@ void Simulation::sphere_sphere_forces() {
   const double dt = dt_;
   const double t = time_;
   double worst = 0.0;
-#pragma omp parallel for schedule(dynamic, 256) reduction(max : worst) if (n >= kMinParallelItems)
+#pragma omp parallel for schedule(static) reduction(max : worst) if (n >= kMinParallelItems)
   for (int idx = 0; idx < n; ++idx) {
     const SphereMotion& mi = motion_[idx];
     const int i = mi.sphere;
@@ -221,7 +224,7 @@ void Simulation::sphere_wall_forces() {
   const double t = time_;
   const double cos_merge = std::cos(settings_.mesh_merge_angle_deg * kPi / 180.0);
   double worst = 0.0;
-#pragma omp parallel for schedule(dynamic, 256) reduction(max : worst) if (n >= kMinParallelItems)
+#pragma omp parallel for schedule(static) reduction(max : worst) if (n >= kMinParallelItems)
   for (int idx = 0; idx < n; ++idx) {
     const int s = order[idx];
     const int n_old = wall_count_[s];
