@@ -6,7 +6,7 @@
 // (the result does not depend on the order either). The loops over rows split them alike
 // among the threads (schedule(static)), so each core reads in the gather and the next step what
 // it wrote itself: chunks handed out dynamically passed lines between the cores and cost a
-// quarter of the two-thread rate (measured: bench/run_bench.sh, N = 17,000).
+// fifth of the two-thread rate (measured: bench/run_bench.sh, N = 17,000).
 #include <algorithm>
 #include <cmath>
 
