@@ -124,6 +124,9 @@ bool Simulation::kick_drift_place(double h, double dt) {
   int moved = check ? 0 : 1;
 #pragma omp parallel for schedule(static) reduction(max : moved) if (nb >= kMinParallelItems)
   for (int b = 0; b < nb; ++b) {
+    // A centred sphere has its own path to the end, placing and checking its one sphere: going
+    // through place_spheres and the loop over the body's spheres below cost 8 % of the benchmark
+    // (four side-by-side pairs of runs, one thread each).
     if (spin_only_[b]) {
       if (bodies_.inv_mass[b] != 0.0) {
         kick_sphere_body(bodies_.velocity[b], bodies_.angular_velocity[b], bodies_.force[b], bodies_.torque[b],
