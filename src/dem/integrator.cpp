@@ -46,10 +46,10 @@ inline Vec3 momentum_from_omega(const Quat& q, const Vec3& inertia, const Vec3& 
   return q * inertia.cwiseProduct(q.conjugate() * w);
 }
 
-// Kick and drift of a spin-only body (a centred sphere: isotropic, its orientation acts on
-// nothing), written out so that the loops over the media - nearly all of them such bodies -
-// run without calls or the general body's branches. The same operations in the same order as
-// kick_body and drift_body: the result is the same to the bit.
+// Kick of a body with isotropic inertia, and drift of a spin-only body (a centred sphere, whose
+// orientation acts on nothing): small enough to be inlined into the loops over the media, nearly
+// all of them such bodies, without the general body's calls and branches. drift_body's isotropic
+// case turns the orientation exactly (sincos); this series agrees with it to rounding.
 inline void kick_sphere_body(Vec3& velocity, Vec3& angular_velocity, const Vec3& force, const Vec3& torque,
                              double inv_mass, double inv_inertia, double h) {
   velocity += force * (inv_mass * h);
@@ -70,14 +70,15 @@ inline void drift_sphere_body(Vec3& position, Quat& orientation, const Vec3& vel
 
 // The half kick of body b: momentum from this step's force and torque over h.
 inline void Simulation::kick_body(int b, double h) {
+  if (isotropic(bodies_.inertia[b])) {
+    kick_sphere_body(bodies_.velocity[b], bodies_.angular_velocity[b], bodies_.force[b], bodies_.torque[b],
+                     bodies_.inv_mass[b], bodies_.inv_inertia[b].x(), h);
+    return;
+  }
   bodies_.velocity[b] += bodies_.force[b] * (bodies_.inv_mass[b] * h);
   const Quat& q = bodies_.orientation[b];
-  if (isotropic(bodies_.inertia[b])) {
-    bodies_.angular_velocity[b] += bodies_.torque[b] * (bodies_.inv_inertia[b].x() * h);
-  } else {
-    const Vec3 L = momentum_from_omega(q, bodies_.inertia[b], bodies_.angular_velocity[b]) + bodies_.torque[b] * h;
-    bodies_.angular_velocity[b] = omega_from_momentum(q, bodies_.inv_inertia[b], L);
-  }
+  const Vec3 L = momentum_from_omega(q, bodies_.inertia[b], bodies_.angular_velocity[b]) + bodies_.torque[b] * h;
+  bodies_.angular_velocity[b] = omega_from_momentum(q, bodies_.inv_inertia[b], L);
 }
 
 inline void Simulation::drift_body(int b, double dt) {
