@@ -30,7 +30,14 @@ def write_machine_config(path, dem_overrides=None, **changes):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) < 2:
+    if len(sys.argv) >= 2 and sys.argv[1] in ("-h", "--help"):
+        print(__doc__)
+        sys.exit(0)
+    # An output path that looks like an option is a mistyped flag, not a file to write.
+    if len(sys.argv) < 2 or sys.argv[1].startswith("-"):
         sys.exit(__doc__)
+    bad = [a for a in sys.argv[2:] if "=" not in a]
+    if bad:
+        sys.exit(f"machine_config.py: expected key=value, got {bad[0]!r}\n{__doc__}")
     pairs = (a.split("=", 1) for a in sys.argv[2:])
     write_machine_config(sys.argv[1], **{k: yaml.safe_load(v) for k, v in pairs})

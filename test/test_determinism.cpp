@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "virtual_finishing/dem/parallel.hpp"
+#include "virtual_finishing/dem/row_split.hpp"
 #include "virtual_finishing/dem/scene.hpp"
 #include "virtual_finishing/dem/simulation.hpp"
 
@@ -122,6 +123,34 @@ TEST(Determinism, SameThreadCountGivesBitIdenticalResults) {
 
 TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalResults) {
   expect_identical(run_box(1, kSteps), reference());
+}
+
+// The force loops give each thread a contiguous range of rows cut by work, not by count: a dense
+// tenth of the rows carrying most pairs must not all go to one thread.
+TEST(Determinism, RowSplitBalancesTheWorkInContiguousRanges) {
+  const int n = 1000;
+  auto weight = [](int r) { return r < 100 ? 50.0 : 1.0; };  // total 5,900
+  for (int parts : {2, 3, 5}) {
+    RowSplit split;
+    split.balance(n, parts, weight);
+    int next = 0;
+    for (int t = 0; t < parts; ++t) {
+      const auto [r0, r1] = split.range(t, parts, n);
+      EXPECT_EQ(r0, next) << parts << " parts: the ranges follow each other";
+      double work = 0.0;
+      for (int r = r0; r < r1; ++r) work += weight(r);
+      EXPECT_NEAR(work, 5900.0 / parts, 50.0) << parts << " parts, thread " << t;
+      next = r1;
+    }
+    EXPECT_EQ(next, n) << parts << " parts cover every row";
+  }
+  // A team the split was not cut for, or other rows, get an even split; one thread takes all.
+  RowSplit split;
+  split.balance(n, 2, weight);
+  EXPECT_EQ(split.range(0, 2, n).second, 59);
+  EXPECT_EQ(split.range(1, 4, n), std::make_pair(250, 500));
+  EXPECT_EQ(split.range(0, 2, 800), std::make_pair(0, 400));
+  EXPECT_EQ(split.range(0, 1, n), std::make_pair(0, n));
 }
 
 // Records the contact of the watched body at every step.

@@ -111,8 +111,12 @@ void Simulation::copy_sphere_motion() {
   const int n = spheres_.size();
   const int* order = neighbors_.spatial_order();
   motion_.resize(n);
-#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
-  for (int r = 0; r < n; ++r) fill_motion(motion_[r], order[r]);
+  // By the pair loop's rows: each thread writes the records it reads first.
+#pragma omp parallel if (n >= kMinParallelItems)
+  {
+    const auto [r0, r1] = pair_split_.range(omp_get_thread_num(), omp_get_num_threads(), n);
+    for (int r = r0; r < r1; ++r) fill_motion(motion_[r], order[r]);
+  }
 }
 
 void Simulation::sphere_sphere_forces() {
@@ -130,89 +134,95 @@ void Simulation::sphere_sphere_forces() {
   const double dt = dt_;
   const double t = time_;
   double worst = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : worst) if (n >= kMinParallelItems)
-  for (int idx = 0; idx < n; ++idx) {
-    const SphereMotion& mi = motion_[idx];
-    const int i = mi.sphere;
-    const Vec3 pi = mi.position;
-    const double ri = mi.radius;
-    // The forces of the pairs where i is first are summed here, in pair order; those where it
-    // is second are added by the gather below.
-    Vec3 f_i = Vec3::Zero(), tq_i = Vec3::Zero();
-    for (int k = neighbors_.row_start(idx); k < neighbors_.row_start(idx + 1); ++k) {
-      // The partner's record and the pair's history are the loop's cache misses: ask for
-      // those of a pair a few ahead while this one is computed.
-      if (k + kPrefetchPairs < n_pairs) {
-        const char* ahead = reinterpret_cast<const char*>(&motion_[neighbors_.partner_row(k + kPrefetchPairs)]);
-        for (std::size_t line = 0; line < sizeof(SphereMotion); line += 64) __builtin_prefetch(ahead + line);
-        __builtin_prefetch(&neighbors_.history(k + kPrefetchPairs));
-      }
-      const SphereMotion& mj = motion_[neighbors_.partner_row(k)];
-      const bool watched = watching_ && (mi.watched || mj.watched);
-      const Vec3 d = pi - mj.position;
-      const double reach = ri + mj.radius;
-      const double dist2 = d.squaredNorm();
-      if (dist2 >= reach * reach) {
-        if (neighbors_.touching(k)) {
-          if (watched) {
-            ContactRecord rec{pair_state(k), t};
-            rec.last.overlap = 0.0;
-            ended_by_thread_[omp_get_thread_num()].emplace_back(2L * i, rec);
-          }
-          neighbors_.history(k) = PairHistory();
-          // Observations are only ever written for watched pairs: the others stay at the default.
-          if (watched) neighbors_.observation(k) = PairObservation();
-          neighbors_.set_touching(k, false);
+#pragma omp parallel reduction(max : worst) if (n >= kMinParallelItems)
+  {
+    const auto [r0, r1] = pair_split_.range(omp_get_thread_num(), omp_get_num_threads(), n);
+    for (int idx = r0; idx < r1; ++idx) {
+      const SphereMotion& mi = motion_[idx];
+      const int i = mi.sphere;
+      const Vec3 pi = mi.position;
+      const double ri = mi.radius;
+      // The forces of the pairs where i is first are summed here, in pair order; those where it
+      // is second are added by the gather below.
+      Vec3 f_i = Vec3::Zero(), tq_i = Vec3::Zero();
+      for (int k = neighbors_.row_start(idx); k < neighbors_.row_start(idx + 1); ++k) {
+        // The partner's record and the pair's history are the loop's cache misses: ask for
+        // those of a pair a few ahead while this one is computed.
+        if (k + kPrefetchPairs < n_pairs) {
+          const char* ahead = reinterpret_cast<const char*>(&motion_[neighbors_.partner_row(k + kPrefetchPairs)]);
+          for (std::size_t line = 0; line < sizeof(SphereMotion); line += 64) __builtin_prefetch(ahead + line);
+          __builtin_prefetch(&neighbors_.history(k + kPrefetchPairs));
         }
-        continue;
+        const SphereMotion& mj = motion_[neighbors_.partner_row(k)];
+        const bool watched = watching_ && (mi.watched || mj.watched);
+        const Vec3 d = pi - mj.position;
+        const double reach = ri + mj.radius;
+        const double dist2 = d.squaredNorm();
+        if (dist2 >= reach * reach) {
+          if (neighbors_.touching(k)) {
+            if (watched) {
+              ContactRecord rec{pair_state(k), t};
+              rec.last.overlap = 0.0;
+              ended_by_thread_[omp_get_thread_num()].emplace_back(2L * i, rec);
+            }
+            neighbors_.history(k) = PairHistory();
+            // Observations are only ever written for watched pairs: the others stay at the default.
+            if (watched) neighbors_.observation(k) = PairObservation();
+            neighbors_.set_touching(k, false);
+          }
+          continue;
+        }
+        PairHistory& h = neighbors_.history(k);
+        const double dist = std::sqrt(dist2);
+        const Vec3 nrm = d / dist;
+        const double overlap = reach - dist;
+        // Measured against the bodies' sizes: a clump's small spheres may sink further than their own size.
+        worst = std::max(worst, overlap / std::min(mi.stiffness_length, mj.stiffness_length));
+        const Vec3 p = pi - nrm * (ri - 0.5 * overlap);
+        const Vec3 v = point_velocity(mi.body_velocity, mi.body_angular_velocity, mi.body_position, p) -
+                       point_velocity(mj.body_velocity, mj.body_angular_velocity, mj.body_position, p);
+        const double rate = -v.dot(nrm);
+        const Vec3 slip = v + rate * nrm;
+        if (!neighbors_.touching(k)) {
+          neighbors_.set_touching(k, true);
+          h.coefficients = pair_coefficients(i, mj.sphere);
+        }
+        const ContactForce f = LinearSpringDashpot::apply(h.coefficients, overlap, rate, nrm, slip, dt, h.spring);
+        if (watched) {
+          PairObservation& o = neighbors_.observation(k);
+          if (o.start_time < 0.0) o.start_time = t;
+          add_work(h.normal_force, f.normal, overlap - h.overlap, o.work_loading, o.work_total);
+          o.peak_force = std::max(o.peak_force, f.normal);
+        }
+        h.overlap = overlap;
+        h.normal_force = f.normal;
+        f_i += f.force;
+        tq_i += (p - mi.body_position).cross(f.force);
+        pair_reaction_[neighbors_.reverse_slot(k)] = {f.force, (p - mj.body_position).cross(f.force)};
       }
-      PairHistory& h = neighbors_.history(k);
-      const double dist = std::sqrt(dist2);
-      const Vec3 nrm = d / dist;
-      const double overlap = reach - dist;
-      // Measured against the bodies' sizes: a clump's small spheres may sink further than their own size.
-      worst = std::max(worst, overlap / std::min(mi.stiffness_length, mj.stiffness_length));
-      const Vec3 p = pi - nrm * (ri - 0.5 * overlap);
-      const Vec3 v = point_velocity(mi.body_velocity, mi.body_angular_velocity, mi.body_position, p) -
-                     point_velocity(mj.body_velocity, mj.body_angular_velocity, mj.body_position, p);
-      const double rate = -v.dot(nrm);
-      const Vec3 slip = v + rate * nrm;
-      if (!neighbors_.touching(k)) {
-        neighbors_.set_touching(k, true);
-        h.coefficients = pair_coefficients(i, mj.sphere);
-      }
-      const ContactForce f = LinearSpringDashpot::apply(h.coefficients, overlap, rate, nrm, slip, dt, h.spring);
-      if (watched) {
-        PairObservation& o = neighbors_.observation(k);
-        if (o.start_time < 0.0) o.start_time = t;
-        add_work(h.normal_force, f.normal, overlap - h.overlap, o.work_loading, o.work_total);
-        o.peak_force = std::max(o.peak_force, f.normal);
-      }
-      h.overlap = overlap;
-      h.normal_force = f.normal;
-      f_i += f.force;
-      tq_i += (p - mi.body_position).cross(f.force);
-      pair_reaction_[neighbors_.reverse_slot(k)] = {f.force, (p - mj.body_position).cross(f.force)};
+      row_force_[idx] = f_i;
+      row_torque_[idx] = tq_i;
     }
-    row_force_[idx] = f_i;
-    row_torque_[idx] = tq_i;
   }
   worst_overlap_ratio_ = std::max(worst_overlap_ratio_, worst);
 
   // Gather: -F (and its torque) of the pairs where the sphere is second, in pair order.
   const int* order = neighbors_.spatial_order();
-#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
-  for (int idx = 0; idx < n; ++idx) {
-    const int q0 = neighbors_.reverse_start(idx), q1 = neighbors_.reverse_start(idx + 1);
-    Vec3 f = row_force_[idx], tq = row_torque_[idx];
-    for (int q = q0; q < q1; ++q) {
-      if (!neighbors_.touching(neighbors_.reverse_pair(q))) continue;
-      f -= pair_reaction_[q].force;
-      tq -= pair_reaction_[q].torque;
+#pragma omp parallel if (n >= kMinParallelItems)
+  {
+    const auto [r0, r1] = pair_split_.range(omp_get_thread_num(), omp_get_num_threads(), n);
+    for (int idx = r0; idx < r1; ++idx) {
+      const int q0 = neighbors_.reverse_start(idx), q1 = neighbors_.reverse_start(idx + 1);
+      Vec3 f = row_force_[idx], tq = row_torque_[idx];
+      for (int q = q0; q < q1; ++q) {
+        if (!neighbors_.touching(neighbors_.reverse_pair(q))) continue;
+        f -= pair_reaction_[q].force;
+        tq -= pair_reaction_[q].torque;
+      }
+      const int i = order[idx];
+      spheres_.force[i] = f;
+      spheres_.torque[i] = tq;
     }
-    const int i = order[idx];
-    spheres_.force[i] = f;
-    spheres_.torque[i] = tq;
   }
 }
 
@@ -224,90 +234,94 @@ void Simulation::sphere_wall_forces() {
   const double t = time_;
   const double cos_merge = std::cos(settings_.mesh_merge_angle_deg * kPi / 180.0);
   double worst = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : worst) if (n >= kMinParallelItems)
-  for (int idx = 0; idx < n; ++idx) {
-    const int s = order[idx];
-    const int n_old = wall_count_[s];
-    // Far from every wall (most spheres of a bed): nothing to do. Decided before anything
-    // else of the sphere is read: the spheres come in spatial order, so each read here is a
-    // cache miss.
-    if (n_old == 0 && !has_body_surfaces_ && !wall_proximity_.near_listed_wall(s)) continue;
-    const Vec3 c = spheres_.position[s];
-    const double r = spheres_.radius[s];
-    const int b = spheres_.body[s];
-    WallContact* slots = &wall_slots_[static_cast<std::size_t>(s) * kMaxWallContacts];
-    WallContact old[kMaxWallContacts];
-    std::copy(slots, slots + n_old, old);
-    bool old_used[kMaxWallContacts] = {};
-    int n_new = 0;
-    Vec3 f_sum = Vec3::Zero(), t_sum = Vec3::Zero();
-    for (int w = 0; w < static_cast<int>(walls_.size()) && n_new < kMaxWallContacts; ++w) {
-      // A body's collision spheres meet machine walls only; nobody touches its own surface.
-      const int wall_body = walls_[w].body;
-      if (wall_body == b || (wall_body >= 0 && spheres_.walls_only[s])) continue;
-      if (wall_body >= 0) {
-        const double reach = wall_proximity_.surface_radius(w) + r;
-        if ((c - bodies_.position[wall_body]).squaredNorm() >= reach * reach) continue;
-      }
-      const MeshGrid::Range candidates = wall_proximity_.listed(w) ? wall_proximity_.triangles(s, w)
-                                                                   : walls_[w].grid.candidates(wall_poses_[w].to_reference(c));
-      if (candidates.begin == candidates.end) continue;
-      WallHit hits[kMaxWallContacts];
-      const int n_hits =
-          find_wall_hits(walls_[w], wall_poses_[w], c, r, cos_merge, candidates, hits, kMaxWallContacts - n_new);
-      for (int h = 0; h < n_hits; ++h) {
-        const WallHit& hit = hits[h];
-        // The same surface patch as a contact of the last step keeps that contact's history.
-        int match = -1;
-        double best = cos_merge;
-        for (int o = 0; o < n_old; ++o)
-          if (!old_used[o] && old[o].mesh == w && old[o].normal.dot(hit.normal) > best) {
-            best = old[o].normal.dot(hit.normal);
-            match = o;
+#pragma omp parallel reduction(max : worst) if (n >= kMinParallelItems)
+  {
+    const auto [r0, r1] = wall_split_.range(omp_get_thread_num(), omp_get_num_threads(), n);
+    for (int idx = r0; idx < r1; ++idx) {
+      const int s = order[idx];
+      const int n_old = wall_count_[s];
+      // Far from every wall (most spheres of a bed): nothing to do. Decided before anything
+      // else of the sphere is read: the spheres come in spatial order, so each read here is a
+      // cache miss.
+      if (n_old == 0 && !has_body_surfaces_ && !wall_proximity_.near_listed_wall(s)) continue;
+      const Vec3 c = spheres_.position[s];
+      const double r = spheres_.radius[s];
+      const int b = spheres_.body[s];
+      WallContact* slots = &wall_slots_[static_cast<std::size_t>(s) * kMaxWallContacts];
+      WallContact old[kMaxWallContacts];
+      std::copy(slots, slots + n_old, old);
+      bool old_used[kMaxWallContacts] = {};
+      int n_new = 0;
+      Vec3 f_sum = Vec3::Zero(), t_sum = Vec3::Zero();
+      for (int w = 0; w < static_cast<int>(walls_.size()) && n_new < kMaxWallContacts; ++w) {
+        // A body's collision spheres meet machine walls only; nobody touches its own surface.
+        const int wall_body = walls_[w].body;
+        if (wall_body == b || (wall_body >= 0 && spheres_.walls_only[s])) continue;
+        if (wall_body >= 0) {
+          const double reach = wall_proximity_.surface_radius(w) + r;
+          if ((c - bodies_.position[wall_body]).squaredNorm() >= reach * reach) continue;
+        }
+        const MeshGrid::Range candidates = wall_proximity_.listed(w)
+                                               ? wall_proximity_.triangles(s, w)
+                                               : walls_[w].grid.candidates(wall_poses_[w].to_reference(c));
+        if (candidates.begin == candidates.end) continue;
+        WallHit hits[kMaxWallContacts];
+        const int n_hits =
+            find_wall_hits(walls_[w], wall_poses_[w], c, r, cos_merge, candidates, hits, kMaxWallContacts - n_new);
+        for (int h = 0; h < n_hits; ++h) {
+          const WallHit& hit = hits[h];
+          // The same surface patch as a contact of the last step keeps that contact's history.
+          int match = -1;
+          double best = cos_merge;
+          for (int o = 0; o < n_old; ++o)
+            if (!old_used[o] && old[o].mesh == w && old[o].normal.dot(hit.normal) > best) {
+              best = old[o].normal.dot(hit.normal);
+              match = o;
+            }
+          WallContact wc{};
+          if (match >= 0) {
+            wc = old[match];
+            old_used[match] = true;
+          } else {
+            wc.mesh = w;
+            // `WallContact wc{}` zeroes the scalars but not the Eigen vectors (their default
+            // constructor leaves them uninitialised); the spring is read before it is written.
+            wc.spring.setZero();
+            wc.start_time = t;
           }
-        WallContact wc{};
-        if (match >= 0) {
-          wc = old[match];
-          old_used[match] = true;
-        } else {
-          wc.mesh = w;
-          // `WallContact wc{}` zeroes the scalars but not the Eigen vectors (their default
-          // constructor leaves them uninitialised); the spring is read before it is written.
-          wc.spring.setZero();
-          wc.start_time = t;
+          const double overlap_old = wc.overlap;
+          const double fn_old = wc.normal_force;
+          wc.triangle = hit.triangle;
+          wc.normal = hit.normal;
+          wc.overlap = hit.overlap;
+          wc.point = c - hit.normal * (r - 0.5 * hit.overlap);
+          worst = std::max(worst, hit.overlap / spheres_.stiffness_length[s]);
+          const Vec3 v = point_velocity(bodies_, b, wc.point) - wall_poses_[w].surface_velocity(wc.point);
+          wc.overlap_rate = -v.dot(hit.normal);
+          wc.slip_velocity = v + wc.overlap_rate * hit.normal;
+          const ContactForce f = LinearSpringDashpot::apply(wall_coefficients(s, w), wc.overlap, wc.overlap_rate,
+                                                            hit.normal, wc.slip_velocity, dt, wc.spring);
+          add_work(fn_old, f.normal, wc.overlap - overlap_old, wc.work_loading, wc.work_total);
+          wc.normal_force = f.normal;
+          wc.force = f.force;
+          wc.peak_force = std::max(wc.peak_force, f.normal);
+          f_sum += f.force;
+          t_sum += (wc.point - bodies_.position[b]).cross(f.force);
+          slots[n_new++] = wc;
         }
-        const double overlap_old = wc.overlap;
-        const double fn_old = wc.normal_force;
-        wc.triangle = hit.triangle;
-        wc.normal = hit.normal;
-        wc.overlap = hit.overlap;
-        wc.point = c - hit.normal * (r - 0.5 * hit.overlap);
-        worst = std::max(worst, hit.overlap / spheres_.stiffness_length[s]);
-        const Vec3 v = point_velocity(bodies_, b, wc.point) - wall_poses_[w].surface_velocity(wc.point);
-        wc.overlap_rate = -v.dot(hit.normal);
-        wc.slip_velocity = v + wc.overlap_rate * hit.normal;
-        const ContactForce f = LinearSpringDashpot::apply(wall_coefficients(s, w), wc.overlap,
-                                                          wc.overlap_rate, hit.normal, wc.slip_velocity, dt, wc.spring);
-        add_work(fn_old, f.normal, wc.overlap - overlap_old, wc.work_loading, wc.work_total);
-        wc.normal_force = f.normal;
-        wc.force = f.force;
-        wc.peak_force = std::max(wc.peak_force, f.normal);
-        f_sum += f.force;
-        t_sum += (wc.point - bodies_.position[b]).cross(f.force);
-        slots[n_new++] = wc;
       }
-    }
-    if (watching_)
-      for (int o = 0; o < n_old; ++o)
-        if (!old_used[o] && watched_wall_contact(s, old[o].mesh)) {
-          ContactRecord rec{wall_state(s, old[o]), t};
-          rec.last.overlap = 0.0;
-          ended_by_thread_[omp_get_thread_num()].emplace_back(2L * s + 1, rec);
-        }
-    wall_count_[s] = n_new;
-    if (n_new > 0) {
-      spheres_.force[s] += f_sum;
-      spheres_.torque[s] += t_sum;
+      if (watching_)
+        for (int o = 0; o < n_old; ++o)
+          if (!old_used[o] && watched_wall_contact(s, old[o].mesh)) {
+            ContactRecord rec{wall_state(s, old[o]), t};
+            rec.last.overlap = 0.0;
+            ended_by_thread_[omp_get_thread_num()].emplace_back(2L * s + 1, rec);
+          }
+      wall_count_[s] = n_new;
+      if (n_new > 0) {
+        spheres_.force[s] += f_sum;
+        spheres_.torque[s] += t_sum;
+      }
     }
   }
   worst_overlap_ratio_ = std::max(worst_overlap_ratio_, worst);

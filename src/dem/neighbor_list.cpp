@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <omp.h>
+
 namespace vf::dem {
 
 void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, double skin) {
@@ -12,8 +14,10 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
   ++rebuilds_;
   built_at_ = spheres.position;
 
-  // Uniform grid over the spheres' bounding box; a cell is as wide as the largest cutoff,
-  // so every partner of a sphere lies in the 27 cells around it.
+  // Uniform grid over the spheres' bounding box. A cell is half the largest cutoff wide, so every
+  // partner of a sphere lies within two cells of its own: the 125 cells searched hold 1.7 times
+  // fewer candidates than the 27 cells of cutoff width (a clump bed has hundreds of sub-spheres
+  // in those).
   double r_max = 0.0;
   Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
   for (int i = 0; i < n; ++i) {
@@ -21,11 +25,14 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
     lo = lo.cwiseMin(spheres.position[i]);
     hi = hi.cwiseMax(spheres.position[i]);
   }
-  double h = 2.0 * r_max + skin;
+  const double cutoff = 2.0 * r_max + skin;
+  double h = 0.5 * cutoff;
   if (n == 0) lo = hi = Vec3::Zero();
   // A few far-flung spheres must not blow up the grid: coarsen until it is at most ~8 cells per sphere.
   while (((hi - lo) / h + Vec3::Ones()).prod() > 8.0 * n + 64.0) h *= 1.5;
   const double inv_h = 1.0 / h;
+  int reach = static_cast<int>(std::ceil(cutoff * inv_h));  // cells to search on each side
+  if (reach * h < cutoff) ++reach;
   const int nx = static_cast<int>((hi.x() - lo.x()) * inv_h) + 1;
   const int ny = static_cast<int>((hi.y() - lo.y()) * inv_h) + 1;
   const int nz = static_cast<int>((hi.z() - lo.z()) * inv_h) + 1;
@@ -47,33 +54,62 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
   fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
   for (int i = 0; i < n; ++i) cell_items_[fill_[cell_of_[i]]++] = i;
 
+  // The candidates in cell order, so that the search reads each cell's spheres front to back
+  // instead of gathering them by index from four arrays.
+  cell_spheres_.resize(n);
+#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
+  for (int k = 0; k < n; ++k) {
+    const int i = cell_items_[k];
+    cell_spheres_[k] = {spheres.position[i], spheres.radius[i], i, spheres.body[i],
+                        static_cast<unsigned char>(bodies.is_fixed(spheres.body[i])), spheres.walls_only[i]};
+  }
+
   // New rows: partners j > i within the cutoff, sorted by j (the row buffers keep their
-  // capacity from build to build).
+  // capacity from build to build). Searched cell by cell, so that neighbouring searches read the
+  // same cells; in chunks, because the rows of a dense bed and of bodies still falling onto it
+  // differ several times in work.
   std::vector<std::vector<int>>& rows = rows_;
   rows.resize(n);
-#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
-  for (int i = 0; i < n; ++i) {
-    const Vec3 pi = spheres.position[i];
-    const Eigen::Vector3i c = cell_coords(pi);
-    const int bi = spheres.body[i];
-    const bool fixed_i = bodies.is_fixed(bi);
-    std::vector<int>& row = rows[i];
-    row.clear();
-    for (int z = std::max(0, c.z() - 1); z <= std::min(nz - 1, c.z() + 1); ++z)
-      for (int y = std::max(0, c.y() - 1); y <= std::min(ny - 1, c.y() + 1); ++y)
-        for (int x = std::max(0, c.x() - 1); x <= std::min(nx - 1, c.x() + 1); ++x) {
-          const long cell = (static_cast<long>(z) * ny + y) * nx + x;
-          for (int k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
-            const int j = cell_items_[k];
-            if (j <= i) continue;
-            const int bj = spheres.body[j];
-            if (bj == bi || (fixed_i && bodies.is_fixed(bj))) continue;
-            if (spheres.walls_only[i] != spheres.walls_only[j]) continue;  // media meet surfaces instead
-            const double cut = spheres.radius[i] + spheres.radius[j] + skin;
-            if ((spheres.position[j] - pi).squaredNorm() < cut * cut) row.push_back(j);
+  candidates_by_thread_.resize(omp_get_max_threads());
+#pragma omp parallel if (n >= kMinParallelItems)
+  {
+    std::vector<int>& kept_candidates = candidates_by_thread_[omp_get_thread_num()];
+#pragma omp for schedule(dynamic, 64)
+    for (int r = 0; r < n; ++r) {
+      const CellSphere& a = cell_spheres_[r];
+      const int i = a.index;
+      const Eigen::Vector3i c = cell_coords(a.position);
+      std::vector<int>& row = rows[i];
+      // The cells along x of each (y, z) are consecutive in cell order: one run of candidates.
+      const int x0 = std::max(0, c.x() - reach), x1 = std::min(nx - 1, c.x() + reach);
+      const int y0 = std::max(0, c.y() - reach), y1 = std::min(ny - 1, c.y() + reach);
+      const int z0 = std::max(0, c.z() - reach), z1 = std::min(nz - 1, c.z() + reach);
+      int candidates = 0;
+      for (int z = z0; z <= z1; ++z)
+        for (int y = y0; y <= y1; ++y) {
+          const long line = (static_cast<long>(z) * ny + y) * nx;
+          candidates += cell_start_[line + x1 + 1] - cell_start_[line + x0];
+        }
+      if (static_cast<int>(kept_candidates.size()) < candidates) kept_candidates.resize(candidates);
+      // Every candidate is written and kept or overwritten without a branch: its tests (index
+      // order above all) are coin flips that a branch would mispredict.
+      int kept = 0;
+      for (int z = z0; z <= z1; ++z)
+        for (int y = y0; y <= y1; ++y) {
+          const long line = (static_cast<long>(z) * ny + y) * nx;
+          for (int k = cell_start_[line + x0]; k < cell_start_[line + x1 + 1]; ++k) {
+            const CellSphere& b = cell_spheres_[k];
+            const double cut = a.radius + b.radius + skin;
+            const bool take = (b.index > i) & (b.body != a.body) & !(a.fixed & b.fixed) &
+                              (a.walls_only == b.walls_only) &  // media meet surfaces instead
+                              ((b.position - a.position).squaredNorm() < cut * cut);
+            kept_candidates[kept] = b.index;
+            kept += take;
           }
         }
-    std::sort(row.begin(), row.end());
+      row.assign(kept_candidates.begin(), kept_candidates.begin() + kept);
+      std::sort(row.begin(), row.end());
+    }
   }
 
   // Rows in spatial order: row r is sphere cell_items_[r]'s.
@@ -92,12 +128,13 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
   partner_row_.resize(new_start[n]);
   std::vector<int>& new_first = first_next_;
   new_first.resize(new_start[n]);
+  // Every pair's history is written below, in parallel: no serial fill first.
   std::vector<PairHistory>& new_history = history_next_;
   std::vector<PairObservation>& new_observation = observation_next_;
-  new_history.assign(new_start[n], PairHistory());
-  new_observation.assign(new_start[n], PairObservation());
+  new_history.resize(new_start[n]);
+  new_observation.resize(new_start[n]);
   std::vector<unsigned char>& new_touching = touching_next_;
-  new_touching.assign(new_start[n], 0);
+  new_touching.resize(new_start[n]);
 
   // Carry the history of each pair still in the list over (both lists are sorted per row).
 #pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
@@ -116,6 +153,10 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
         new_history[k] = history_[k_old];
         new_observation[k] = observation_[k_old];
         new_touching[k] = 1;
+      } else {
+        new_history[k] = PairHistory();
+        new_observation[k] = PairObservation();
+        new_touching[k] = 0;
       }
     }
   }

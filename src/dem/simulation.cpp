@@ -234,6 +234,7 @@ void Simulation::initialize() {
 
 void Simulation::rebuild_neighbors() {
   neighbors_.build(spheres_, bodies_, settings_.skin * 2.0 * max_radius_);
+  balance_pair_split();
   update_wall_proximity();
 }
 
@@ -241,6 +242,27 @@ void Simulation::update_wall_proximity() {
   if (wall_set_changed_) wall_proximity_.prepare(walls_, max_radius_, 0.5 * neighbors_.skin());
   wall_set_changed_ = false;
   wall_proximity_.update(walls_, time_, spheres_, neighbors_.built_at());
+  balance_wall_split();
+}
+
+// The weights are rough costs in units of a pair that does not touch (a distance test): a row's
+// own record and sums, and a touching pair's force law. They only move the cuts between threads.
+void Simulation::balance_pair_split() {
+  pair_split_.balance(neighbors_.rows(), omp_get_max_threads(), [this](int r) {
+    int touching = 0;
+    for (int k = neighbors_.row_start(r); k < neighbors_.row_start(r + 1); ++k) touching += neighbors_.touching(k);
+    return 2.0 + (neighbors_.row_start(r + 1) - neighbors_.row_start(r)) + 4.0 * touching;
+  });
+}
+
+// In units of a row far from every wall (two scattered reads and a skip): a sphere near a wall
+// copies its contacts and tests its listed triangles.
+void Simulation::balance_wall_split() {
+  const int* order = neighbors_.spatial_order();
+  wall_split_.balance(neighbors_.rows(), omp_get_max_threads(), [this, order](int r) {
+    const int s = order[r];
+    return wall_proximity_.near_listed_wall(s) ? 13.0 + 4.0 * wall_proximity_.listed_triangles(s) : 1.0;
+  });
 }
 
 void Simulation::step() {

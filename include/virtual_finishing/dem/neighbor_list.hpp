@@ -89,6 +89,14 @@ class NeighborList {
   std::vector<unsigned char> touching_;
   // Scratch reused between builds.
   std::vector<int> cell_of_, cell_start_, cell_items_, old_row_of_;
+  struct CellSphere {  // what the pair search reads of a sphere, stored in cell order
+    Vec3 position;
+    double radius;
+    int index, body;
+    unsigned char fixed, walls_only;
+  };
+  std::vector<CellSphere> cell_spheres_;
+  std::vector<std::vector<int>> candidates_by_thread_;  // the search's scratch row, per thread
   // The next build's arrays, swapped in: no allocation in the step loop once the list has
   // reached its size.
   std::vector<int> row_start_next_, partner_next_, first_next_, fill_;

@@ -11,6 +11,7 @@
 #include "virtual_finishing/dem/contact_records.hpp"
 #include "virtual_finishing/dem/materials.hpp"
 #include "virtual_finishing/dem/neighbor_list.hpp"
+#include "virtual_finishing/dem/row_split.hpp"
 #include "virtual_finishing/dem/settings.hpp"
 #include "virtual_finishing/dem/wall_contacts.hpp"
 #include "virtual_finishing/dem/wall_proximity.hpp"
@@ -181,6 +182,12 @@ class Simulation {
     Vec3 torque;  // N m, (contact point - second body's centre) x force: the second body gets its negative
   };
   std::vector<PairReaction> pair_reaction_;  // by the pair's reverse slot (gather order)
+  // Each thread's rows in the pair loop and the gather (weighted by pairs), and in the wall loop
+  // (weighted by wall triangles): cut at every neighbour-list build, the wall split also when
+  // the wall lists alone are rebuilt.
+  RowSplit pair_split_, wall_split_;
+  void balance_pair_split();
+  void balance_wall_split();
   std::vector<WallPose> wall_poses_;  // this step's pose of every wall
   WallProximity wall_proximity_;
   bool wall_set_changed_ = true;      // walls added or their motion changed since the last prepare

@@ -35,6 +35,10 @@ class WallProximity {
   bool listed(int w) const { return listed_[w] != 0; }
   // Whether sphere s has listed triangles of any wall.
   bool near_listed_wall(int s) const { return group_start_[s] != group_start_[s + 1]; }
+  // How many triangles of listed walls sphere s may touch.
+  int listed_triangles(int s) const {
+    return near_listed_wall(s) ? groups_[group_start_[s + 1] - 1].last - groups_[group_start_[s]].first : 0;
+  }
   // For a body surface: the radius (m) about the body's centre that contains it.
   double surface_radius(int w) const { return surface_radius_[w]; }
   // The triangles of listed wall w that sphere s may touch.
