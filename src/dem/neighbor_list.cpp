@@ -31,8 +31,8 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
   // A few far-flung spheres must not blow up the grid: coarsen until it is at most ~8 cells per sphere.
   while (((hi - lo) / h + Vec3::Ones()).prod() > 8.0 * n + 64.0) h *= 1.5;
   const double inv_h = 1.0 / h;
-  int reach = static_cast<int>(std::ceil(cutoff * inv_h));  // cells to search on each side
-  if (reach * h < cutoff) ++reach;
+  int reach = 1;  // cells to search on each side of a sphere's own
+  while (reach * h < cutoff) ++reach;
   const int nx = static_cast<int>((hi.x() - lo.x()) * inv_h) + 1;
   const int ny = static_cast<int>((hi.y() - lo.y()) * inv_h) + 1;
   const int nz = static_cast<int>((hi.z() - lo.z()) * inv_h) + 1;
