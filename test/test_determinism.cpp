@@ -125,6 +125,11 @@ TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalResults) {
   expect_identical(run_box(1, kSteps), reference());
 }
 
+// Three threads cut the rows at other places than two: still the same result.
+TEST(Determinism, ThreeThreadsGiveBitIdenticalResults) {
+  expect_identical(run_box(3, kSteps), reference());
+}
+
 // The force loops give each thread a contiguous range of rows cut by work, not by count: a dense
 // tenth of the rows carrying most pairs must not all go to one thread.
 TEST(Determinism, RowSplitBalancesTheWorkInContiguousRanges) {
@@ -334,4 +339,41 @@ TEST(Determinism, ObserversHearOfEveryWatchedPairOnce) {
   EXPECT_GT(audit.most_active, 300u);
   EXPECT_GT(expected.size(), 300u);
   EXPECT_EQ(told, expected);
+}
+
+// The list holds exactly the pairs a brute-force search finds (i < j of different bodies, not
+// both fixed, closer than r_i + r_j + skin), in a dense pack of two sizes and with one sphere
+// far away (which coarsens the grid).
+TEST(Determinism, NeighbourListHoldsExactlyThePairsWithinTheCutoff) {
+  for (const bool far_sphere : {false, true}) {
+    int c = 0;
+    Simulation sim(ceramic(&c), Settings{});
+    std::mt19937 rng(7u);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (int k = 0; k < 1500; ++k) {
+      const Vec3 at(0.1 * u(rng), 0.1 * u(rng), 0.05 * u(rng));
+      BodySpec b = solid_sphere(k % 3 == 0 ? 0.006 : 0.003, kDensity, c, at);
+      b.fixed = k % 7 == 0;
+      sim.add_body(b);
+    }
+    if (far_sphere) sim.add_body(solid_sphere(0.003, kDensity, c, Vec3(5.0, 5.0, 5.0)));
+    sim.initialize();
+    const NeighborList& list = sim.neighbors();
+    const SphereStore& sp = sim.spheres();
+    const std::vector<Vec3>& at = list.built_at();
+    std::set<std::pair<int, int>> listed, expected;
+    for (int r = 0; r < list.rows(); ++r)
+      for (int k = list.row_start(r); k < list.row_start(r + 1); ++k)
+        listed.emplace(list.spatial_order()[r], list.partner(k));
+    for (int i = 0; i < sp.size(); ++i)
+      for (int j = i + 1; j < sp.size(); ++j) {
+        const double cut = sp.radius[i] + sp.radius[j] + list.skin();
+        if (sim.bodies().is_fixed(sp.body[i]) && sim.bodies().is_fixed(sp.body[j])) continue;
+        if ((at[j] - at[i]).squaredNorm() < cut * cut) expected.emplace(i, j);
+      }
+    EXPECT_GT(expected.size(), 3000u);
+    EXPECT_EQ(listed.size(), static_cast<std::size_t>(list.pairs())) << "no pair twice";
+    EXPECT_TRUE(listed == expected) << (far_sphere ? "with" : "without") << " a far sphere: " << listed.size()
+                                    << " listed, " << expected.size() << " expected";
+  }
 }

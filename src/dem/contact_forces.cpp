@@ -3,10 +3,12 @@
 // own index owns, so the result does not depend on the thread schedule (no atomics). The
 // loops over spheres visit them in the neighbour list's spatial order: consecutive spheres are
 // neighbours, so their partners' data and the wall triangles they touch are still in cache
-// (the result does not depend on the order either). The loops over rows split them alike
-// among the threads (schedule(static)), so each core reads in the gather and the next step what
-// it wrote itself: chunks handed out dynamically passed lines between the cores and cost a
-// fifth of the two-thread rate (measured: bench/run_bench.sh, N = 17,000).
+// (the result does not depend on the order either). Each thread takes one contiguous range of
+// rows, cut by work at every rebuild (RowSplit): the pair loop, the gather and the record copy
+// share one split, so each core reads in the gather and the next step what it wrote itself
+// (chunks handed out dynamically passed lines between the cores and cost a fifth of the
+// two-thread rate, measured: bench/run_bench.sh, N = 17,000); the wall loop has its own split by
+// wall triangles, and its few near-wall rows near a cut are the only ones shared between cores.
 #include <algorithm>
 #include <cmath>
 

@@ -14,10 +14,10 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
   ++rebuilds_;
   built_at_ = spheres.position;
 
-  // Uniform grid over the spheres' bounding box. A cell is half the largest cutoff wide, so every
-  // partner of a sphere lies within two cells of its own: the 125 cells searched hold 1.7 times
-  // fewer candidates than the 27 cells of cutoff width (a clump bed has hundreds of sub-spheres
-  // in those).
+  // Uniform grid over the spheres' bounding box. A cell is half the largest cutoff wide where the
+  // grid stays small, so every partner of a sphere lies within two cells of its own: the 125 cells
+  // searched hold 1.7 times fewer candidates than the 27 cells of cutoff width (a clump bed has
+  // hundreds of sub-spheres in those).
   double r_max = 0.0;
   Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
   for (int i = 0; i < n; ++i) {
@@ -26,10 +26,13 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
     hi = hi.cwiseMax(spheres.position[i]);
   }
   const double cutoff = 2.0 * r_max + skin;
-  double h = 0.5 * cutoff;
   if (n == 0) lo = hi = Vec3::Zero();
-  // A few far-flung spheres must not blow up the grid: coarsen until it is at most ~8 cells per sphere.
-  while (((hi - lo) / h + Vec3::Ones()).prod() > 8.0 * n + 64.0) h *= 1.5;
+  // A few far-flung spheres must not blow up the grid: at most ~8 cells per sphere. Where half
+  // cells would be more, cutoff-wide ones (27 searched) beat coarser half cells (125 searched).
+  auto too_many_cells = [&](double width) { return ((hi - lo) / width + Vec3::Ones()).prod() > 8.0 * n + 64.0; };
+  double h = 0.5 * cutoff;
+  if (too_many_cells(h)) h = cutoff;
+  while (too_many_cells(h)) h *= 1.5;
   const double inv_h = 1.0 / h;
   int reach = 1;  // cells to search on each side of a sphere's own
   while (reach * h < cutoff) ++reach;
