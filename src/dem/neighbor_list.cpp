@@ -82,7 +82,7 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
       const CellSphere& a = cell_spheres_[r];
       const int i = a.index;
       const Eigen::Vector3i c = cell_coords(a.position);
-      std::vector<int>& row = rows[i];
+      std::vector<int>& row = rows[r];
       // The cells along x of each (y, z) are consecutive in cell order: one run of candidates.
       const int x0 = std::max(0, c.x() - reach), x1 = std::min(nx - 1, c.x() + reach);
       const int y0 = std::max(0, c.y() - reach), y1 = std::min(ny - 1, c.y() + reach);
@@ -124,7 +124,7 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
   new_start.assign(n + 1, 0);
   for (int r = 0; r < n; ++r) {
     row_of_[order[r]] = r;
-    new_start[r + 1] = new_start[r] + static_cast<int>(rows[order[r]].size());
+    new_start[r + 1] = new_start[r] + static_cast<int>(rows[r].size());
   }
   std::vector<int>& new_partner = partner_next_;
   new_partner.resize(new_start[n]);
@@ -145,9 +145,9 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
     const int i = order[r];
     int k_old = had_rows ? row_start_[old_row_of_[i]] : 0;
     const int k_old_end = had_rows ? row_start_[old_row_of_[i] + 1] : 0;
-    for (int m = 0; m < static_cast<int>(rows[i].size()); ++m) {
+    for (int m = 0; m < static_cast<int>(rows[r].size()); ++m) {
       const int k = new_start[r] + m;
-      const int j = rows[i][m];
+      const int j = rows[r][m];
       new_partner[k] = j;
       partner_row_[k] = row_of_[j];
       new_first[k] = i;

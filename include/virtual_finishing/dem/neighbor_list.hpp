@@ -103,7 +103,7 @@ class NeighborList {
   std::vector<PairHistory> history_next_;
   std::vector<PairObservation> observation_next_;
   std::vector<unsigned char> touching_next_;
-  std::vector<std::vector<int>> rows_;
+  std::vector<std::vector<int>> rows_;  // the search's rows, by row (spatial order), not by sphere
 };
 
 }  // namespace vf::dem
