@@ -5,7 +5,7 @@ vf_diagnose_generate and, blind, vf_diagnose, and prints how often the concealed
 first, the error of the recovered parameter, the fit before and after, and false alarms on nulls.
 
   bench/bench_diagnose.py [--out DIR] [--seeds N] [--nulls N] [--config FILE] [--settings "MEDIA:RPM,..."]
-                          [--truth-blocks N] [--quick]
+                          [--truth-blocks N] [--mechanisms NAME,...] [--quick]
 
 The machine is reduced (config/experiments/diagnose_machine.yaml: 1.5 kg of media, 1 s of DEM per
 setting); the output says so. Targets (issue 5): right mechanism first in >= 90 % of cases,
@@ -30,6 +30,7 @@ STRENGTHS = {
     "zero_offset": [-0.1, 0.1],
     "ringing": [0.12, 0.6],
     "fluid_abrasion": [0.15, 0.3],
+    "sliding_work": [0.2, 0.5],
 }
 
 
@@ -71,10 +72,18 @@ def main():
     ap.add_argument("--truth-blocks", type=int, default=2,
                     help="sets of DEM runs for the truths, taken in turn by the seeds (each set costs "
                          "population_runs DEM runs per setting): the DEM realisation is the largest uncertainty")
+    ap.add_argument("--mechanisms", default=",".join(STRENGTHS),
+                    help="comma-separated mechanisms to conceal (default: the whole library)")
     ap.add_argument("--quick", action="store_true", help="one seed, one strength, two nulls")
     a = ap.parse_args()
+    chosen = [m.strip() for m in a.mechanisms.split(",") if m.strip()]
+    unknown = [m for m in chosen if m not in STRENGTHS]
+    if unknown:
+        sys.exit("--mechanisms: unknown %s (known: %s)" % (", ".join(unknown), ", ".join(STRENGTHS)))
     cases = []
     for name, strengths in STRENGTHS.items():
+        if name not in chosen:
+            continue
         for value in (strengths[-1:] if a.quick else strengths):
             for seed in range(1, (1 if a.quick else a.seeds) + 1):
                 cases.append(([(name, value)], seed))
@@ -115,7 +124,7 @@ def main():
                     for v in cand["values"]:
                         param = {"hertz": "force_exponent", "lubrication": "lubrication_speed", "media_wear": "wear_rate",
                                  "zero_offset": "zero_offset_n", "ringing": "ringing_damping",
-                                 "fluid_abrasion": "fluid_removal"}[name]
+                                 "fluid_abrasion": "fluid_removal", "sliding_work": "sliding_weight"}[name]
                         if v["name"] == param:
                             # hertz: the strength is the departure from the linear law, n - 1
                             ref = value - 1 if name == "hertz" else value

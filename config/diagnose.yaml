@@ -62,6 +62,9 @@ diagnose:
       ringing_damping: [0.05, 0.9] # -, damping ratio of the contact body (sensor.yaml: 0.3)
     fluid_abrasion:
       fluid_removal: [0.0, 0.6]    # -, fraction of Ra removed by the fluid's fine particles per process
+    sliding_work:
+      sliding_weight: [0.0, 1.0]   # -, friction work added to each contact's W_c at this weight (1: a joule
+                                   #   of sliding machines as much as a joule of pressing in)
   generator:                       # vf_diagnose_generate: recordings from a hidden truth
     ra_noise: 0.03                 # -, [0, 0.5]: relative scatter of one Ra reading (ours)
     ra_resolution_um: 0.1          # um, [0, 10]: scatter floor of a reading, the stylus' resolution (ours)

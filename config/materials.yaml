@@ -2,7 +2,11 @@
 # Units: density kg/m^3, youngs_modulus Pa, poisson_ratio -. No defaults: every key is required
 # except poisson_ratio (default 0.3). Every pair of the materials listed here must appear in
 # `pairs` with friction (static Coulomb mu, >= 0) and restitution (e, in (0, 1]); an optional
-# stiffness (N/m, > 0) replaces k_n = f_k E L for that pair (benchmark cases only).
+# stiffness (N/m, > 0) replaces k_n = f_k E L for that pair (benchmark cases only). An optional
+# rolling_friction (mu_r, -, [0, 1], default 0: none, as in the study's model, SPEC 5) resists the
+# relative rotation of the two bodies with a constant directional torque mu_r R* F_n
+# (R* = r1 r2 / (r1 + r2), r of a wall infinite), never more than stops that rotation in a step;
+# it is the rolling resistance of issue 5's library (about 0.01 to 0.1 for ceramic media).
 materials:
   ceramic:        # media (RS 11 G, RS 07/15 ZS, RS 10/15 S)
     density: 2520

@@ -15,6 +15,9 @@ predictor:
                              #   the media do pressing into the surface); total = the integral over the whole
                              #   contact as SPEC 9 writes it, which for the spring-dashpot law is only the
                              #   damping loss (the spring work comes back on unloading), so it is smaller
+  sliding_work_weight: 0.0   # -, [0, 100], default 0 (SPEC 9: I_c counts the normal work only): the friction
+                             #   work of a contact (integral of |F_t| times the slip speed) added to W_c at this
+                             #   weight, for Preston-like machining by sliding media (issue 5's library)
   model: power_law           # prediction model, default power_law (SPEC 9); no other model yet
   coefficient: 61.315        # -, > 0, default 61.315 (SPEC 9): dRa[%] = coefficient * I_c^exponent, I_c in W/m^2
   exponent: 0.153            # -, > 0, default 0.153 (SPEC 9; positive: dRa rises with I_c, some copies of

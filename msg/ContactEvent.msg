@@ -12,3 +12,4 @@ geometry_msgs/Vector3 tangential_force # N, body frame: F_t on the media at the 
 geometry_msgs/Vector3 slip_velocity    # m/s, body frame: media relative to the surface at the last step
 float64 work_loading                   # J, integral of F_n ds_n over ds_n > 0 (SPEC 9: W_c)
 float64 work_total                     # J, integral of F_n ds_n over the whole contact (dissipated)
+float64 work_sliding                   # J, integral of |F_t| |slip velocity| dt over the contact (friction work)

@@ -151,6 +151,28 @@ TEST(Predict, SimulatedProfileIsThatOfAllRunsTogether) {
   }
 }
 
+// Preston-like sliding work (the library's sliding_work): the friction work of the face contacts
+// adds to their W_c at the mechanism's weight, so dRa rises where the media slid and nowhere else.
+TEST(Predict, SlidingWorkRaisesDRaWhereTheMediaSlid) {
+  ContactPopulation p;
+  p.simulated_time = 1.0;
+  p.face_width = 0.02;
+  for (int i = 0; i < 200; ++i) {
+    FaceContact c{0.0001 * i, 1e-8, 0.0};  // dRa about 27 %, well below the cap
+    if (c.x_w > 0.004 && c.x_w < 0.005) c.sliding_work = 1e-7;  // media sliding along the corner
+    p.face.push_back(c);
+  }
+  const auto predictor = vf::predict::load_predictor_config(kRoot + "/config/predictor.yaml");
+  const std::vector<double> centres = {0.0045, 0.015};
+  ModelParameters preston;
+  preston.sliding_weight = 0.5;
+  const auto base = dra_profile(p, ModelParameters{}, predictor, centres, 0.0001, 2.0, 0);
+  const auto slid = dra_profile(p, preston, predictor, centres, 0.0001, 2.0, 0);
+  // At the corner the work is 1 + 0.5 x 10 = 6 times the pressing alone: dRa x 6^0.153.
+  EXPECT_NEAR(slid[0] / base[0], std::pow(6.0, predictor.exponent), 1e-3);
+  EXPECT_NEAR(slid[1], base[1], 1e-6 * base[1]);  // 10 mm away nothing slid
+}
+
 TEST(Locate, HolmCorrectionAndAgreement) {
   std::vector<Observable> real, sim;
   for (int i = 0; i < 10; ++i) {

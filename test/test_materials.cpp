@@ -141,6 +141,13 @@ TEST_F(BadFiles, NegativeFrictionIsRefused) {
                  {"friction"});
 }
 
+TEST_F(BadFiles, RollingFrictionOutsideZeroToOneIsRefused) {
+  expect_refused(write("mu_r.yaml", materials("2520", "  - {materials: [ceramic, ceramic], friction: 0.41, restitution: 0.72, rolling_friction: -0.01}\n")),
+                 {"rolling_friction"});
+  expect_refused(write("mu_r1.yaml", materials("2520", "  - {materials: [ceramic, ceramic], friction: 0.41, restitution: 0.72, rolling_friction: 1.5}\n")),
+                 {"rolling_friction", "1.5"});
+}
+
 TEST_F(BadFiles, NonPositiveDensityIsRefused) {
   expect_refused(write("rho0.yaml", materials("0")), {"ceramic", "density"});
   expect_refused(write("rho_neg.yaml", materials("-2520")), {"ceramic", "density"});

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "virtual_finishing/dem/config_error.hpp"
+#include "virtual_finishing/dem/materials.hpp"
 #include "virtual_finishing/dem/mesh.hpp"
 #include "virtual_finishing/dem/scene.hpp"
 #include "virtual_finishing/dem/simulation.hpp"
@@ -265,6 +266,130 @@ TEST(MeshContact, TangentialHistorySurvivesCrossingTriangles) {
   // Steady sliding once the spring has reached the limit: the speed is kept.
   EXPECT_NEAR(speed_settled, speed, 0.1 * speed);
   EXPECT_NEAR(sim.bodies().velocity[0].norm() / speed_settled, 1.0, 1e-6);
+}
+
+// A sphere launched sliding without spin (v0 along x) onto a floor: friction slows it and spins
+// it up until it rolls at 5/7 v0, taking m v0^2 / 7 of its energy (solid sphere, I = 2/5 m r^2).
+// The contact's friction work (integral of |F_t| |slip| dt), the Preston-like machining term
+// of issue 5's library, must be that energy: only while it slips does F_t do work on the slip.
+double expected_friction_work(double v0) { return sphere_mass() * v0 * v0 / 7.0; }
+
+TEST(SlidingWork, WallContactOfASphereThatStartsRollingIsTheEnergyFrictionTook) {
+  const double mu = 0.3, k = 5.0e4, v0 = 0.5;
+  Table m = make_table(210e9, mu, 0.5);
+  m.t.set_pair(m.ceramic, m.floor, {mu, 0.5, 0.0, k});
+  Settings s;
+  s.threads = 1;
+  Simulation sim(m.t, s);
+  BodySpec b = solid_sphere(kRadius, kDensity, m.ceramic, Vec3(-0.03, 0.0012, kRadius - sphere_mass() * kG / k));
+  b.velocity = Vec3(v0, 0.0, 0.0);
+  sim.add_body(b);
+  sim.add_wall(floor_mesh(), m.floor);
+  sim.initialize();
+  // Slipping ends after 2 v0 / (7 mu g) = 0.049 s; run on rolling to 0.1 s.
+  sim.run_until(0.1);
+  ASSERT_EQ(sim.wall_contact_count(0), 1);
+  EXPECT_NEAR(sim.bodies().velocity[0].x() / v0, 5.0 / 7.0, 0.01);
+  const WallContact& c = sim.wall_contact(0, 0);
+  EXPECT_NEAR(c.work_sliding / expected_friction_work(v0), 1.0, 0.02);
+  // Rolling on adds (almost) nothing: the contact point is at rest.
+  const double rolled = c.work_sliding;
+  sim.run_until(0.2);
+  EXPECT_LT(sim.wall_contact(0, 0).work_sliding - rolled, 0.005 * rolled);
+}
+
+// The same on a pair contact (a fixed sphere of 2 m radius as the floor), read as an observer
+// reads it: pair observations are kept for watched bodies only.
+struct LastState : ContactObserver {
+  ContactState last;
+  int active = 0;
+  void on_step(double, const std::vector<ContactState>& a) override {
+    active = static_cast<int>(a.size());
+    if (!a.empty()) last = a.front();
+  }
+};
+
+TEST(SlidingWork, PairContactOfASphereThatStartsRollingIsTheEnergyFrictionTook) {
+  const double mu = 0.3, k = 5.0e4, v0 = 0.5, big = 2.0;
+  Table m = make_table(210e9, mu, 0.5);
+  m.t.set_pair(m.ceramic, m.ceramic, {mu, 0.5, 0.0, k});
+  Settings s;
+  s.threads = 1;
+  Simulation sim(m.t, s);
+  BodySpec floor = solid_sphere(big, kDensity, m.ceramic, Vec3(0.0, 0.0, -big));
+  floor.fixed = true;
+  sim.add_body(floor);
+  // It slips over 21 mm, from x = -10.5 mm across the top: the slope (at most 5 mrad) speeds it up
+  // as much as it slowed it. It starts resting on the big sphere, moving along its surface: a
+  // drop would bounce, and each new contact starts its own work.
+  const double angle = std::asin(-0.0105 / big);
+  const Vec3 outward(std::sin(angle), 0.0, std::cos(angle));
+  BodySpec b = solid_sphere(kRadius, kDensity, m.ceramic,
+                            Vec3(0.0, 0.0, -big) + (big + kRadius - sphere_mass() * kG / k) * outward);
+  b.velocity = v0 * Vec3(std::cos(angle), 0.0, -std::sin(angle));
+  sim.add_body(b);
+  sim.initialize();
+  sim.watch_body(1);
+  LastState seen;
+  sim.add_observer(&seen);
+  sim.run_until(0.1);
+  ASSERT_EQ(seen.active, 1);
+  EXPECT_NEAR(seen.last.work_sliding / expected_friction_work(v0), 1.0, 0.03);
+}
+
+// Rolling resistance (materials.yaml rolling_friction, constant directional torque mu_r R* F_n):
+// a sphere rolling on a floor decelerates at 5/7 mu_r g (the torque mu_r r m g against I = 2/5
+// m r^2 spinning and m translating together), stops, and then stays at rest.
+struct Roll {
+  double speed_at_0_4_s, speed_at_1_5_s, spin_at_1_5_s;
+};
+
+Roll roll_to_rest(double mu_r, bool on_pair) {
+  const double k = 5.0e4, v0 = 0.3, big = 50.0;
+  Table m = make_table(210e9, 0.3, 0.5);
+  PairParams rolling{0.3, 0.5, 0.0, k};
+  rolling.rolling_friction = mu_r;
+  m.t.set_pair(on_pair ? m.ceramic : m.floor, m.ceramic, rolling);
+  Settings s;
+  s.threads = 1;
+  Simulation sim(m.t, s);
+  // On the fixed sphere of 50 m radius the first 0.4 s (92 mm) run across the top, where the
+  // slope (at most 1 mrad) slows it as much as it speeds it up.
+  const double x0 = -0.046;
+  if (on_pair) {
+    BodySpec floor = solid_sphere(big, kDensity, m.ceramic, Vec3(0.0, 0.0, -big));
+    floor.fixed = true;
+    sim.add_body(floor);
+  } else {
+    sim.add_wall(make_plate("floor", 0.3, 0.05, 0.0, 30, 5), m.floor);
+  }
+  BodySpec b = solid_sphere(kRadius, kDensity, m.ceramic, Vec3(x0, 0.0012, kRadius - sphere_mass() * kG / k));
+  b.velocity = Vec3(v0, 0.0, 0.0);
+  b.angular_velocity = Vec3(0.0, v0 / kRadius, 0.0);  // rolling
+  const int ball = sim.add_body(b);
+  sim.initialize();
+  sim.run_until(0.4);
+  Roll r{};
+  r.speed_at_0_4_s = sim.bodies().velocity[ball].x();
+  sim.run_until(1.5);
+  r.speed_at_1_5_s = sim.bodies().velocity[ball].norm();
+  r.spin_at_1_5_s = sim.bodies().angular_velocity[ball].norm();
+  return r;
+}
+
+TEST(RollingResistance, ARollingSphereDeceleratesAtFiveSeventhsMuRGAndStops) {
+  const double mu_r = 0.05, v0 = 0.3;
+  for (bool on_pair : {false, true}) {
+    SCOPED_TRACE(on_pair ? "on a fixed sphere of 50 m radius (pair contact)" : "on a meshed floor (wall contact)");
+    const Roll r = roll_to_rest(mu_r, on_pair);
+    EXPECT_NEAR(r.speed_at_0_4_s, v0 - 5.0 / 7.0 * mu_r * kG * 0.4, 0.02 * v0);
+    // Stopped after v0 / (5/7 mu_r g) = 0.86 s, and at rest since: the capped torque does not
+    // set it rocking.
+    EXPECT_LT(r.speed_at_1_5_s, 1e-4 * v0);
+    EXPECT_LT(r.spin_at_1_5_s * kRadius, 1e-4 * v0);
+  }
+  // Without it (the study's model) it rolls on (at 1.5 s it has rolled off the plate).
+  EXPECT_NEAR(roll_to_rest(0.0, false).speed_at_0_4_s, v0, 0.01 * v0);
 }
 
 // A sphere set on a flat plate that rotates about z at `rpm`; returns its velocity after t.

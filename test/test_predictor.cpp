@@ -213,6 +213,19 @@ TEST(IntensityMap, TenContactsOfOneMicrojouleInOneCellOverOneSecondGiveTenWattsP
   for (int i = 0; i < 10; ++i) map_total.add(contact("measured_face", on_face(-4.5, 2.5), 1e-6, 5e-7));
   EXPECT_NEAR(map_total.intensity(1.0)[cell], 5.0, kFloat * 5.0);
 
+  // Friction work counts at sliding_work_weight (0, SPEC 9, in the shipped file).
+  PredictorConfig preston = cfg;
+  preston.sliding_work_weight = 0.5;
+  IntensityMap map_preston(SurfaceGrid::from_region(workpiece("a"), "measured_face", cfg.cell_size), preston);
+  for (int i = 0; i < 10; ++i) {
+    SurfaceContact slid = contact("measured_face", on_face(-4.5, 2.5), 1e-6, 5e-7);
+    slid.work_sliding = 4e-6;
+    map_preston.add(slid);
+    map.add(slid);
+  }
+  EXPECT_NEAR(map_preston.intensity(1.0)[cell], 30.0, kFloat * 30.0);  // 10 x (1 + 0.5 x 4) uJ
+  EXPECT_NEAR(map.intensity(1.0)[cell], 20.0, kFloat * 20.0);          // weight 0: the sliding is ignored
+
   map.clear();
   EXPECT_EQ(map.accepted(), 0);
   EXPECT_EQ(map.intensity(1.0)[cell], 0.0);
@@ -369,6 +382,7 @@ TEST(PredictorConfig, TheShippedFileLoadsWithTheSpecValues) {
   EXPECT_EQ(c.cell_size, 0.001);
   EXPECT_EQ(c.regions, std::vector<std::string>{"measured_face"});
   EXPECT_EQ(c.work, "loading");
+  EXPECT_EQ(c.sliding_work_weight, 0.0);
   EXPECT_EQ(c.model, "power_law");
   EXPECT_EQ(c.coefficient, 61.315);
   EXPECT_EQ(c.exponent, 0.153);
@@ -390,6 +404,7 @@ TEST(PredictorConfig, BadValuesAreRefusedNamingTheKey) {
   refused("  cell_size: 1", "cell_size");
   refused("  model: linear", "model");
   refused("  work: peak", "work");
+  refused("  sliding_work_weight: -0.1", "sliding_work_weight");
   refused("  exponent: -0.153", "exponent");
   refused("  coefficient: abc", "coefficient");
   refused("  regions: []", "regions");

@@ -40,7 +40,21 @@ inline void add_work(double fn_old, double fn_new, double ds, double& loading, d
   if (ds > 0.0) loading += w;
 }
 
+// Friction work of one step: |F_t| times the slip speed over dt (while the contact slips F_t
+// opposes the slip, so this is the energy friction takes; while it sticks the slip is small).
+inline double sliding_work(const Vec3& tangential_force, const Vec3& slip_velocity, double dt) {
+  return std::sqrt(tangential_force.squaredNorm() * slip_velocity.squaredNorm()) * dt;
+}
+
 }  // namespace
+
+Vec3 Simulation::rolling_torque(int a, int material_b, const Vec3& n, const Vec3& w_a, const Vec3& w_b,
+                                double inv_inertia_b, double r_a, double r_b, double normal_force) const {
+  const double mu_r = materials_.pair(spheres_.material[a], material_b).rolling_friction;
+  const double r_eff = r_b > 0.0 ? r_a * r_b / (r_a + r_b) : r_a;
+  const double inv_inertia = bodies_.inv_inertia[spheres_.body[a]].maxCoeff() + inv_inertia_b;
+  return RollingResistance::torque(mu_r, r_eff, normal_force, n, w_a - w_b, inv_inertia, dt_);
+}
 
 bool Simulation::watched_wall_contact(int s, int wall) const {
   const int surface_of = walls_[wall].body;
@@ -84,6 +98,7 @@ ContactState Simulation::pair_state(int k) const {
   c.start_time = o.start_time;
   c.work_loading = o.work_loading;
   c.work_total = o.work_total;
+  c.work_sliding = o.work_sliding;
   c.peak_normal_force = o.peak_force;
   return c;
 }
@@ -105,6 +120,7 @@ ContactState Simulation::wall_state(int s, const WallContact& w) const {
   c.start_time = w.start_time;
   c.work_loading = w.work_loading;
   c.work_total = w.work_total;
+  c.work_sliding = w.work_sliding;
   c.peak_normal_force = w.peak_force;
   return c;
 }
@@ -194,13 +210,22 @@ void Simulation::sphere_sphere_forces() {
           PairObservation& o = neighbors_.observation(k);
           if (o.start_time < 0.0) o.start_time = t;
           add_work(h.normal_force, f.normal, overlap - h.overlap, o.work_loading, o.work_total);
+          o.work_sliding += sliding_work(f.tangential, slip, dt);
           o.peak_force = std::max(o.peak_force, f.normal);
         }
         h.overlap = overlap;
         h.normal_force = f.normal;
         f_i += f.force;
         tq_i += (p - mi.body_position).cross(f.force);
-        pair_reaction_[neighbors_.reverse_slot(k)] = {f.force, (p - mj.body_position).cross(f.force)};
+        Vec3 tq_j = (p - mj.body_position).cross(f.force);
+        if (rolling_) {
+          const int j = mj.sphere;
+          const Vec3 roll = rolling_torque(i, spheres_.material[j], nrm, mi.body_angular_velocity, mj.body_angular_velocity,
+                                           bodies_.inv_inertia[spheres_.body[j]].maxCoeff(), ri, mj.radius, f.normal);
+          tq_i += roll;
+          tq_j += roll;  // the gather subtracts it: the second body gets -roll
+        }
+        pair_reaction_[neighbors_.reverse_slot(k)] = {f.force, tq_j};
       }
       row_force_[idx] = f_i;
       row_torque_[idx] = tq_i;
@@ -304,11 +329,19 @@ void Simulation::sphere_wall_forces() {
           const ContactForce f = LinearSpringDashpot::apply(wall_coefficients(s, w), wc.overlap, wc.overlap_rate,
                                                             hit.normal, wc.slip_velocity, dt, wc.spring);
           add_work(fn_old, f.normal, wc.overlap - overlap_old, wc.work_loading, wc.work_total);
+          wc.work_sliding += sliding_work(f.tangential, wc.slip_velocity, dt);
           wc.normal_force = f.normal;
           wc.force = f.force;
           wc.peak_force = std::max(wc.peak_force, f.normal);
           f_sum += f.force;
           t_sum += (wc.point - bodies_.position[b]).cross(f.force);
+          if (rolling_) {
+            const Vec3 w_wall = wall_body >= 0 ? bodies_.angular_velocity[wall_body] : wall_poses_[w].omega;
+            const double inv_inertia_wall = wall_body >= 0 ? bodies_.inv_inertia[wall_body].maxCoeff() : 0.0;
+            wc.rolling_torque = rolling_torque(s, walls_[w].material, hit.normal, bodies_.angular_velocity[b], w_wall,
+                                               inv_inertia_wall, r, 0.0, f.normal);
+            t_sum += wc.rolling_torque;
+          }
           slots[n_new++] = wc;
         }
       }
@@ -355,6 +388,7 @@ void Simulation::add_surface_reactions() {
       if (b < 0) continue;
       bodies_.force[b] -= c.force;
       bodies_.torque[b] -= (c.point - bodies_.position[b]).cross(c.force);
+      if (rolling_) bodies_.torque[b] -= c.rolling_torque;
     }
 }
 

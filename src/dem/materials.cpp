@@ -21,9 +21,16 @@ int MaterialTable::add(const Material& m) {
   return size() - 1;
 }
 
+bool MaterialTable::any_rolling_friction() const {
+  for (std::size_t k = 0; k < pairs_.size(); ++k)
+    if (pair_set_[k] && pairs_[k].rolling_friction > 0.0) return true;
+  return false;
+}
+
 void MaterialTable::set_pair(int a, int b, PairParams p) {
   if (p.friction < 0.0) throw ConfigError("friction must be >= 0");
   if (!(p.restitution > 0.0 && p.restitution <= 1.0)) throw ConfigError("restitution must be in (0, 1]");
+  if (!(p.rolling_friction >= 0.0 && p.rolling_friction <= 1.0)) throw ConfigError("rolling_friction must be in [0, 1]");
   p.damping_ratio = damping_ratio_from_restitution(p.restitution);
   pairs_[a * kMaxMaterials + b] = pairs_[b * kMaxMaterials + a] = p;
   pair_set_[a * kMaxMaterials + b] = pair_set_[b * kMaxMaterials + a] = 1;
@@ -72,7 +79,7 @@ MaterialTable load_materials(const std::string& yaml_path) {
   if (!pairs.node().IsSequence()) root.fail("pairs", "must be a list of {materials: [a, b], friction, restitution}");
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     const YamlReader p = pairs.item(i);
-    p.only_keys({"materials", "friction", "restitution", "stiffness"});
+    p.only_keys({"materials", "friction", "restitution", "stiffness", "rolling_friction"});
     const YAML::Node names = p.node()["materials"];
     if (!names.IsSequence() || names.size() != 2) p.fail("materials", "must name two materials [a, b]");
     int ids[2];
@@ -89,6 +96,7 @@ MaterialTable load_materials(const std::string& yaml_path) {
     if (!(params.restitution > 0.0 && params.restitution <= 1.0))
       p.fail("restitution", "= " + std::to_string(params.restitution) + ": must be in (0, 1]");
     params.stiffness = p.has("stiffness") ? p.positive("stiffness") : 0.0;
+    params.rolling_friction = p.in_range("rolling_friction", 0.0, 1.0, 0.0);
     table.set_pair(ids[0], ids[1], params);
   }
   table.require_complete(yaml_path);

@@ -31,7 +31,7 @@ void return_large_arrays_to_the_system() {
 }  // namespace
 
 Simulation::Simulation(MaterialTable materials, Settings settings)
-    : materials_(std::move(materials)), settings_(settings) {
+    : materials_(std::move(materials)), settings_(settings), rolling_(materials_.any_rolling_friction()) {
   return_large_arrays_to_the_system();
   if (settings_.threads > 0) omp_set_num_threads(settings_.threads);
 }

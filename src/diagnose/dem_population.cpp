@@ -89,7 +89,7 @@ std::string baseline_text(const std::string& experiment) {
 
 std::string cache_name(const PopulationRequest& r, double fk_run) {
   std::stringstream text;
-  text << "population 2|" << baseline_text(r.baseline_experiment) << '|' << r.media << '|' << r.disc_speed_rpm << '|' << fk_run << '|' << r.seed;
+  text << "population 3|" << baseline_text(r.baseline_experiment) << '|' << r.media << '|' << r.disc_speed_rpm << '|' << fk_run << '|' << r.seed;
   std::string safe = r.setting;
   for (char& c : safe)
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
@@ -132,7 +132,7 @@ ContactPopulation dem_population(const PopulationRequest& r, const std::function
       p.sensor.push_back({c.region == "contact_body", c.duration, c.peak_normal_force, v, c.stiffness,
                           c.effective_mass, c.damping_ratio});
     } else if (c.region == "measured_face") {
-      p.face.push_back({c.point.x(), c.work_loading});
+      p.face.push_back({c.point.x(), c.work_loading, c.work_sliding});
     }
   }
   // The measured face spans x in [-edge/2, edge/2] in the piece frame.

@@ -53,6 +53,10 @@ const std::vector<Definition>& definitions() {
        "Fine abraded media particles carried in the process fluid machine the surface everywhere, also where "
        "no media piece can touch it.",
        ActsIn::Roughness, {{"fluid_removal", "-"}}, {&ModelParameters::fluid_removal}, false, true, {{0.0, 0.99}}},
+      {"sliding_work",
+       "Preston-like machining: media sliding over the surface remove material in proportion to the friction "
+       "force times the slip speed, which the contact work of pressing in (I_c) leaves out.",
+       ActsIn::Roughness, {{"sliding_weight", "-"}}, {&ModelParameters::sliding_weight}, false, true, {{0.0, 100.0}}},
   };
   return d;
 }

@@ -159,12 +159,14 @@ std::vector<double> dra_profile(const ContactPopulation& population, const Model
   }
   const double width = population.face_width;
   const double mass = wear_mass_factor(p, 0.5 * process_time_h);  // mean over the process
+  const double sliding_weight = predictor.sliding_work_weight + p.sliding_weight;
   const auto gauss = [kernel](double d) { return std::exp(-0.5 * d * d / (kernel * kernel)) / (kernel * std::sqrt(2 * M_PI)); };
   std::vector<double> out;
   for (double x : centres) {
     double density = 0.0;  // J/m across the face
     for (const FaceContact* c : pool)  // mirrored at both edges: no work leaks off the face
-      density += c->work * (gauss(x - c->x_w) + gauss(x + c->x_w) + gauss(2 * width - x - c->x_w));
+      density += (c->work + sliding_weight * c->sliding_work) *
+                 (gauss(x - c->x_w) + gauss(x + c->x_w) + gauss(2 * width - x - c->x_w));
     // W/m^2: the work on all the run's measured faces over their total area and the run's time.
     const double intensity = mass * density / (population.simulated_time * width * population.faces);
     double dra = intensity > 0.0 ? predictor.coefficient * p.coefficient_scale * std::pow(intensity, predictor.exponent) : 0.0;

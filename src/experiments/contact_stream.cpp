@@ -98,6 +98,7 @@ void ContactStream::on_contact_ended(const ContactRecord& record) {
   pc.slip_velocity = to_piece * c.slip_velocity;
   pc.work_loading = c.work_loading;
   pc.work_total = c.work_total;
+  pc.work_sliding = c.work_sliding;
   if (c.mesh >= 0 && c.sphere_a >= 0) {
     const dem::ContactCoefficients k = sim_->wall_coefficients(c.sphere_a, c.mesh);
     pc.stiffness = k.k_n;

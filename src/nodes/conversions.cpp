@@ -134,6 +134,7 @@ virtual_finishing::ContactEvents to_msg(const std::vector<experiments::PieceCont
     e.slip_velocity = to_vector(c.slip_velocity);
     e.work_loading = c.work_loading;
     e.work_total = c.work_total;
+    e.work_sliding = c.work_sliding;
     m.events.push_back(e);
   }
   return m;
@@ -200,6 +201,7 @@ predict::SurfaceContact from_msg(const virtual_finishing::ContactEvent& e) {
   c.point = from_point(e.point);
   c.work_loading = e.work_loading;
   c.work_total = e.work_total;
+  c.work_sliding = e.work_sliding;
   c.start_time = e.start_time;
   c.duration = e.duration;
   return c;

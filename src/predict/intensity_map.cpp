@@ -13,6 +13,7 @@ IntensityMap::IntensityMap(SurfaceGrid grid, const PredictorConfig& c)
     : grid_(std::move(grid)),
       model_(c),
       use_total_(c.work == "total"),
+      sliding_weight_(c.sliding_work_weight),
       plane_tolerance_(c.plane_tolerance),
       work_(grid_.cells(), 0.0),
       contacts_(grid_.cells(), 0) {}
@@ -22,7 +23,7 @@ bool IntensityMap::add(const SurfaceContact& c) {
     ++ignored_;
     return false;
   }
-  const double w = use_total_ ? c.work_total : c.work_loading;
+  const double w = (use_total_ ? c.work_total : c.work_loading) + sliding_weight_ * c.work_sliding;
   const int cell = std::isfinite(w) ? grid_.cell_of(c.point, plane_tolerance_) : -1;
   if (cell < 0) {
     ++off_surface_;

@@ -48,7 +48,7 @@ PredictorConfig parse_predictor_config(const YamlReader& r) {
     if (!where.empty() && where.back() == '.') where.pop_back();
     throw vf::dem::ConfigError(where + ": must be a map of predictor settings");
   }
-  r.only_keys({"cell_size", "regions", "work", "model", "coefficient", "exponent", "ra0_um", "max_dra_percent",
+  r.only_keys({"cell_size", "regions", "work", "sliding_work_weight", "model", "coefficient", "exponent", "ra0_um", "max_dra_percent",
                "fit_intensity_min", "fit_intensity_max", "profile_region", "plane_tolerance",
                "planarity_tolerance_deg"});
   PredictorConfig c;
@@ -56,6 +56,7 @@ PredictorConfig parse_predictor_config(const YamlReader& r) {
   if (c.cell_size > 0.1) r.fail("cell_size", "must be at most 0.1 m");
   c.regions = read_names(r, "regions", c.regions);
   c.work = one_of(r, "work", c.work, {"loading", "total"});
+  c.sliding_work_weight = r.in_range("sliding_work_weight", 0.0, 100.0, c.sliding_work_weight);
   c.model = one_of(r, "model", c.model, {"power_law"});
   c.coefficient = r.positive("coefficient", c.coefficient);
   c.exponent = r.positive("exponent", c.exponent);  // > 0: dRa rises with I_c (SPEC 9)

@@ -65,4 +65,21 @@ struct LinearSpringDashpot {
   }
 };
 
+// Rolling resistance as a constant directional torque (CDT, e.g. Ai et al. 2011, model A): on
+// body A, -mu_r R* F_n along the rolling of A relative to B (w_rel = w_A - w_B without its
+// twist about the normal n, which rolling resistance does not oppose); body B gets the opposite.
+// A constant torque overshoots when the relative rolling has nearly stopped and then flips it
+// every step: it is capped at what stops the rolling within the step, `inv_inertia_sum` being
+// 1/I_A + 1/I_B (the largest principal 1/I of each; 0 for a wall).
+struct RollingResistance {
+  static Vec3 torque(double mu_r, double r_eff, double normal_force, const Vec3& n, const Vec3& w_ab,
+                     double inv_inertia_sum, double dt) {
+    const Vec3 w_rel = w_ab - w_ab.dot(n) * n;
+    const double w = w_rel.norm();
+    if (!(w > 0.0) || !(mu_r > 0.0)) return Vec3::Zero();
+    const double limit = inv_inertia_sum > 0.0 ? w / (inv_inertia_sum * dt) : mu_r * r_eff * normal_force;
+    return w_rel * (-std::min(mu_r * r_eff * normal_force, limit) / w);
+  }
+};
+
 }  // namespace vf::dem

@@ -24,6 +24,8 @@ struct ContactState {
   double start_time = 0.0;             // s
   double work_loading = 0.0;           // J, integral of F_n ds_n over ds_n > 0 so far
   double work_total = 0.0;             // J, integral of F_n ds_n over the contact so far
+  double work_sliding = 0.0;           // J, integral of |F_t| |slip velocity| dt so far: the friction
+                                       //   work (Preston-like machining, SPEC 9's I_c leaves it out)
   double peak_normal_force = 0.0;      // N, largest F_n so far
 };
 

@@ -19,6 +19,7 @@ struct PairParams {
   double restitution = 1.0;      // normal coefficient of restitution e, (0, 1]
   double damping_ratio = 0.0;    // zeta = -ln e / sqrt(pi^2 + ln^2 e), derived from e
   double stiffness = 0.0;        // N/m; > 0 overrides k_n = f_k E L (benchmark cases only)
+  double rolling_friction = 0.0; // mu_r, -: rolling resistance torque mu_r R* F_n (0: none)
 };
 
 double damping_ratio_from_restitution(double e);
@@ -35,6 +36,8 @@ class MaterialTable {
   const Material& material(int id) const { return materials_[id]; }
   const PairParams& pair(int a, int b) const { return pairs_[a * kMaxMaterials + b]; }
   int size() const { return static_cast<int>(materials_.size()); }
+  // Some pair resists rolling (the force loops then apply RollingResistance).
+  bool any_rolling_friction() const;
   // Throws ConfigError naming the first pair of materials that has no parameters.
   void require_complete(const std::string& source) const;
 

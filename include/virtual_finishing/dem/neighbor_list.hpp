@@ -26,6 +26,7 @@ struct PairObservation {
   double start_time = -1.0;     // s, first step the contact was watched (< 0: not yet)
   double work_loading = 0.0;    // J
   double work_total = 0.0;      // J
+  double work_sliding = 0.0;    // J
   double peak_force = 0.0;      // N
 };
 

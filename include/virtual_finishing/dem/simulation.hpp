@@ -140,6 +140,11 @@ class Simulation {
   std::vector<unsigned char> spin_only_;
   bool watching_ = false;
   bool has_body_surfaces_ = false;
+  bool rolling_ = false;              // some material pair resists rolling (MaterialTable)
+  // The rolling resistance torque on sphere a's body from a contact with the body (or wall) of
+  // angular velocity w_b, 1/I of that body inv_inertia_b, radius r_b (0: a wall), force F_n.
+  Vec3 rolling_torque(int a, int material_b, const Vec3& n, const Vec3& w_a, const Vec3& w_b, double inv_inertia_b,
+                      double r_a, double r_b, double normal_force) const;
 
   // What the sphere-pair loop reads of a sphere, copied once per step into one 64-byte-aligned
   // record per neighbour-list row: a partner then costs one or two cache lines instead of a

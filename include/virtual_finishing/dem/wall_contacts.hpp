@@ -55,6 +55,8 @@ struct WallContact {
   double start_time;    // s
   double work_loading;  // J
   double work_total;    // J
+  double work_sliding;  // J
+  Vec3 rolling_torque;  // N m, rolling resistance on the sphere's body (set only where a pair resists rolling)
   double peak_force;    // N
 };
 

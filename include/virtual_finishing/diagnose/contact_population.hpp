@@ -27,6 +27,7 @@ struct SensorContact {
 struct FaceContact {
   double x_w = 0;                // m, position across the face, 0 .. face width
   double work = 0;               // J, W_c = loading work (SPEC 9)
+  double sliding_work = 0;       // J, friction work: integral of |F_t| |slip velocity| dt
 };
 
 struct ContactPopulation {

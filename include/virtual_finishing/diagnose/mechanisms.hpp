@@ -26,6 +26,7 @@ struct ModelParameters {
   double zero_offset_n = 0;       // N, offset of the load cell reading (zero drift)
   double ringing_damping = 0.3;   // -, damping ratio of the contact body on its load cell
   double fluid_removal = 0;       // -, fraction of Ra removed by fine particles in the fluid over the process
+  double sliding_weight = 0;      // -, weight of a contact's friction work added to its W_c (Preston-like)
 };
 
 enum class ActsIn { Dem, Instrument, Roughness };

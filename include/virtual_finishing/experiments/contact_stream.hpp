@@ -24,6 +24,7 @@ struct PieceContact {
   dem::Vec3 tangential_force;     // N, on the media
   dem::Vec3 slip_velocity;        // m/s, media relative to the surface
   double work_loading = 0, work_total = 0;  // J
+  double work_sliding = 0;        // J, friction work: integral of |F_t| |slip velocity| dt
   // The contact law's coefficients for this pair, so a contact can be replayed (diagnosis).
   double stiffness = 0;           // k_n, N/m
   double effective_mass = 0;      // m*, kg

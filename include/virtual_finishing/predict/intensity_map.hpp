@@ -45,6 +45,7 @@ class IntensityMap {
   SurfaceGrid grid_;
   RoughnessModel model_;
   bool use_total_;
+  double sliding_weight_;  // -, PredictorConfig::sliding_work_weight
   double plane_tolerance_;
   std::vector<double> work_;
   std::vector<long> contacts_;

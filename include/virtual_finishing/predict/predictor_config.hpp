@@ -15,6 +15,7 @@ struct PredictorConfig {
   double cell_size = 0.001;                          // m, edge of a map cell
   std::vector<std::string> regions{"measured_face"}; // planar mesh regions that get a map
   std::string work = "loading";                      // "loading" (W_c over ds_n > 0) or "total" (whole contact)
+  double sliding_work_weight = 0.0;                  // -, friction work added to W_c at this weight (0: SPEC 9)
   std::string model = "power_law";                   // prediction model (only "power_law" so far)
   double coefficient = 61.315;                       // -, dRa[%] = coefficient * I_c^exponent (SPEC 9)
   double exponent = 0.153;                           // -, > 0 (SPEC 9; misprinted negative in some copies)
