@@ -43,6 +43,7 @@ add_library(vf_dem
   src/dem/bodies.cpp
   src/dem/clump_builder.cpp
   src/dem/contact_forces.cpp
+  src/dem/fluid_forces.cpp
   src/dem/integrator.cpp
   src/dem/mass_properties.cpp
   src/dem/materials.cpp
@@ -148,6 +149,7 @@ if(CATKIN_ENABLE_TESTING)
     test_materials
     test_contact_law
     test_mesh_contact
+    test_process_fluid
     test_mass_properties
     test_mesh_body
     test_media_shapes

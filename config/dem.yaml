@@ -10,3 +10,9 @@ mesh_merge_angle_deg: 15.0   # deg, [0, 60]: wall contacts of one sphere whose n
 threads: 0                   # -, [0, 256]: OpenMP threads, 0 = all cores (results are identical for a fixed count)
                              #   Runs sharing the cores should split them (e.g. 1 each): a thread waiting for a
                              #   descheduled partner spins, and two 2-thread runs on 2 cores ran 7 to 9 times slower
+fluid:                       # the process fluid as a still pool (issue 5's viscous drag; SPEC 1: the study's DEM leaves it out)
+  density: 0.0               # kg/m^3, [0, 5000], default 0: no fluid; 1000 for the study's 1 % water solution.
+                             #   Bodies below `level` are buoyed (rho V_submerged g) and slowed by the drag of
+                             #   their volume-equivalent sphere (Schiller-Naumann) against fluid at rest
+  viscosity: 1.0e-3          # Pa s, [1e-6, 10], default 1e-3 (water at 20 C)
+  level: 0.0                 # m, [-10, 10], default 0: world z of the free surface (machine.yaml: the disc centre is at z = 0)

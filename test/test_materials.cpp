@@ -192,6 +192,18 @@ TEST_F(BadFiles, SettingsFileLoadsAndRefusesBadKeys) {
   expect_settings_refused(write("dem_type.yaml", "max_speed: fast\n"), {"max_speed"});
 }
 
+TEST_F(BadFiles, ProcessFluidIsOffByDefaultAndBadValuesAreRefused) {
+  EXPECT_FALSE(load_settings(kDem).fluid.present());  // the study's DEM leaves the fluid out
+  const Settings wet = load_settings(write("dem_fluid.yaml", "fluid: {density: 1000, level: 0.05}\n"));
+  EXPECT_TRUE(wet.fluid.present());
+  EXPECT_DOUBLE_EQ(wet.fluid.level, 0.05);
+  EXPECT_DOUBLE_EQ(wet.fluid.viscosity, 1e-3);
+  expect_settings_refused(write("dem_fluid_density.yaml", "fluid: {density: -1000}\n"), {"fluid.density"});
+  expect_settings_refused(write("dem_fluid_viscosity.yaml", "fluid: {density: 1000, viscosity: 0}\n"),
+                          {"fluid.viscosity"});
+  expect_settings_refused(write("dem_fluid_key.yaml", "fluid: {density: 1000, hight: 0.1}\n"), {"hight"});
+}
+
 }  // namespace
 
 // "--set machine.fill_cache=" must mean "no cache", not a folder called "null".

@@ -72,6 +72,7 @@ void Simulation::compute_forces() {
   sphere_sphere_forces();
   sphere_wall_forces();
   gather_body_forces();
+  add_fluid_forces();
   add_surface_reactions();
 }
 

@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "virtual_finishing/dem/process_fluid.hpp"
 #include "virtual_finishing/dem/types.hpp"
 
 namespace vf::dem {
@@ -17,6 +18,7 @@ struct Settings {
   double max_overlap_fraction = 0.5;  // of the smaller body size (stiffness length L); more stops the run
   double mesh_merge_angle_deg = 15.0; // wall contacts of one sphere closer in normal are one contact
   int threads = 0;                    // OpenMP threads, 0 = all cores
+  ProcessFluid fluid;                 // none by default (density 0)
 };
 
 class YamlReader;

@@ -110,6 +110,7 @@ class Simulation {
   void sphere_sphere_forces();
   void sphere_wall_forces();
   void gather_body_forces();
+  void add_fluid_forces();
   void add_surface_reactions();
   void kick(double half_dt);
   void kick_body(int b, double half_dt);

@@ -56,7 +56,7 @@ struct WallContact {
   double work_loading;  // J
   double work_total;    // J
   double work_sliding;  // J
-  Vec3 rolling_torque;  // N m, rolling resistance on the sphere's body (set only where a pair resists rolling)
+  Vec3 rolling_torque = Vec3::Zero();  // N m, rolling resistance on the sphere's body (set only when the run has rolling friction)
   double peak_force;    // N
 };
 
