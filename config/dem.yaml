@@ -16,3 +16,5 @@ fluid:                       # the process fluid as a still pool (issue 5's visc
                              #   their volume-equivalent sphere (Schiller-Naumann) against fluid at rest
   viscosity: 1.0e-3          # Pa s, [1e-6, 10], default 1e-3 (water at 20 C)
   level: 0.0                 # m, [-10, 10], default 0: world z of the free surface (machine.yaml: the disc centre is at z = 0)
+  wet_friction: 1.0          # -, [0.001, 1], default 1 (ours): friction coefficients of contacts below the level are
+                             #   multiplied by this (a pair contact keeps the value of its first step)

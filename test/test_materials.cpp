@@ -202,6 +202,8 @@ TEST_F(BadFiles, ProcessFluidIsOffByDefaultAndBadValuesAreRefused) {
   expect_settings_refused(write("dem_fluid_viscosity.yaml", "fluid: {density: 1000, viscosity: 0}\n"),
                           {"fluid.viscosity"});
   expect_settings_refused(write("dem_fluid_key.yaml", "fluid: {density: 1000, hight: 0.1}\n"), {"hight"});
+  expect_settings_refused(write("dem_fluid_wet.yaml", "fluid: {density: 1000, wet_friction: 1.5}\n"),
+                          {"fluid.wet_friction"});
 }
 
 }  // namespace

@@ -337,6 +337,45 @@ TEST(SlidingWork, PairContactOfASphereThatStartsRollingIsTheEnergyFrictionTook) 
   EXPECT_NEAR(seen.last.work_sliding / expected_friction_work(v0), 1.0, 0.03);
 }
 
+// The process fluid's wet friction (dem.yaml fluid.wet_friction): a sphere launched sliding
+// decelerates at mu g while it slips, with the lowered mu below the level and the dry one above.
+// The fluid is made so thin that its buoyancy and drag do not count.
+double slipping_friction(double level, bool on_pair) {
+  const double mu = 0.3, k = 5.0e4, v0 = 0.5, big = 50.0, t = 0.02;  // slips for 2 v0 / (7 mu g) > 0.049 s
+  Table m = make_table(210e9, mu, 0.5);
+  m.t.set_pair(on_pair ? m.ceramic : m.floor, m.ceramic, {mu, 0.5, 0.0, k});
+  Settings s;
+  s.threads = 1;
+  s.fluid.density = 1e-6;
+  s.fluid.viscosity = 1e-6;  // the lowest dem.yaml takes: drag 1e-6 of the friction
+  s.fluid.level = level;
+  s.fluid.wet_friction = 0.5;
+  Simulation sim(m.t, s);
+  if (on_pair) {
+    BodySpec floor = solid_sphere(big, kDensity, m.ceramic, Vec3(0.0, 0.0, -big));
+    floor.fixed = true;
+    sim.add_body(floor);
+  } else {
+    sim.add_wall(floor_mesh(), m.floor);
+  }
+  // On the big sphere it starts at the top, where it rests on the surface (slope 0.2 mrad at most).
+  const double x0 = on_pair ? 0.0 : -0.01;
+  BodySpec b = solid_sphere(kRadius, kDensity, m.ceramic, Vec3(x0, 0.0012, kRadius - sphere_mass() * kG / k));
+  b.velocity = Vec3(v0, 0.0, 0.0);
+  const int ball = sim.add_body(b);
+  sim.initialize();
+  sim.run_until(t);
+  return (v0 - sim.bodies().velocity[ball].x()) / (kG * sim.time());
+}
+
+TEST(WetFriction, ContactsBelowTheFluidLevelSlideWithTheLoweredFriction) {
+  for (bool on_pair : {false, true}) {
+    SCOPED_TRACE(on_pair ? "pair contact" : "wall contact");
+    EXPECT_NEAR(slipping_friction(1.0, on_pair), 0.15, 0.003);   // under the surface: 0.5 x 0.3
+    EXPECT_NEAR(slipping_friction(-1.0, on_pair), 0.30, 0.006);  // above it: dry
+  }
+}
+
 // Rolling resistance (materials.yaml rolling_friction, constant directional torque mu_r R* F_n):
 // a sphere rolling on a floor decelerates at 5/7 mu_r g (the torque mu_r r m g against I = 2/5
 // m r^2 spinning and m translating together), stops, and then stays at rest.

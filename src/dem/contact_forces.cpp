@@ -205,6 +205,7 @@ void Simulation::sphere_sphere_forces() {
         if (!neighbors_.touching(k)) {
           neighbors_.set_touching(k, true);
           h.coefficients = pair_coefficients(i, mj.sphere);
+          if (wet_friction_) h.coefficients.mu = settings_.fluid.friction_at(h.coefficients.mu, p.z());
         }
         const ContactForce f = LinearSpringDashpot::apply(h.coefficients, overlap, rate, nrm, slip, dt, h.spring);
         if (watched) {
@@ -327,8 +328,10 @@ void Simulation::sphere_wall_forces() {
           const Vec3 v = point_velocity(bodies_, b, wc.point) - wall_poses_[w].surface_velocity(wc.point);
           wc.overlap_rate = -v.dot(hit.normal);
           wc.slip_velocity = v + wc.overlap_rate * hit.normal;
-          const ContactForce f = LinearSpringDashpot::apply(wall_coefficients(s, w), wc.overlap, wc.overlap_rate,
-                                                            hit.normal, wc.slip_velocity, dt, wc.spring);
+          ContactCoefficients coefficients = wall_coefficients(s, w);
+          if (wet_friction_) coefficients.mu = settings_.fluid.friction_at(coefficients.mu, wc.point.z());
+          const ContactForce f = LinearSpringDashpot::apply(coefficients, wc.overlap, wc.overlap_rate, hit.normal,
+                                                            wc.slip_velocity, dt, wc.spring);
           add_work(fn_old, f.normal, wc.overlap - overlap_old, wc.work_loading, wc.work_total);
           wc.work_sliding += sliding_work(f.tangential, wc.slip_velocity, dt);
           wc.normal_force = f.normal;

@@ -18,10 +18,11 @@ Settings parse_settings(const YamlReader& r, Settings s) {
   s.threads = static_cast<int>(r.in_range("threads", 0, 256, s.threads));
   if (r.has("fluid")) {
     const YamlReader f = r.child("fluid");
-    f.only_keys({"density", "viscosity", "level"});
+    f.only_keys({"density", "viscosity", "level", "wet_friction"});
     s.fluid.density = f.in_range("density", 0.0, 5000.0, s.fluid.density);
     s.fluid.viscosity = f.in_range("viscosity", 1e-6, 10.0, s.fluid.viscosity);
     s.fluid.level = f.in_range("level", -10.0, 10.0, s.fluid.level);
+    s.fluid.wet_friction = f.in_range("wet_friction", 1e-3, 1.0, s.fluid.wet_friction);
   }
   return s;
 }

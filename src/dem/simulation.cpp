@@ -31,7 +31,8 @@ void return_large_arrays_to_the_system() {
 }  // namespace
 
 Simulation::Simulation(MaterialTable materials, Settings settings)
-    : materials_(std::move(materials)), settings_(settings), rolling_(materials_.any_rolling_friction()) {
+    : materials_(std::move(materials)), settings_(settings), rolling_(materials_.any_rolling_friction()),
+      wet_friction_(settings_.fluid.lowers_friction()) {
   return_large_arrays_to_the_system();
   if (settings_.threads > 0) omp_set_num_threads(settings_.threads);
 }

@@ -2,9 +2,11 @@
 // below its level are buoyed and slowed by drag. Issue 5's library names it (viscous drag by the
 // process fluid); the study's DEM leaves the fluid out, and so does the default (density 0).
 //
+// Contacts below the level are wet: their friction coefficient is lowered by `wet_friction`.
+//
 // The fluid is not solved for: it is at rest in the world frame, which overestimates the drag
-// where the fluid would move with the bulk, and it neither turns the bodies nor lubricates
-// their contacts (lubricated impacts are a diagnosis mechanism, see docs/diagnosis.md).
+// where the fluid would move with the bulk; it does not turn the bodies, and it does not damp
+// their impacts (lubricated impacts are a diagnosis mechanism, see docs/diagnosis.md).
 #pragma once
 
 #include <algorithm>
@@ -18,8 +20,12 @@ struct ProcessFluid {
   double density = 0.0;     // kg/m^3; 0: no fluid
   double viscosity = 1e-3;  // Pa s (water at 20 C)
   double level = 0.0;       // m, world z of the free surface
+  double wet_friction = 1.0;  // -, (0, 1]: factor on the friction of contacts below the level
 
   bool present() const { return density > 0.0; }
+  bool lowers_friction() const { return present() && wet_friction < 1.0; }
+  // The friction coefficient of a contact at height z (a pair keeps the one of its first step).
+  double friction_at(double mu, double z) const { return z < level ? mu * wet_friction : mu; }
 
   // Share of a body's volume below the level, taking the body as the sphere of its volume
   // (radius r) centred at height z: a spherical cap.

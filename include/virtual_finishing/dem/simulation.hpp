@@ -142,6 +142,7 @@ class Simulation {
   bool watching_ = false;
   bool has_body_surfaces_ = false;
   bool rolling_ = false;              // some material pair resists rolling (MaterialTable)
+  bool wet_friction_ = false;         // the process fluid lowers the friction below its level
   // The rolling resistance torque on sphere a's body from a contact with the body (or wall) of
   // angular velocity w_b, 1/I of that body inv_inertia_b, radius r_b (0: a wall), force F_n.
   Vec3 rolling_torque(int a, int material_b, const Vec3& n, const Vec3& w_a, const Vec3& w_b, double inv_inertia_b,
