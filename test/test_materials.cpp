@@ -142,10 +142,12 @@ TEST_F(BadFiles, NegativeFrictionIsRefused) {
 }
 
 TEST_F(BadFiles, RollingFrictionOutsideZeroToOneIsRefused) {
-  expect_refused(write("mu_r.yaml", materials("2520", "  - {materials: [ceramic, ceramic], friction: 0.41, restitution: 0.72, rolling_friction: -0.01}\n")),
-                 {"rolling_friction"});
-  expect_refused(write("mu_r1.yaml", materials("2520", "  - {materials: [ceramic, ceramic], friction: 0.41, restitution: 0.72, rolling_friction: 1.5}\n")),
-                 {"rolling_friction", "1.5"});
+  const auto ceramic_pair = [](const char* mu_r) {
+    return std::string("  - {materials: [ceramic, ceramic], friction: 0.41, restitution: 0.72, rolling_friction: ") + mu_r +
+           "}\n";
+  };
+  expect_refused(write("mu_r.yaml", materials("2520", ceramic_pair("-0.01"))), {"rolling_friction"});
+  expect_refused(write("mu_r1.yaml", materials("2520", ceramic_pair("1.5"))), {"rolling_friction", "1.5"});
 }
 
 TEST_F(BadFiles, NonPositiveDensityIsRefused) {

@@ -298,6 +298,13 @@ TEST(SlidingWork, WallContactOfASphereThatStartsRollingIsTheEnergyFrictionTook) 
   EXPECT_LT(sim.wall_contact(0, 0).work_sliding - rolled, 0.005 * rolled);
 }
 
+// A floor for pair contacts: a fixed ceramic sphere of `radius` whose top is at z = 0.
+void add_ball_floor(Simulation& sim, int material, double radius) {
+  BodySpec floor = solid_sphere(radius, kDensity, material, Vec3(0.0, 0.0, -radius));
+  floor.fixed = true;
+  sim.add_body(floor);
+}
+
 // The same on a pair contact (a fixed sphere of 2 m radius as the floor), read as an observer
 // reads it: pair observations are kept for watched bodies only.
 struct LastState : ContactObserver {
@@ -316,9 +323,7 @@ TEST(SlidingWork, PairContactOfASphereThatStartsRollingIsTheEnergyFrictionTook) 
   Settings s;
   s.threads = 1;
   Simulation sim(m.t, s);
-  BodySpec floor = solid_sphere(big, kDensity, m.ceramic, Vec3(0.0, 0.0, -big));
-  floor.fixed = true;
-  sim.add_body(floor);
+  add_ball_floor(sim, m.ceramic, big);
   // It slips over 21 mm, from x = -10.5 mm across the top: the slope (at most 5 mrad) speeds it up
   // as much as it slowed it. It starts resting on the big sphere, moving along its surface: a
   // drop would bounce, and each new contact starts its own work.
@@ -352,9 +357,7 @@ double slipping_friction(double level, bool on_pair) {
   s.fluid.wet_friction = 0.5;
   Simulation sim(m.t, s);
   if (on_pair) {
-    BodySpec floor = solid_sphere(big, kDensity, m.ceramic, Vec3(0.0, 0.0, -big));
-    floor.fixed = true;
-    sim.add_body(floor);
+    add_ball_floor(sim, m.ceramic, big);
   } else {
     sim.add_wall(floor_mesh(), m.floor);
   }
@@ -396,9 +399,7 @@ Roll roll_to_rest(double mu_r, bool on_pair) {
   // slope (at most 1 mrad) slows it as much as it speeds it up.
   const double x0 = -0.046;
   if (on_pair) {
-    BodySpec floor = solid_sphere(big, kDensity, m.ceramic, Vec3(0.0, 0.0, -big));
-    floor.fixed = true;
-    sim.add_body(floor);
+    add_ball_floor(sim, m.ceramic, big);
   } else {
     sim.add_wall(make_plate("floor", 0.3, 0.05, 0.0, 30, 5), m.floor);
   }

@@ -222,8 +222,9 @@ void Simulation::sphere_sphere_forces() {
         Vec3 tq_j = (p - mj.body_position).cross(f.force);
         if (rolling_) {
           const int j = mj.sphere;
-          const Vec3 roll = rolling_torque(i, spheres_.material[j], nrm, mi.body_angular_velocity, mj.body_angular_velocity,
-                                           bodies_.inv_inertia[spheres_.body[j]].maxCoeff(), ri, mj.radius, f.normal);
+          const Vec3 roll =
+              rolling_torque(i, spheres_.material[j], nrm, mi.body_angular_velocity, mj.body_angular_velocity,
+                             bodies_.inv_inertia[spheres_.body[j]].maxCoeff(), ri, mj.radius, f.normal);
           tq_i += roll;
           tq_j += roll;  // the gather subtracts it: the second body gets -roll
         }

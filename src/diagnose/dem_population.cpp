@@ -89,7 +89,8 @@ std::string baseline_text(const std::string& experiment) {
 
 std::string cache_name(const PopulationRequest& r, double fk_run) {
   std::stringstream text;
-  text << "population 3|" << baseline_text(r.baseline_experiment) << '|' << r.media << '|' << r.disc_speed_rpm << '|' << fk_run << '|' << r.seed;
+  text << "population 3|" << baseline_text(r.baseline_experiment) << '|' << r.media << '|' << r.disc_speed_rpm << '|'
+       << fk_run << '|' << r.seed;
   std::string safe = r.setting;
   for (char& c : safe)
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';

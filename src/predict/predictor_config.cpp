@@ -48,8 +48,8 @@ PredictorConfig parse_predictor_config(const YamlReader& r) {
     if (!where.empty() && where.back() == '.') where.pop_back();
     throw vf::dem::ConfigError(where + ": must be a map of predictor settings");
   }
-  r.only_keys({"cell_size", "regions", "work", "sliding_work_weight", "model", "coefficient", "exponent", "ra0_um", "max_dra_percent",
-               "fit_intensity_min", "fit_intensity_max", "profile_region", "plane_tolerance",
+  r.only_keys({"cell_size", "regions", "work", "sliding_work_weight", "model", "coefficient", "exponent", "ra0_um",
+               "max_dra_percent", "fit_intensity_min", "fit_intensity_max", "profile_region", "plane_tolerance",
                "planarity_tolerance_deg"});
   PredictorConfig c;
   c.cell_size = r.positive("cell_size", c.cell_size);

@@ -56,7 +56,8 @@ struct WallContact {
   double work_loading;  // J
   double work_total;    // J
   double work_sliding;  // J
-  Vec3 rolling_torque = Vec3::Zero();  // N m, rolling resistance on the sphere's body (set only when the run has rolling friction)
+  Vec3 rolling_torque = Vec3::Zero();  // N m, rolling resistance on the sphere's body (set only when the run
+                                       //   has rolling friction)
   double peak_force;    // N
 };
 
