@@ -3,6 +3,7 @@
 // the tangential history of a contact survives neighbour-list rebuilds, and the skin (how often
 // the list is rebuilt, how its rows are laid out) does not change the result.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -82,6 +83,12 @@ State run_box(int threads, int steps) {
     sim.add_wall(side_wall("side", -half * n, n, half, 0.2), pu);
   sim.initialize();
   for (int i = 0; i < steps; ++i) sim.step();
+  // Only a comparison of thread counts if OpenMP really gave the engine a team of this size.
+  int team = 0;
+#pragma omp parallel
+#pragma omp single
+  team = omp_get_num_threads();
+  EXPECT_EQ(team, threads) << "OpenMP gave the run " << team << " threads";
   State st;
   st.position = sim.bodies().position;
   st.velocity = sim.bodies().velocity;

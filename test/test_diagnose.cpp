@@ -118,7 +118,8 @@ TEST(Replay, LastingContactsComeFromTheWholeCaseAtTheContactBodysShare) {
   const double expected = 100 * 0.05 * window;  // 200
   EXPECT_NEAR(lasting, expected, 4 * std::sqrt(expected));
   for (auto& c : p.sensor) c.on_contact_body = c.duration > 1e-3;
-  EXPECT_EQ(replay_load(p, ModelParameters{}, s, {window, 0.0}, rate, 11, 0), load) << "the contact body's own flag matters";
+  EXPECT_EQ(replay_load(p, ModelParameters{}, s, {window, 0.0}, rate, 11, 0), load)
+      << "the replay must not depend on which contacts the short DEM run put on the contact body";
 }
 
 // The simulated dRa is that of all DEM runs' face contacts together: splitting the same contacts
@@ -229,14 +230,23 @@ struct ReducedCase {
   std::vector<RecordedSetting> settings;
 };
 
+fs::path reduced_case_dir() { return fs::temp_directory_path() / ("vf_diagnose_" + std::to_string(::getpid())); }
+
+// The reduced case's fills and DEM populations are this run's own: a cache kept between runs of
+// the suite is keyed by the config texts, not by the engine, and would hide a change of the DEM.
+class RemoveTheReducedCase : public ::testing::Environment {
+ public:
+  void TearDown() override { fs::remove_all(reduced_case_dir()); }
+};
+::testing::Environment* const kRemoveTheReducedCase = ::testing::AddGlobalTestEnvironment(new RemoveTheReducedCase);
+
 // 1 kg of media, 0.4 s of DEM per run, two settings, three DEM runs for the tool and three others
 // (other seeds, other fills) for the truth, 3 s replay windows: a few minutes of DEM on 2 cores.
 ReducedCase& reduced() {
   static ReducedCase c = [] {
     ReducedCase r;
-    r.dir = fs::temp_directory_path() / ("vf_diagnose_" + std::to_string(::getpid()));
-    // The DEM populations are kept between runs of the suite (keyed by every config text).
-    r.cache = fs::temp_directory_path() / "vf_diagnose_test_populations";
+    r.dir = reduced_case_dir();
+    r.cache = r.dir / "populations";
     fs::create_directories(r.dir);
     std::ifstream in(kRoot + "/config/experiments/diagnose_machine.yaml");
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -253,7 +263,7 @@ ReducedCase& reduced() {
     replace("workpieces_file: ../", "workpieces_file: " + kRoot + "/config/");
     replace("media_mass: 1.5", "media_mass: 1.0");
     replace("duration: 1.0", "duration: 0.4");
-    replace("fill_cache: ../../results/fills", "fill_cache: " + (fs::temp_directory_path() / "vf_diagnose_test_fills").string());
+    replace("fill_cache: ../../results/fills", "fill_cache: " + (r.dir / "fills").string());
     const fs::path machine = r.dir / "machine.yaml";
     std::ofstream(machine) << text;
     r.config = load_diagnose_config(kRoot + "/config/diagnose.yaml",
@@ -340,5 +350,4 @@ TEST(BlindDiagnosis, NullCaseNamesNoMechanism) {
   GeneratedTruth hidden;
   const DiagnosisResult r = blind_case("null", {}, hidden);
   EXPECT_EQ(r.best, "baseline");
-  fs::remove_all(reduced().dir);
 }

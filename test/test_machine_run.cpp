@@ -49,7 +49,7 @@ TEST(MachineRun, FillIsSavedReusedAndTheWorkpieceIsHitInTheBulk) {
   const auto first = figures(vf::experiments::run_experiment(cfg, (dir / "a").string()));
   const double body_mass = 2520.0 * M_PI / 6.0 * 1e-6;  // one 10 mm sphere (kg)
   EXPECT_EQ(first.at("fill_reused"), 0.0);
-  EXPECT_NEAR(first.at("fill_mass_kg"), 2.0, 0.5 * body_mass);
+  EXPECT_NEAR(first.at("fill_mass_kg"), 2.0, 0.5 * body_mass);  // every body inside the bowl
   EXPECT_EQ(first.at("media_bodies"), std::round(2.0 / body_mass));
   EXPECT_LT(first.at("largest_media_overlap_fraction"), 0.01);  // no overlap above 1 % of the size
   ASSERT_EQ(std::distance(fs::directory_iterator(dir / "fills"), fs::directory_iterator()), 1);
@@ -64,6 +64,12 @@ TEST(MachineRun, FillIsSavedReusedAndTheWorkpieceIsHitInTheBulk) {
   const auto second = figures(vf::experiments::run_experiment(cfg, (dir / "b").string()));
   EXPECT_EQ(second.at("fill_reused"), 1.0);
   EXPECT_EQ(second.at("media_bodies"), first.at("media_bodies"));
+  // The reused fill is the saved one: the same bodies inside the bowl, at the same heights (to
+  // round-off: the bodies are added in another order).
+  EXPECT_DOUBLE_EQ(second.at("fill_mass_kg"), first.at("fill_mass_kg"));
+  EXPECT_NEAR(second.at("settled_mean_media_height_m"), first.at("settled_mean_media_height_m"),
+              1e-12 * first.at("settled_mean_media_height_m"));
+  EXPECT_LT(second.at("largest_media_overlap_fraction"), 0.01);
   fs::remove_all(dir);
 }
 

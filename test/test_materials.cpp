@@ -220,3 +220,24 @@ TEST(YamlReader, AKeyWithoutAValueIsAnEmptyText) {
   EXPECT_EQ(YamlReader::open(file.string()).child("machine").text("fill_cache"), "../results/fills");
   fs::remove(file);
 }
+
+// "--set dem_overrides={fluid: ...}" must keep the experiment's max_overlap_fraction, which the
+// overlap guard needs; a list given for a list still replaces it.
+TEST(YamlReader, AMapOverrideSetsItsKeysAndKeepsTheOthers) {
+  const fs::path file = fs::temp_directory_path() / ("vf_yaml_merge_" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(file) << "dem_overrides:\n  max_overlap_fraction: 0.5\n  fluid: {density: 0, viscosity: 0.001}\n"
+                         "machine:\n  workpieces: [{type: A}, {type: B}]\n";
+  const YamlReader root = YamlReader::open(
+      file.string(), {"dem_overrides={fluid: {density: 1000, level: 0.03}}", "machine.workpieces=[{type: sensor}]",
+                      "machine.workpieces.0={seed: 3}"});
+  const YamlReader dem = root.child("dem_overrides");
+  EXPECT_EQ(dem.number("max_overlap_fraction"), 0.5);
+  EXPECT_EQ(dem.child("fluid").number("density"), 1000.0);
+  EXPECT_EQ(dem.child("fluid").number("level"), 0.03);
+  EXPECT_EQ(dem.child("fluid").number("viscosity"), 0.001);
+  const YamlReader workpieces = root.child("machine").child("workpieces");
+  ASSERT_EQ(workpieces.size(), 1u);
+  EXPECT_EQ(workpieces.item(0).text("type"), "sensor");
+  EXPECT_EQ(workpieces.item(0).number("seed"), 3.0);
+  fs::remove(file);
+}

@@ -285,6 +285,24 @@ TEST(MediaShapes, DefaultClumpsMeetTheirConfigLimits) {
   EXPECT_LT(g.surface_distance, 1e-12);
 }
 
+// The quality figures the limits above are checked against, on clumps whose errors are known: a
+// 10 mm sphere approximated by a sphere of 0.8 of its radius (volume 0.512, every surface 1 mm
+// apart) and by one of its own size moved by 1 mm (no volume error, 1 mm apart at two points).
+TEST(MediaShapes, ClumpQualityIsExactWhereTheErrorIsKnown) {
+  const MediaShape exact = make_media_shape(params(MediaKind::Sphere, 0.010, 0.0, 0.0, 1));
+  MediaShape shrunk = exact;
+  shrunk.shape_spheres[0].radius = 0.004;
+  const ClumpQuality small = clump_quality(shrunk);
+  EXPECT_NEAR(small.volume_error, 0.512 - 1.0, 3.0 * small.volume_error_sigma);
+  EXPECT_NEAR(small.surface_distance, 0.001, 1e-9);
+  MediaShape moved = exact;
+  moved.shape_spheres[0].offset = Vec3(0.0, 0.0, 0.001);
+  const ClumpQuality off = clump_quality(moved);
+  EXPECT_NEAR(off.volume_error, 0.0, 3.0 * off.volume_error_sigma);
+  EXPECT_NEAR(off.surface_distance, 0.001, 1e-5);
+  EXPECT_NEAR(off.max_protrusion, 0.001, 1e-5);
+}
+
 TEST(MediaShapes, ClumpIsDeterministic) {
   const MediaShapeParams p = medium("RS 10/15 S").shape.params;
   const MediaShape again = make_media_shape(p);

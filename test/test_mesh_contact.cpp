@@ -207,8 +207,11 @@ TEST(MeshContact, NewWallContactStartsWithoutTangentialHistory) {
   sim.add_wall(floor_mesh(), m.floor);
   sim.initialize();
   std::vector<int> landed(droppers.size(), 0);
+  double slider_spring = 0.0;  // m, the largest tangential spring of a slider's contact
   for (int step = 0; step < 4000; ++step) {
     sim.step();
+    for (int b = 0; b < 8; ++b)
+      if (sim.wall_contact_count(b) > 0) slider_spring = std::max(slider_spring, sim.wall_contact(b, 0).spring.norm());
     for (std::size_t i = 0; i < droppers.size(); ++i) {
       const int b = droppers[i];
       if (sim.wall_contact_count(b) > 0) {
@@ -220,8 +223,8 @@ TEST(MeshContact, NewWallContactStartsWithoutTangentialHistory) {
     }
   }
   for (std::size_t i = 0; i < droppers.size(); ++i) EXPECT_TRUE(landed[i]) << "dropper " << i;
-  // The sliders really slid (their contacts carry tangential springs).
-  EXPECT_GT(sim.bodies().velocity[0].head<2>().norm(), 0.0);
+  // The sliders really slid: their springs reached the Coulomb limit mu m g / k_t (k_t = k_n).
+  EXPECT_GT(slider_spring, 0.9 * 0.5 * sphere_mass() * kG / k);
 }
 
 TEST(MeshContact, TangentialHistorySurvivesCrossingTriangles) {
@@ -455,12 +458,16 @@ Vec3 dragged_velocity(double rpm, double t, double start_time = 0.0) {
 TEST(MeshContact, RotatingWallDragsSphere) {
   // At 60 min^-1 the surface under the sphere (r = 30 mm) moves at 0.19 m/s in +y.
   const double surface = 2.0 * kPi * 0.03;
+  // Set down on a moving surface, a ball slips until it rolls at 2/7 of the surface speed (after
+  // 2 V / (7 mu g) = 11 ms at mu = 0.5); on a turntable it then circles at 2/7 of the disc's
+  // rate, so by 0.05 s its speed is still 2/7 V and its heading has turned by under 0.1 rad.
   const Vec3 v = dragged_velocity(60.0, 0.05);
-  EXPECT_GT(v.y(), 0.1 * surface);
-  EXPECT_LT(v.y(), surface);
+  EXPECT_NEAR(v.norm() / (2.0 / 7.0 * surface), 1.0, 0.05);
+  EXPECT_GT(v.y(), 0.99 * v.norm());
   // Opposite sense, opposite drag.
   const Vec3 w = dragged_velocity(-60.0, 0.05);
-  EXPECT_LT(w.y(), -0.1 * surface);
+  EXPECT_NEAR(w.norm() / (2.0 / 7.0 * surface), 1.0, 0.05);
+  EXPECT_LT(w.y(), -0.99 * w.norm());
   // At rest (or before its start time) the plate does not move the sphere.
   EXPECT_LT(dragged_velocity(0.0, 0.05).norm(), 1e-6);
   EXPECT_LT(dragged_velocity(60.0, 0.05, 1.0).norm(), 1e-6);

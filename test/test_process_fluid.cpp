@@ -66,9 +66,9 @@ TEST(ProcessFluid, ABodyLighterThanTheFluidFloatsWithArchimedesShareBelowTheSurf
   const ProcessFluid f = pool(3000.0, 1.0, 0.0);
   const Fall rest = fall(kDensity, f, -0.02, 1.0);
   EXPECT_LT(std::abs(rest.speed), 1e-3);
-  EXPECT_NEAR(f.submerged_fraction(rest.z, kRadius), kDensity / 3000.0, 0.01);
-  EXPECT_GT(rest.z, -kRadius);  // part of it is above the surface
-  EXPECT_LT(rest.z, kRadius);
+  // A cap of height h = x r holds x^2 (3 - x) / 4 of the sphere: 0.84 for x = 1.49336, so the
+  // centre floats 0.49336 r below the level.
+  EXPECT_NEAR(rest.z, -0.49336 * kRadius, 0.01 * kRadius);
 }
 
 TEST(ProcessFluid, AboveTheLevelABodyFallsFreely) {

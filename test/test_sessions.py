@@ -199,6 +199,7 @@ class Sessions(unittest.TestCase):
         deadline = time.time() + 300
         while time.time() < deadline and not os.path.exists(os.path.join(out, "sensor.log")):
             time.sleep(0.5)
+        self.assertTrue(os.path.exists(os.path.join(out, "sensor.log")), "the sensor never started measuring")
         time.sleep(3.0)
         session.send_signal(signal.SIGINT)
         session.wait(timeout=120)

@@ -62,13 +62,24 @@ TEST(StateFile, TruncatedOrCorruptFilesAreRefused) {
   const std::string f = temp_file("broken");
   save_states(f, "k", 0.0, sample_states());
   std::ifstream in(f);
-  std::string text((std::istreambuf_iterator<char>(in)), {});
-  std::ofstream(f) << text.substr(0, text.size() - 40);  // cut into the last line and drop the rest
-  EXPECT_THROW(load_states(f, "k"), ConfigError);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  const auto refused_with = [&](const std::string& broken, const std::string& why) {
+    std::ofstream(f) << broken;
+    try {
+      load_states(f, "k");
+      ADD_FAILURE() << "accepted a file that should fail with '" << why << "'";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  };
+  // Four header lines, then one line per body: the last two lines dropped, the last one cut short,
+  // and a number of the first body overwritten.
+  const std::size_t third_body_ends = text.rfind('\n', text.rfind('\n', text.size() - 2) - 1) + 1;
+  refused_with(text.substr(0, third_body_ends), "truncated, 3 of 5 bodies");
+  refused_with(text.substr(0, text.size() - 40), "line 9 is corrupt");
   std::string corrupt = text;
   corrupt.replace(corrupt.find("bodies: 5\n") + 12, 3, "x#!");
-  std::ofstream(f) << corrupt;
-  EXPECT_THROW(load_states(f, "k"), ConfigError);
+  refused_with(corrupt, "line 5 is corrupt");
   EXPECT_THROW(load_states(f + ".missing", "k"), ConfigError);
   std::filesystem::remove(f);
 }

@@ -112,6 +112,7 @@ TEST(CriticalTimestep, CeramicPolyurethaneWallPairMatchesHandComputation) {
 
 TEST(CriticalTimestep, IsTheMinimumOverPairsAndScalesWithStiffnessFactor) {
   Table m = make_table();
+  double limit_at_default_fk = 0.0;  // f_k = 1e-3
   {
     Simulation sim(m.t, quiet());
     add_two_spheres(sim, m.ceramic);
@@ -120,6 +121,7 @@ TEST(CriticalTimestep, IsTheMinimumOverPairsAndScalesWithStiffnessFactor) {
     const double expected = std::min(ceramic_pair_timestep(), ceramic_pu_wall_timestep());
     EXPECT_NEAR(sim.timestep() / expected, 1.0, 1e-12);
     EXPECT_TRUE(contains(sim.timestep_limit().pair, "ceramic-ceramic"));
+    limit_at_default_fk = sim.timestep_limit().timestep;
   }
   {
     Settings s = quiet();
@@ -129,7 +131,8 @@ TEST(CriticalTimestep, IsTheMinimumOverPairsAndScalesWithStiffnessFactor) {
     add_two_spheres(sim, m.ceramic);
     sim.initialize();
     EXPECT_NEAR(sim.timestep_limit().timestep / ceramic_pair_timestep(1e-2), 1.0, 1e-12);
-    EXPECT_NEAR(ceramic_pair_timestep(1e-2) * std::sqrt(10.0) / ceramic_pair_timestep(1e-3), 1.0, 1e-12);
+    // Ten times the stiffness: sqrt(10) times shorter.
+    EXPECT_NEAR(sim.timestep_limit().timestep * std::sqrt(10.0) / limit_at_default_fk, 1.0, 1e-12);
     EXPECT_NEAR(sim.timestep() / (0.25 * ceramic_pair_timestep(1e-2)), 1.0, 1e-12);
   }
 }

@@ -9,6 +9,21 @@
 
 namespace vf::dem {
 
+namespace {
+
+// A map given for a key that holds a map sets the keys it names and keeps the others, as
+// `rosparam set` does with a dictionary, so that "--set dem_overrides={fluid: ...}" does not drop
+// the experiment's own dem_overrides. Lists and scalars replace what was there.
+void merge_into(YAML::Node target, const YAML::Node& value) {
+  if (!target.IsMap() || !value.IsMap()) {
+    target = value;
+    return;
+  }
+  for (const auto& entry : value) merge_into(target[entry.first.as<std::string>()], entry.second);
+}
+
+}  // namespace
+
 YamlReader YamlReader::open(const std::string& file) {
   try {
     return YamlReader(YAML::LoadFile(file), file);
@@ -44,7 +59,7 @@ YamlReader YamlReader::open(const std::string& file, const std::vector<std::stri
         if (i >= chain.back().size())
           throw ConfigError(file + ": override '" + o + "': " + path.substr(0, start) + " has no item " + key);
         if (dot == std::string::npos) {
-          chain.back()[i] = value;
+          merge_into(chain.back()[i], value);
           break;
         }
         chain.push_back(chain.back()[i]);
@@ -54,7 +69,7 @@ YamlReader YamlReader::open(const std::string& file, const std::vector<std::stri
       if (key.empty() || !chain.back().IsMap())
         throw ConfigError(file + ": override '" + o + "': " + path.substr(0, start) + " is not a section");
       if (dot == std::string::npos) {
-        chain.back()[key] = value;
+        merge_into(chain.back()[key], value);
         break;
       }
       if (!chain.back()[key].IsDefined())

@@ -93,7 +93,6 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   const int media_mat = in.materials.id(media.material);
   const double density = in.materials.material(media_mat).density;
   const long count = media_count_for_mass(media.shape, density, setup.media_mass);
-  const double media_mass = density * media.shape.mass.volume;
 
   Simulation sim(in.materials, in.settings);
   sim.set_logger(in.log);
@@ -142,7 +141,14 @@ ExperimentResult run_machine(const ExperimentInput& in) {
     }
   }
   r.figures.push_back({"media_bodies", static_cast<double>(count)});
-  r.figures.push_back({"fill_mass_kg", count * media_mass});
+  // Weighed, not counted: a body that tunnelled through the disc or the wall is not in the fill.
+  double mass_in_bowl = 0.0;
+  const double below_disc = setup.disc.transform.translation.z() - 0.5 * media.shape.mass.equivalent_diameter;
+  for (int b = 0; b < count; ++b) {
+    const Vec3& p = sim.bodies().position[b];
+    if (std::hypot(p.x(), p.y()) <= setup.bowl_radius && p.z() >= below_disc) mass_in_bowl += sim.bodies().mass[b];
+  }
+  r.figures.push_back({"fill_mass_kg", mass_in_bowl});
   r.figures.push_back({"largest_media_overlap_fraction", sim.largest_sphere_overlap()});
   double height_sum = 0.0;  // how densely the bed has settled
   for (int b = 0; b < count; ++b) height_sum += sim.bodies().position[b].z();

@@ -52,8 +52,9 @@ int usage() {
                "  session), and where a sensor or workpiece ran: sensor.log, sensor_summary.csv, profile_*.csv\n"
                "  into DIR (default results/<config>-<time>/). Node parameters come from --session (default\n"
                "  config/session.yaml), the sensor and predictor models from config/sensor.yaml, predictor.yaml.\n"
-               "  --set machine.disc_speed_rpm=160 changes one key of CONFIG (repeatable), --sensor-set one of\n"
-               "  the sensor file (e.g. sensor.repetitions=2)\n";
+               "  --set machine.disc_speed_rpm=160 changes one key of CONFIG (repeatable; a map sets the keys it\n"
+               "  names and keeps the others: --set 'dem_overrides={fluid: {density: 1000, level: 0.03}}'),\n"
+               "  --sensor-set one of the sensor file (e.g. sensor.repetitions=2)\n";
   return 2;
 }
 

@@ -18,7 +18,9 @@ class YamlReader {
   // Opens a file; throws ConfigError when it cannot be read or parsed.
   static YamlReader open(const std::string& file);
   // The same with values replaced: each override is "dotted.key=value" (value in YAML), e.g.
-  // "machine.disc_speed_rpm=160"; the key's parent maps must exist. Errors name the override.
+  // "machine.disc_speed_rpm=160"; the key's parent maps must exist. A map given for a key that
+  // holds a map sets the keys it names and keeps the others; a list or a scalar replaces.
+  // Errors name the override.
   static YamlReader open(const std::string& file, const std::vector<std::string>& overrides);
 
   bool has(const std::string& key) const { return node_.IsMap() && node_[key].IsDefined(); }
