@@ -11,9 +11,8 @@ namespace vf::dem {
 
 namespace {
 
-// A map given for a key that holds a map sets the keys it names and keeps the others, as
-// `rosparam set` does with a dictionary, so that "--set dem_overrides={fluid: ...}" does not drop
-// the experiment's own dem_overrides. Lists and scalars replace what was there.
+// Merged as `rosparam set` merges a dictionary, so that "--set dem_overrides={fluid: ...}" does
+// not drop the experiment's own dem_overrides.
 void merge_into(YAML::Node target, const YAML::Node& value) {
   if (!target.IsMap() || !value.IsMap()) {
     target = value;

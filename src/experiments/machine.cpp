@@ -141,17 +141,17 @@ ExperimentResult run_machine(const ExperimentInput& in) {
     }
   }
   r.figures.push_back({"media_bodies", static_cast<double>(count)});
-  // Weighed, not counted: a body that tunnelled through the disc or the wall is not in the fill.
-  double mass_in_bowl = 0.0;
+  // The fill is weighed, not counted: a body that tunnelled through the disc or the wall is not in
+  // it. The mean height says how densely the bed has settled.
+  double mass_in_bowl = 0.0, height_sum = 0.0;
   const double below_disc = setup.disc.transform.translation.z() - 0.5 * media.shape.mass.equivalent_diameter;
   for (int b = 0; b < count; ++b) {
     const Vec3& p = sim.bodies().position[b];
     if (std::hypot(p.x(), p.y()) <= setup.bowl_radius && p.z() >= below_disc) mass_in_bowl += sim.bodies().mass[b];
+    height_sum += p.z();
   }
   r.figures.push_back({"fill_mass_kg", mass_in_bowl});
   r.figures.push_back({"largest_media_overlap_fraction", sim.largest_sphere_overlap()});
-  double height_sum = 0.0;  // how densely the bed has settled
-  for (int b = 0; b < count; ++b) height_sum += sim.bodies().position[b].z();
   r.figures.push_back({"settled_mean_media_height_m", height_sum / count});
   r.figures.push_back({"fill_reused", reused ? 1.0 : 0.0});
 
