@@ -115,6 +115,8 @@ def rises(by_speed):
     """Whether (mean, standard error) values by speed rise at every step, and by more than 2 errors."""
     speeds = sorted(by_speed)
     values = [by_speed[s] for s in speeds]
+    if len(values) < 2:
+        return "one speed only"
     if any(math.isnan(m) for m, _ in values):
         return "no data"
     if all(m == 0 for m, _ in values):
@@ -215,7 +217,7 @@ def main():
                         "presses media half their size into the disc (as on the diagnosis machine)")
     p.add_argument("--windows", type=int, default=6,
                    help="measurement windows the time after the drop is split into (default 6, as SPEC 7)")
-    p.add_argument("--report-only", action="store_true", help="reuse runs already in the output folder")
+    p.add_argument("--report-only", action="store_true", help="report the finished runs in the output folder and run nothing")
     args = p.parse_args()
     out = pathlib.Path(args.out)
     if args.windows < 2:
@@ -225,7 +227,10 @@ def main():
         for speed in args.speeds:
             folder = out / f"{slug(media)}-{speed:g}"
             folder.mkdir(parents=True, exist_ok=True)
-            if args.report_only and (folder / "summary.txt").exists():
+            if args.report_only:
+                if not (folder / "summary.txt").exists():
+                    print(f"no finished run in {folder}: left out of the report", flush=True)
+                    continue
                 print(f"using the earlier run in {folder}", flush=True)
             else:
                 cfg, duration = write_config(folder, media, speed, args)
@@ -270,7 +275,8 @@ def main():
     for media in measured:
         speeds = sorted(measured[media])
         dem = [forces[media][s][0] for s in speeds]
-        dem_verdict = "no contacts" if 0 in [forces[media][s][1] for s in speeds] else \
+        dem_verdict = "one speed only" if len(speeds) < 2 else \
+            "no contacts" if 0 in [forces[media][s][1] for s in speeds] else \
             "yes" if all(b > a for a, b in zip(dem, dem[1:])) else "NO"
         force = {s: measured[media][s]["mean_force_N"] for s in speeds}
         rate = {s: measured[media][s]["contact_frequency_Hz"] for s in speeds}
@@ -280,8 +286,11 @@ def main():
                   f"({', '.join(f'{rate[s][0]:.1f}' for s in speeds)} Hz)",
                   f"- {media}, every DEM contact on the contact body: {dem_verdict} "
                   f"({', '.join(f'{v:.3f}' for v in dem)} N)"]
-    mean = {m: statistics.mean(v["mean_force_N"][0] for v in by.values()) for m, by in measured.items()}
-    order = " > ".join(f"{m} ({mean[m]:.3f} N)" for m in sorted(mean, key=mean.get, reverse=True))
+    # Compared at the speeds every media type ran, so that a missing run does not tilt the order.
+    common = sorted(set.intersection(*(set(by) for by in measured.values()))) if measured else []
+    mean = {m: statistics.mean(by[s]["mean_force_N"][0] for s in common) for m, by in measured.items()} if common else {}
+    order = (" > ".join(f"{m} ({mean[m]:.3f} N)" for m in sorted(mean, key=mean.get, reverse=True))
+             + f", mean over {', '.join(f'{s:g}' for s in common)} min^-1") if common else "no speed run by every media type"
     lines += ["", "Where the sensor went after its fall (its centre; bed top and bowl radius in the flow field below):", "",
               "| media | speed [min^-1] | height min / mean / max [mm] | radius min / mean / max [mm] |",
               "|---|---|---|---|"]

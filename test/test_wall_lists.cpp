@@ -1,9 +1,11 @@
 // The wall neighbour lists (wall_proximity.hpp) on the machine's own meshes: every triangle a
 // sphere touches while it moves up to half the skin and the disc turns, until the lists say
 // they are outdated, is in its list; the lists are short, most of the bed has none, and a
-// turning disc outdates them.
+// turning disc outdates them. The marks near a free body's surface hold every sphere that can
+// reach it while the sphere and the body move, until the body's move outdates them.
 #include <gtest/gtest.h>
 
+#include <numeric>
 #include <random>
 #include <set>
 
@@ -56,6 +58,8 @@ std::set<int> touched(const Wall& wall, const WallPose& pose, const Vec3& p, dou
   return out;
 }
 
+const BodyStore kNoBodies;
+
 }  // namespace
 
 TEST(WallLists, EveryTouchedTriangleIsListedUntilOutdated) {
@@ -65,7 +69,7 @@ TEST(WallLists, EveryTouchedTriangleIsListedUntilOutdated) {
   WallProximity lists;
   lists.prepare(walls, kRMax, kTravel);
   const double t0 = 0.3;
-  lists.update(walls, t0, spheres, spheres.position);
+  lists.update(walls, t0, spheres, spheres.position, kNoBodies);
   ASSERT_TRUE(lists.listed(0));
   ASSERT_TRUE(lists.listed(1));
 
@@ -74,7 +78,7 @@ TEST(WallLists, EveryTouchedTriangleIsListedUntilOutdated) {
   int checked_touches = 0, with_list = 0, listed = 0;
   double t = t0;
   const double dt = 4e-6;
-  while (!lists.outdated(walls, t)) {
+  while (!lists.outdated(walls, t, kNoBodies)) {
     for (int s = 0; s < spheres.size(); ++s) {
       // Anywhere within half the skin of where the lists were built.
       Vec3 d(g(rng), g(rng), g(rng));
@@ -118,13 +122,70 @@ TEST(WallLists, SpheresFarFromEveryWallHaveNoList) {
   }
   WallProximity lists;
   lists.prepare(walls, kRMax, kTravel);
-  lists.update(walls, 0.0, s, s.position);
+  lists.update(walls, 0.0, s, s.position, kNoBodies);
   for (int i = 0; i < s.size(); ++i) EXPECT_FALSE(lists.near_listed_wall(i)) << "sphere at z = " << s.position[i].z();
   // A disc at rest never outdates its lists.
   std::vector<Wall> resting = walls;
   resting[1].motion = MeshMotion{};
   WallProximity still;
   still.prepare(resting, kRMax, kTravel);
-  still.update(resting, 0.0, s, s.position);
-  EXPECT_FALSE(still.outdated(resting, 100.0));
+  still.update(resting, 0.0, s, s.position, kNoBodies);
+  EXPECT_FALSE(still.outdated(resting, 100.0, kNoBodies));
+}
+
+// The force sensor's surface as a free body's (body 0) beside the machine walls: the force loop
+// looks a sphere up on it when its centre is within R + r of the body's centre (R: the
+// surface's radius about it). Each sphere moves up to half the skin and the body drifts until
+// the marks say they are outdated; every sphere the force loop would look up is marked
+// meanwhile, the far ones are not, and the body's drift outdates the marks once it exceeds the
+// travel.
+TEST(WallLists, SpheresThatCanReachABodySurfaceAreMarkedUntilOutdated) {
+  std::mt19937 rng(11);
+  std::vector<Wall> walls = machine_walls(0.0);
+  Wall sensor;
+  sensor.mesh = load_stl(std::string(VF_SOURCE_DIR) + "/meshes/force_sensor.stl", {});
+  const Vec3 centroid = std::accumulate(sensor.mesh.vertices.begin(), sensor.mesh.vertices.end(), Vec3(Vec3::Zero())) /
+                        static_cast<double>(sensor.mesh.vertices.size());
+  for (Vec3& v : sensor.mesh.vertices) v -= centroid;  // about the body's centre, as add_body_surface gives it
+  sensor.body = 0;
+  sensor.build_lookup(kRMax);
+  walls.push_back(sensor);
+  double radius = 0.0;
+  for (const Vec3& v : sensor.mesh.vertices) radius = std::max(radius, v.norm());
+
+  BodyStore bodies;
+  bodies.position = {Vec3(0.08, 0.0, 0.12)};
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  SphereStore spheres;
+  for (int i = 0; i < 3000; ++i) {  // a 90 mm cube of spheres about the sensor
+    spheres.body.push_back(i + 1);
+    spheres.radius.push_back(0.004 + 0.0015 * 0.5 * (1.0 + u(rng)));
+    spheres.position.push_back(bodies.position[0] + 0.09 * Vec3(u(rng), u(rng), u(rng)));
+  }
+  WallProximity lists;
+  lists.prepare(walls, kRMax, kTravel);
+  lists.update(walls, 0.0, spheres, spheres.position, bodies);
+  int marked = 0;
+  for (int s = 0; s < spheres.size(); ++s) marked += lists.near_body_surface(s);
+  EXPECT_EQ(static_cast<int>(lists.body_surface_spheres().size()), marked);
+  EXPECT_GT(marked, 100);
+  EXPECT_LT(marked, spheres.size() - 100) << "the spheres far from the sensor must not be marked";
+
+  const Vec3 drift = Vec3(1.0, 0.6, -0.3).normalized();
+  int reachable = 0, steps = 0;
+  while (!lists.outdated(walls, 0.0, bodies)) {
+    for (int s = 0; s < spheres.size(); ++s) {
+      const Vec3 p = spheres.position[s] + Vec3(u(rng), u(rng), u(rng)).normalized() * kTravel * std::abs(u(rng));
+      const double reach = radius + spheres.radius[s];
+      if ((p - bodies.position[0]).squaredNorm() < reach * reach) {
+        ++reachable;
+        EXPECT_TRUE(lists.near_body_surface(s)) << "sphere " << s << " can reach the sensor but is not marked";
+        EXPECT_TRUE(lists.near_wall(s));
+      }
+    }
+    bodies.position[0] += 0.05 * kTravel * drift;
+    ASSERT_LT(++steps, 100) << "a body that drifted past the travel must outdate the marks";
+  }
+  EXPECT_GT(reachable, 1000);
+  EXPECT_GE(steps, 20);  // not before its drift exceeds the travel (20 steps of 0.05 of it)
 }

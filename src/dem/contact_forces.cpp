@@ -273,7 +273,7 @@ void Simulation::sphere_wall_forces() {
       // Far from every wall (most spheres of a bed): nothing to do. Decided before anything
       // else of the sphere is read: the spheres come in spatial order, so each read here is a
       // cache miss.
-      if (n_old == 0 && !has_body_surfaces_ && !wall_proximity_.near_listed_wall(s)) continue;
+      if (n_old == 0 && !wall_proximity_.near_wall(s)) continue;
       const Vec3 c = spheres_.position[s];
       const double r = spheres_.radius[s];
       const int b = spheres_.body[s];
@@ -384,9 +384,9 @@ void Simulation::gather_body_forces() {
 }
 
 // The spheres' pushes on the surfaces of free bodies, in sphere order (serial: deterministic).
+// Only the spheres marked near a body surface can touch one.
 void Simulation::add_surface_reactions() {
-  if (!has_body_surfaces_) return;
-  for (int s = 0; s < spheres_.size(); ++s)
+  for (int s : wall_proximity_.body_surface_spheres())
     for (int k = 0; k < wall_count_[s]; ++k) {
       const WallContact& c = wall_contact(s, k);
       const int b = walls_[c.mesh].body;

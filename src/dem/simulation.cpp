@@ -100,7 +100,6 @@ void Simulation::join_running(int b) {
 int Simulation::add_body_surface(int body, TriangleMesh mesh, int material) {
   if (body < 0 || body >= bodies_.size()) throw ConfigError("surface " + mesh.name + ": no body " + std::to_string(body));
   const int w = add_wall(std::move(mesh), material, MeshMotion{}, body);
-  has_body_surfaces_ = true;
   spin_only_[body] = 0;   // its surface turns with it
   return w;
 }
@@ -242,7 +241,7 @@ void Simulation::rebuild_neighbors() {
 void Simulation::update_wall_proximity() {
   if (wall_set_changed_) wall_proximity_.prepare(walls_, max_radius_, 0.5 * neighbors_.skin());
   wall_set_changed_ = false;
-  wall_proximity_.update(walls_, time_, spheres_, neighbors_.built_at());
+  wall_proximity_.update(walls_, time_, spheres_, neighbors_.built_at(), bodies_);
   balance_wall_split();
 }
 
@@ -257,12 +256,14 @@ void Simulation::balance_pair_split() {
 }
 
 // In units of a row far from every wall (two scattered reads and a skip): a sphere near a wall
-// copies its contacts and tests its listed triangles.
+// copies its contacts and tests its listed triangles; one near a free body's surface also
+// queries that surface's grid and tests a cell's triangles (counted as 8).
 void Simulation::balance_wall_split() {
   const int* order = neighbors_.spatial_order();
   wall_split_.balance(neighbors_.rows(), omp_get_max_threads(), [this, order](int r) {
     const int s = order[r];
-    return wall_proximity_.near_listed_wall(s) ? 13.0 + 4.0 * wall_proximity_.listed_triangles(s) : 1.0;
+    if (!wall_proximity_.near_wall(s)) return 1.0;
+    return 13.0 + 4.0 * (wall_proximity_.listed_triangles(s) + (wall_proximity_.near_body_surface(s) ? 8 : 0));
   });
 }
 
@@ -278,7 +279,7 @@ void Simulation::step() {
   }
   if (moved)
     rebuild_neighbors();
-  else if (wall_set_changed_ || wall_proximity_.outdated(walls_, time_))
+  else if (wall_set_changed_ || wall_proximity_.outdated(walls_, time_, bodies_))
     update_wall_proximity();
   compute_forces();
   kick(0.5 * dt_);

@@ -41,26 +41,36 @@ void WallProximity::prepare(const std::vector<Wall>& walls, double r_max, double
 }
 
 void WallProximity::update(const std::vector<Wall>& walls, double time, const SphereStore& spheres,
-                           const std::vector<Vec3>& at) {
+                           const std::vector<Vec3>& at, const BodyStore& bodies) {
   const int n = static_cast<int>(at.size());
   const int nw = static_cast<int>(walls.size());
   poses_.resize(nw);
+  centre_at_update_.resize(nw);
   for (int w = 0; w < nw; ++w)
     if (listed_[w]) {
       poses_[w] = WallPose::of_motion(walls[w].motion, time);
       angle_at_update_[w] = walls[w].motion.angle(time);
+    } else if (walls[w].is_body_surface()) {
+      centre_at_update_[w] = bodies.position[walls[w].body];
     }
   sphere_groups_.resize(n);
   sphere_triangles_.resize(n);
+  near_surface_.resize(n);
 #pragma omp parallel for schedule(dynamic, 256) if (n >= kMinParallelItems)
   for (int s = 0; s < n; ++s) {
     std::vector<Group>& groups = sphere_groups_[s];
     std::vector<int>& tris = sphere_triangles_[s];
     groups.clear();
     tris.clear();
+    near_surface_[s] = 0;
     // Grown a little so that rounding never drops a triangle that the sphere touches.
     const double limit = (spheres.radius[s] + 2.0 * travel_) * (1.0 + 1e-9);
     for (int w = 0; w < nw; ++w) {
+      if (walls[w].is_body_surface()) {
+        const double reach = surface_radius_[w] + limit;
+        if ((at[s] - centre_at_update_[w]).squaredNorm() < reach * reach) near_surface_[s] = 1;
+        continue;
+      }
       if (!listed_[w]) continue;
       const Vec3 p = poses_[w].to_reference(at[s]);
       const MeshGrid::Range range = grid_[w].candidates(p);
@@ -89,13 +99,20 @@ void WallProximity::update(const std::vector<Wall>& walls, double time, const Sp
     }
     std::copy(sphere_triangles_[s].begin(), sphere_triangles_[s].end(), triangles_.begin() + tri_start_[s]);
   }
+  surface_spheres_.clear();
+  for (int s = 0; s < n; ++s)
+    if (near_surface_[s]) surface_spheres_.push_back(s);
 }
 
-bool WallProximity::outdated(const std::vector<Wall>& walls, double time) const {
-  for (std::size_t w = 0; w < walls.size(); ++w)
+bool WallProximity::outdated(const std::vector<Wall>& walls, double time, const BodyStore& bodies) const {
+  for (std::size_t w = 0; w < walls.size(); ++w) {
     if (listed_[w] && reach_radius_[w] > 0.0 &&
         reach_radius_[w] * std::abs(walls[w].motion.angle(time) - angle_at_update_[w]) > travel_)
       return true;
+    if (walls[w].is_body_surface() &&
+        (bodies.position[walls[w].body] - centre_at_update_[w]).squaredNorm() > travel_ * travel_)
+      return true;
+  }
   return false;
 }
 

@@ -140,7 +140,6 @@ class Simulation {
   // it is integrated with a cheaper rotation that agrees with the exact one to rounding.
   std::vector<unsigned char> spin_only_;
   bool watching_ = false;
-  bool has_body_surfaces_ = false;
   bool rolling_ = false;              // some material pair resists rolling (MaterialTable)
   bool wet_friction_ = false;         // the process fluid lowers the friction below its level
   // The rolling resistance torque on sphere a's body from a contact with the body (or wall) of

@@ -10,7 +10,10 @@
 // `travel` since they were built. A triangle is listed when it is within r + 2 travel of the
 // sphere (in the wall's frame), so every triangle the sphere touches meanwhile is listed. The
 // surfaces of free bodies move with their bodies and have no lists: the force loop queries
-// their grids every step.
+// their grids every step, but only for the spheres marked near one. A sphere is marked when its
+// centre is within R + r + 2 travel of the body's centre (R: the surface's radius about it), and
+// the marks are renewed as well when a body has moved its centre by more than `travel`, so every
+// sphere within R + r of a body's centre (the force loop's own test) is marked meanwhile.
 #pragma once
 
 #include <vector>
@@ -27,14 +30,23 @@ class WallProximity {
   void prepare(const std::vector<Wall>& walls, double r_max, double travel);
   // Lists, for every sphere at `at` (the positions of the last neighbour-list build), the
   // triangles of every listed wall in its pose at `time`.
-  void update(const std::vector<Wall>& walls, double time, const SphereStore& spheres, const std::vector<Vec3>& at);
-  // True when a rotating wall has turned so far since the last update that the lists must be rebuilt.
-  bool outdated(const std::vector<Wall>& walls, double time) const;
+  // Also marks the spheres near the surfaces of free bodies, at the bodies' positions now.
+  void update(const std::vector<Wall>& walls, double time, const SphereStore& spheres, const std::vector<Vec3>& at,
+              const BodyStore& bodies);
+  // True when a rotating wall has turned, or a free body moved, so far since the last update
+  // that the lists must be rebuilt.
+  bool outdated(const std::vector<Wall>& walls, double time, const BodyStore& bodies) const;
 
   // Whether wall w has lists (machine walls) or must be queried on its grid (body surfaces).
   bool listed(int w) const { return listed_[w] != 0; }
   // Whether sphere s has listed triangles of any wall.
   bool near_listed_wall(int s) const { return group_start_[s] != group_start_[s + 1]; }
+  // Whether sphere s may touch the surface of a free body.
+  bool near_body_surface(int s) const { return near_surface_[s] != 0; }
+  // Whether sphere s may touch any wall: the others have nothing to do in the wall force loop.
+  bool near_wall(int s) const { return near_listed_wall(s) || near_body_surface(s); }
+  // The spheres near the surface of a free body, by index.
+  const std::vector<int>& body_surface_spheres() const { return surface_spheres_; }
   // How many triangles of listed walls sphere s may touch.
   int listed_triangles(int s) const {
     return near_listed_wall(s) ? groups_[group_start_[s + 1] - 1].last - groups_[group_start_[s]].first : 0;
@@ -57,6 +69,9 @@ class WallProximity {
   std::vector<double> reach_radius_;         // per rotating wall: largest distance from its axis a touching sphere can have
   std::vector<double> angle_at_update_;      // rad, per wall
   std::vector<double> surface_radius_;       // m, per body surface
+  std::vector<Vec3> centre_at_update_;       // m, per body surface: its body's centre at the update
+  std::vector<unsigned char> near_surface_;  // per sphere
+  std::vector<int> surface_spheres_;
   std::vector<int> group_start_;             // CSR over spheres
   std::vector<Group> groups_;
   std::vector<int> triangles_;
