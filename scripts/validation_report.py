@@ -106,9 +106,18 @@ def path_stats(folder, windows):
 def window_stats(windows, key):
     """Mean and standard error over the windows after the first (the first holds the fall)."""
     values = [w[key] for w in windows[1:]]
-    if len(values) < 2:
+    if not values:
         return float("nan"), float("nan")
+    if len(values) == 1:  # one window after the fall: its figure, but no standard error
+        return values[0], float("nan")
     return statistics.mean(values), statistics.stdev(values) / math.sqrt(len(values))
+
+
+def with_error(mean, error, digits):
+    """'mean +- error', or the mean alone, marked, when it comes from one window."""
+    if math.isnan(error):
+        return f"{mean:.{digits}f} (one window)"
+    return f"{mean:.{digits}f} +- {error:.{digits}f}"
 
 
 def rises(by_speed):
@@ -124,6 +133,8 @@ def rises(by_speed):
     if not all(b[0] > a[0] for a, b in zip(values, values[1:])):
         return "NO"
     (lo, e_lo), (hi, e_hi) = values[0], values[-1]
+    if math.isnan(e_lo) or math.isnan(e_hi):
+        return "yes, but one window per speed (no standard error)"
     return "yes" if hi - lo > 2 * math.hypot(e_lo, e_hi) else "yes, within 2 standard errors"
 
 
@@ -179,7 +190,9 @@ def plot_forces(forces, measured, out):
         ax[0].plot(speeds, [by_speed[s][0] for s in speeds], "o-", label=media)
         for k, key in ((1, "mean_force_N"), (2, "contact_frequency_Hz")):
             stats = [measured[media][s][key] for s in speeds]
-            ax[k].errorbar(speeds, [m for m, _ in stats], yerr=[e for _, e in stats], fmt="o-", capsize=3,
+            # A single window has no standard error: drawn without a bar.
+            ax[k].errorbar(speeds, [m for m, _ in stats], yerr=[0.0 if math.isnan(e) else e for _, e in stats],
+                           fmt="o-", capsize=3,
                            label=media)
     ax[0].set(xlabel="disc speed [min^-1]", ylabel="mean peak normal force [N]",
               title="Every DEM contact on the contact body")
@@ -255,19 +268,22 @@ def main():
              + (f", f_k = {args.stiffness_factor:g}" if args.stiffness_factor is not None else "")
              + (f", {args.spin_up:g} s of disc before the drop" if args.spin_up is not None else "")
              + (f", {args.duration:g} s measured after it" if args.duration is not None else "") + ".", "",
-             f"The instrument's figures are means over measurement windows 2 to {args.windows} of {args.windows} "
-             "(the first holds the sensor's fall into the bed), +- one standard error over the windows.", "",
-             "| media | speed [min^-1] | DEM contacts on the contact body | their mean peak F_n [N] "
+             "The instrument's figures are means over each run's measurement windows after the first "
+             "(the first holds the sensor's fall into the bed), +- one standard error over the windows; "
+             "each run's protocol is in its row (s of disc before the drop / s after it, windows).", "",
+             "| media | speed [min^-1] | protocol | DEM contacts on the contact body | their mean peak F_n [N] "
              "| measured mean contact force [N] | measured contact frequency [Hz] "
              "| contacts on the whole sensor | their mean peak F_n [N] | bed top at centre / wall [mm] |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for (media, speed), folder in runs.items():
         f, n = forces[media][speed]
         fw, nw = whole[media][speed]
         mf, ef = measured[media][speed]["mean_force_N"]
         mq, eq = measured[media][speed]["contact_frequency_Hz"]
         s = read_summary(folder)
-        lines.append(f"| {media} | {speed:g} | {n} | {f:.3f} | {mf:.3f} +- {ef:.3f} | {mq:.1f} +- {eq:.1f} "
+        machine = yaml.safe_load((folder / "config.yaml").read_text())["machine"]
+        protocol = f"{machine.get('spin_up_time', float('nan')):g} / {machine.get('duration', float('nan')):g}, {len(windows[(media, speed)])}"
+        lines.append(f"| {media} | {speed:g} | {protocol} | {n} | {f:.3f} | {with_error(mf, ef, 3)} | {with_error(mq, eq, 1)} "
                      f"| {nw} | {fw:.3f} | {1e3 * s.get('bed_top_centre_m', float('nan')):.0f} / "
                      f"{1e3 * s.get('bed_top_wall_m', float('nan')):.0f} |")
     lines += ["", "Forces grow with disc speed (rising at every step; 'yes' when lowest to highest speed "

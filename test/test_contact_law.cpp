@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "virtual_finishing/dem/contact_law.hpp"
 #include "virtual_finishing/dem/materials.hpp"
@@ -94,6 +95,25 @@ TEST(LinearSpringDashpot, SpringRotatedIntoTangentPlaneKeepsItsLength) {
   // The force it gives lies in the tangent plane.
   EXPECT_NEAR(f.tangential.dot(n), 0.0, 1e-15);
   EXPECT_NEAR(f.tangential.norm(), kCoef.k_n * old.norm(), 1e-12);
+}
+
+// The force loops' cross product (types.hpp) replaces Eigen's for speed only: runs must stay
+// the same to the bit, so it must round exactly as Eigen's does, also at extreme magnitudes.
+TEST(CrossProduct, SameBitsAsEigens) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), exponent(-12.0, 6.0);
+  auto random_vector = [&] {
+    return Vec3(unit(rng) * std::pow(10.0, exponent(rng)), unit(rng) * std::pow(10.0, exponent(rng)),
+                unit(rng) * std::pow(10.0, exponent(rng)));
+  };
+  for (int trial = 0; trial < 10000; ++trial) {
+    const Vec3 a = random_vector(), b = random_vector(), c = random_vector();
+    const Vec3 eigen = a.cross(b), ours = cross(a, b);
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(ours[k], eigen[k]) << "a = " << a.transpose() << ", b = " << b.transpose();
+    // As the loops use it: on a difference, inside a sum.
+    const Vec3 eigen_sum = c + a.cross(b - c), our_sum = c + cross(a, b - c);
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(our_sum[k], eigen_sum[k]);
+  }
 }
 
 TEST(DampingRatio, MatchesFormulaFromRestitution) {

@@ -23,7 +23,7 @@ namespace {
 
 // Velocity of the material point p of a body moving at v and turning at w about its centre.
 inline Vec3 point_velocity(const Vec3& v, const Vec3& w, const Vec3& centre, const Vec3& p) {
-  return v + w.cross(p - centre);
+  return v + cross(w, p - centre);
 }
 
 inline Vec3 point_velocity(const BodyStore& b, int body, const Vec3& p) {
@@ -218,8 +218,8 @@ void Simulation::sphere_sphere_forces() {
         h.overlap = overlap;
         h.normal_force = f.normal;
         f_i += f.force;
-        tq_i += (p - mi.body_position).cross(f.force);
-        Vec3 tq_j = (p - mj.body_position).cross(f.force);
+        tq_i += cross(p - mi.body_position, f.force);
+        Vec3 tq_j = cross(p - mj.body_position, f.force);
         if (rolling_) {
           const int j = mj.sphere;
           const Vec3 roll =
@@ -339,7 +339,7 @@ void Simulation::sphere_wall_forces() {
           wc.force = f.force;
           wc.peak_force = std::max(wc.peak_force, f.normal);
           f_sum += f.force;
-          t_sum += (wc.point - bodies_.position[b]).cross(f.force);
+          t_sum += cross(wc.point - bodies_.position[b], f.force);
           if (rolling_) {
             const Vec3 w_wall = wall_body >= 0 ? bodies_.angular_velocity[wall_body] : wall_poses_[w].omega;
             const double inv_inertia_wall = wall_body >= 0 ? bodies_.inv_inertia[wall_body].maxCoeff() : 0.0;
@@ -392,7 +392,7 @@ void Simulation::add_surface_reactions() {
       const int b = walls_[c.mesh].body;
       if (b < 0) continue;
       bodies_.force[b] -= c.force;
-      bodies_.torque[b] -= (c.point - bodies_.position[b]).cross(c.force);
+      bodies_.torque[b] -= cross(c.point - bodies_.position[b], c.force);
       if (rolling_) bodies_.torque[b] -= c.rolling_torque;
     }
 }

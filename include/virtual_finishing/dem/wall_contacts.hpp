@@ -75,7 +75,7 @@ struct WallPose {
   static WallPose of_body(const Vec3& position, const Quat& orientation, const Vec3& velocity, const Vec3& omega);
   Vec3 to_reference(const Vec3& p) const { return moved ? Vec3(rotation.transpose() * (p - translation)) : p; }
   Vec3 to_world(const Vec3& p) const { return moved ? Vec3(rotation * p + translation) : p; }
-  Vec3 surface_velocity(const Vec3& p) const { return velocity + omega.cross(p - center); }
+  Vec3 surface_velocity(const Vec3& p) const { return velocity + cross(omega, p - center); }
 };
 
 // Candidate contact geometry found by the narrow phase (in world coordinates).
