@@ -134,7 +134,7 @@ def rises(by_speed):
         return "NO"
     (lo, e_lo), (hi, e_hi) = values[0], values[-1]
     if math.isnan(e_lo) or math.isnan(e_hi):
-        return "yes, but one window per speed (no standard error)"
+        return "yes, but one window at some speed (no standard error there)"
     return "yes" if hi - lo > 2 * math.hypot(e_lo, e_hi) else "yes, within 2 standard errors"
 
 
@@ -315,7 +315,13 @@ def main():
         if stats:
             (z0, z1, z2), (r0, r1, r2) = stats
             lines.append(f"| {media} | {speed:g} | {z0:.0f} / {z1:.0f} / {z2:.0f} | {r0:.0f} / {r1:.0f} / {r2:.0f} |")
-    lines += ["", f"Order of the measured mean contact force across media types (as found, not tuned): {order}", "",
+    # Runs of different lengths are also compared on the one window they all have: the first after the fall.
+    second = {m: statistics.mean(windows[(m, s)][1]["mean_force_N"] for s in common) for m in measured
+              if all(len(windows[(m, s)]) > 1 for s in common)} if common else {}
+    same_window = (" > ".join(f"{m} ({second[m]:.3f} N)" for m in sorted(second, key=second.get, reverse=True))
+                   + f", mean over {', '.join(f'{s:g}' for s in common)} min^-1") if second else "no such window"
+    lines += ["", f"Order of the measured mean contact force across media types (as found, not tuned): {order}",
+              f"- the same in window 2 alone, the first after the fall in every run: {same_window}", "",
               "![flow field](flow_field.png)", "", "![sensor path](sensor_path.png)", "",
               "![forces vs speed](forces_vs_speed.png)", "", "![measurement windows](sensor_windows.png)", ""]
     (out / "report.md").write_text("\n".join(lines))
