@@ -120,6 +120,13 @@ def with_error(mean, error, digits):
     return f"{mean:.{digits}f} +- {error:.{digits}f}"
 
 
+def ranked(force_by_media, speeds):
+    """'A (0.600 N) > B (0.500 N), mean over 120, 160 min^-1': media types by force, highest first."""
+    return (" > ".join(f"{m} ({force_by_media[m]:.3f} N)"
+                       for m in sorted(force_by_media, key=force_by_media.get, reverse=True))
+            + f", mean over {', '.join(f'{s:g}' for s in speeds)} min^-1")
+
+
 def rises(by_speed):
     """Whether (mean, standard error) values by speed rise at every step, and by more than 2 errors."""
     speeds = sorted(by_speed)
@@ -282,7 +289,9 @@ def main():
         mq, eq = measured[media][speed]["contact_frequency_Hz"]
         s = read_summary(folder)
         machine = yaml.safe_load((folder / "config.yaml").read_text())["machine"]
-        protocol = f"{machine.get('spin_up_time', float('nan')):g} / {machine.get('duration', float('nan')):g}, {len(windows[(media, speed)])}"
+        nan = float("nan")
+        protocol = (f"{machine.get('spin_up_time', nan):g} / {machine.get('duration', nan):g}, "
+                    f"{len(windows[(media, speed)])}")
         lines.append(f"| {media} | {speed:g} | {protocol} | {n} | {f:.3f} | {with_error(mf, ef, 3)} | {with_error(mq, eq, 1)} "
                      f"| {nw} | {fw:.3f} | {1e3 * s.get('bed_top_centre_m', float('nan')):.0f} / "
                      f"{1e3 * s.get('bed_top_wall_m', float('nan')):.0f} |")
@@ -305,8 +314,7 @@ def main():
     # Compared at the speeds every media type ran, so that a missing run does not tilt the order.
     common = sorted(set.intersection(*(set(by) for by in measured.values()))) if measured else []
     mean = {m: statistics.mean(by[s]["mean_force_N"][0] for s in common) for m, by in measured.items()} if common else {}
-    order = (" > ".join(f"{m} ({mean[m]:.3f} N)" for m in sorted(mean, key=mean.get, reverse=True))
-             + f", mean over {', '.join(f'{s:g}' for s in common)} min^-1") if common else "no speed run by every media type"
+    order = ranked(mean, common) if common else "no speed run by every media type"
     lines += ["", "Where the sensor went after its fall (its centre; bed top and bowl radius in the flow field below):", "",
               "| media | speed [min^-1] | height min / mean / max [mm] | radius min / mean / max [mm] |",
               "|---|---|---|---|"]
@@ -318,8 +326,7 @@ def main():
     # Runs of different lengths are also compared on the one window they all have: the first after the fall.
     second = {m: statistics.mean(windows[(m, s)][1]["mean_force_N"] for s in common) for m in measured
               if all(len(windows[(m, s)]) > 1 for s in common)} if common else {}
-    same_window = (" > ".join(f"{m} ({second[m]:.3f} N)" for m in sorted(second, key=second.get, reverse=True))
-                   + f", mean over {', '.join(f'{s:g}' for s in common)} min^-1") if second else "no such window"
+    same_window = ranked(second, common) if second else "no such window"
     lines += ["", f"Order of the measured mean contact force across media types (as found, not tuned): {order}",
               f"- the same in window 2 alone, the first after the fall in every run: {same_window}", "",
               "![flow field](flow_field.png)", "", "![sensor path](sensor_path.png)", "",
