@@ -245,7 +245,7 @@ void Simulation::sphere_sphere_forces() {
       const int q0 = neighbors_.reverse_start(idx), q1 = neighbors_.reverse_start(idx + 1);
       Vec3 f = row_force_[idx], tq = row_torque_[idx];
       for (int q = q0; q < q1; ++q) {
-        if (!neighbors_.touching(neighbors_.reverse_pair(q))) continue;
+        if (!neighbors_.touching_at_slot(q)) continue;
         f -= pair_reaction_[q].force;
         tq -= pair_reaction_[q].torque;
       }
@@ -408,7 +408,7 @@ void Simulation::notify_observers() {
       for (int k = neighbors_.row_start(r); k < neighbors_.row_start(r + 1); ++k)
         if (neighbors_.touching(k)) watched_pairs_.push_back(k);
       for (int q = neighbors_.reverse_start(r); q < neighbors_.reverse_start(r + 1); ++q)
-        if (neighbors_.touching(neighbors_.reverse_pair(q))) watched_pairs_.push_back(neighbors_.reverse_pair(q));
+        if (neighbors_.touching_at_slot(q)) watched_pairs_.push_back(neighbors_.reverse_pair(q));
     }
   std::sort(watched_pairs_.begin(), watched_pairs_.end());
   watched_pairs_.erase(std::unique(watched_pairs_.begin(), watched_pairs_.end()), watched_pairs_.end());

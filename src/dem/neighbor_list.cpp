@@ -184,6 +184,8 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
       reverse_pair_[q] = k;
       reverse_slot_[k] = q;
     }
+  touching_by_slot_.resize(partner_.size());
+  for (std::size_t q = 0; q < reverse_pair_.size(); ++q) touching_by_slot_[q] = touching_[reverse_pair_[q]];
 }
 
 bool NeighborList::needs_rebuild(const SphereStore& spheres) const {

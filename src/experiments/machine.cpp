@@ -214,6 +214,8 @@ ExperimentResult run_machine(const ExperimentInput& in) {
       path << sim.time() << ',' << k << ',' << x.x() << ',' << x.y() << ',' << x.z() << ',' << v.x() << ','
            << v.y() << ',' << v.z() << ',' << touching << '\n';
     }
+    // Frame by frame, so that a running job's progress can be read and a stopped one keeps its path.
+    if (path.is_open() && !pieces.empty()) path.flush();
   }
 
   if (in.sink) in.sink->on_end(sim);

@@ -58,6 +58,9 @@ class NeighborList {
   int reverse_pair(int q) const { return reverse_pair_[q]; }
   // Where pair k stands in that order: reaction data stored there is gathered front to back.
   int reverse_slot(int k) const { return reverse_slot_[k]; }
+  // Whether pair reverse_pair(q) touches, stored in reverse order: the gather reads these front
+  // to back instead of one byte of touching() per pair at random.
+  bool touching_at_slot(int q) const { return touching_by_slot_[q] != 0; }
   int first_of(int k) const { return first_[k]; }
 
   PairHistory& history(int k) { return history_[k]; }
@@ -65,7 +68,7 @@ class NeighborList {
   PairObservation& observation(int k) { return observation_[k]; }
   const PairObservation& observation(int k) const { return observation_[k]; }
   bool touching(int k) const { return touching_[k] != 0; }
-  void set_touching(int k, bool on) { touching_[k] = on ? 1 : 0; }
+  void set_touching(int k, bool on) { touching_[k] = touching_by_slot_[reverse_slot_[k]] = on ? 1 : 0; }
   // All spheres, cell by cell of the last build's grid: neighbours in space are near in this order.
   const int* spatial_order() const { return cell_items_.data(); }
   // Where the spheres were at the last build: until the next one none is farther than half the skin from it.
@@ -88,6 +91,7 @@ class NeighborList {
   std::vector<PairHistory> history_;
   std::vector<PairObservation> observation_;
   std::vector<unsigned char> touching_;
+  std::vector<unsigned char> touching_by_slot_;  // touching_ by reverse slot
   // Scratch reused between builds.
   std::vector<int> cell_of_, cell_start_, cell_items_, old_row_of_;
   struct CellSphere {  // what the pair search reads of a sphere, stored in cell order

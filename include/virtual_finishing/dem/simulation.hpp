@@ -114,7 +114,7 @@ class Simulation {
   void add_surface_reactions();
   void kick(double half_dt);
   void kick_body(int b, double half_dt);
-  void drift_body(int b, double dt);
+  void kick_drift_body(int b, double half_dt, double dt);
   bool kick_drift_place(double half_dt, double dt);
   void apply_constraints_position();
   void apply_constraints_velocity();
