@@ -101,15 +101,15 @@ inline void Simulation::kick_body(int b, double h) {
 // velocity just stored stalled the drift on a store-to-load forward: perf, 30 kg of RS 07/15 ZS).
 inline void Simulation::kick_drift_body(int b, double h, double dt) {
   Vec3& v = bodies_.velocity[b];
+  Vec3& w = bodies_.angular_velocity[b];
+  if (isotropic(bodies_.inertia[b])) {
+    kick_sphere_body(v, w, bodies_.force[b], bodies_.torque[b], bodies_.inv_mass[b], bodies_.inv_inertia[b].x(), h);
+    drift_sphere_body(bodies_.position[b], bodies_.orientation[b], v, w, dt);
+    return;
+  }
   v += bodies_.force[b] * (bodies_.inv_mass[b] * h);
   bodies_.position[b] += v * dt;
   const Quat q0 = bodies_.orientation[b];
-  Vec3& w = bodies_.angular_velocity[b];
-  if (isotropic(bodies_.inertia[b])) {
-    w += bodies_.torque[b] * (bodies_.inv_inertia[b].x() * h);
-    bodies_.orientation[b] = turned(q0, w, dt);
-    return;
-  }
   // Free rotation over the step: L is constant, the orientation turns at the angular velocity
   // of the mid-step orientation (two fixed-point passes make it second order).
   const Vec3 L = momentum_from_omega(q0, bodies_.inertia[b], w) + bodies_.torque[b] * h;
