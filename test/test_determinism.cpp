@@ -340,8 +340,19 @@ TEST(Determinism, ObserversHearOfEveryWatchedPairOnce) {
   PairAudit audit(sim);
   sim.add_observer(&audit);
   sim.initialize();
-  // The cluster collapses (contacts start) and rebounds (they end) within 1500 steps.
-  for (int i = 0; i < 1500 && !HasFailure(); ++i) sim.step();
+  // The cluster collapses (contacts start) and rebounds (they end) within 1500 steps. The gather
+  // reads the touching flags by reverse slot: they must follow every start and end, across rebuilds.
+  long mismatched = 0, touching = 0;
+  for (int i = 0; i < 1500 && !HasFailure(); ++i) {
+    sim.step();
+    const NeighborList& list = sim.neighbors();
+    for (int k = 0; k < list.pairs(); ++k) {
+      touching += list.touching(k);
+      mismatched += list.touching_at_slot(list.reverse_slot(k)) != list.touching(k);
+    }
+  }
+  EXPECT_EQ(mismatched, 0);
+  EXPECT_GT(touching, 100000);
   const auto [told, expected] = audit.ends();
   EXPECT_GT(audit.most_active, 300u);
   EXPECT_GT(expected.size(), 300u);

@@ -19,7 +19,7 @@ inline Quat rotation_quaternion(const Vec3& w, double dt) {
 
 // The same rotation from the series of cos(x) and sin(x)/x (x = |w| dt / 2) to x^8, which
 // are exact to rounding for x < 0.01 (a step turns a body by far less) and need neither sincos
-// nor a square root (sincos alone was a tenth of a clump body's drift: perf, 30 kg of RS 07/15 ZS).
+// nor a square root (in a 30 kg RS 07/15 ZS bed sincos alone took an eighth of the bodies' drift: perf).
 inline Quat small_rotation_quaternion(const Vec3& w, double dt) {
   const double half_dt = 0.5 * dt;
   const double x2 = w.squaredNorm() * half_dt * half_dt;
@@ -66,9 +66,9 @@ inline Vec3 momentum_from_omega(const Quat& q, const Vec3& inertia, const Vec3& 
   return rotated(q, inertia.cwiseProduct(rotated(q.conjugate(), w)));
 }
 
-// Kick of a body with isotropic inertia, and drift of a spin-only body (a centred sphere, whose
-// orientation acts on nothing): small enough to be inlined into the loops over the media, nearly
-// all of them such bodies, without the general body's calls and branches.
+// Kick and drift of a body with isotropic inertia, whose angular velocity is constant between
+// kicks: small enough to be inlined into the loops over the media, nearly all of them such
+// bodies (centred spheres), without the general body's calls and branches.
 inline void kick_sphere_body(Vec3& velocity, Vec3& angular_velocity, const Vec3& force, const Vec3& torque,
                              double inv_mass, double inv_inertia, double h) {
   velocity += force * (inv_mass * h);
@@ -91,9 +91,13 @@ inline void Simulation::kick_body(int b, double h) {
     return;
   }
   bodies_.velocity[b] += bodies_.force[b] * (bodies_.inv_mass[b] * h);
-  const Quat& q = bodies_.orientation[b];
-  const Vec3 L = momentum_from_omega(q, bodies_.inertia[b], bodies_.angular_velocity[b]) + bodies_.torque[b] * h;
-  bodies_.angular_velocity[b] = omega_from_momentum(q, bodies_.inv_inertia[b], L);
+  bodies_.angular_velocity[b] = omega_from_momentum(bodies_.orientation[b], bodies_.inv_inertia[b], kicked_momentum(b, h));
+}
+
+// World angular momentum of body b after a half kick over h by this step's torque.
+inline Vec3 Simulation::kicked_momentum(int b, double h) const {
+  return momentum_from_omega(bodies_.orientation[b], bodies_.inertia[b], bodies_.angular_velocity[b]) +
+         bodies_.torque[b] * h;
 }
 
 // The half kick and the drift of body b in one pass: the body turns at the angular momentum
@@ -112,7 +116,7 @@ inline void Simulation::kick_drift_body(int b, double h, double dt) {
   const Quat q0 = bodies_.orientation[b];
   // Free rotation over the step: L is constant, the orientation turns at the angular velocity
   // of the mid-step orientation (two fixed-point passes make it second order).
-  const Vec3 L = momentum_from_omega(q0, bodies_.inertia[b], w) + bodies_.torque[b] * h;
+  const Vec3 L = kicked_momentum(b, h);
   const Vec3& inv_inertia = bodies_.inv_inertia[b];
   Vec3 w_mid = omega_from_momentum(q0, inv_inertia, L);
   for (int pass = 0; pass < 2; ++pass) w_mid = omega_from_momentum(turned(q0, w_mid, 0.5 * dt), inv_inertia, L);

@@ -91,7 +91,9 @@ class NeighborList {
   std::vector<PairHistory> history_;
   std::vector<PairObservation> observation_;
   std::vector<unsigned char> touching_;
-  std::vector<unsigned char> touching_by_slot_;  // touching_ by reverse slot
+  // touching_ again, by reverse slot. build() and set_touching() are the only writers of either,
+  // so the two stay in step (test Determinism.ObserversHearOfEveryWatchedPairOnce checks it).
+  std::vector<unsigned char> touching_by_slot_;
   // Scratch reused between builds.
   std::vector<int> cell_of_, cell_start_, cell_items_, old_row_of_;
   struct CellSphere {  // what the pair search reads of a sphere, stored in cell order
