@@ -308,6 +308,14 @@ DiagnosisResult blind_case(const std::string& name, const TruthSpec& truth, Gene
   return diagnose(tool, load_recordings(rec, c.sensor), c.config, 1);
 }
 
+// The candidates as ranked, for a failure message: which one came first, and by how much.
+std::string ranking_summary(const DiagnosisResult& r) {
+  std::ostringstream out;
+  out << "located " << r.before.significant << "; ranking (delta BIC, chi^2):";
+  for (const Fit& f : r.ranking) out << ' ' << f.label << " (" << f.delta_bic << ", " << f.chi2 << ')';
+  return out.str();
+}
+
 double fitted(const DiagnosisResult& r, const std::string& parameter) {
   for (const Fit& f : r.ranking)
     if (f.label == r.best)
@@ -325,7 +333,7 @@ void expect_found(const DiagnosisResult& r, const GeneratedTruth& hidden, const 
   EXPECT_TRUE(hidden.concealed);
   EXPECT_NEAR(hidden.headline_force, hidden.headline_force_baseline, 0.02 * hidden.headline_force_baseline);
   EXPECT_GT(r.before.significant, 0) << "nothing located";
-  EXPECT_EQ(r.best, mechanism);
+  EXPECT_EQ(r.best, mechanism) << ranking_summary(r);
   EXPECT_NEAR(fitted(r, parameter) - null_value, truth - null_value, tolerance * std::abs(truth - null_value));
   EXPECT_LT(r.after.significant, r.before.significant);
   EXPECT_LT(r.after.chi2, r.before.chi2);
