@@ -246,13 +246,13 @@ def main():
     for media in args.media:
         for speed in args.speeds:
             folder = out / f"{slug(media)}-{speed:g}"
-            folder.mkdir(parents=True, exist_ok=True)
             if args.report_only:
                 if not (folder / "summary.txt").exists():
                     print(f"no finished run in {folder}: left out of the report", flush=True)
                     continue
                 print(f"using the earlier run in {folder}", flush=True)
             else:
+                folder.mkdir(parents=True, exist_ok=True)
                 cfg, duration = write_config(folder, media, speed, args)
                 print(f"running {media} at {speed:g} min^-1 -> {folder}", flush=True)
                 subprocess.run([str(RUNNER), str(cfg), "--out", str(folder), "--no-bag",
