@@ -199,8 +199,7 @@ def plot_forces(forces, measured, out):
             stats = [measured[media][s][key] for s in speeds]
             # A single window has no standard error: drawn without a bar.
             ax[k].errorbar(speeds, [m for m, _ in stats], yerr=[0.0 if math.isnan(e) else e for _, e in stats],
-                           fmt="o-", capsize=3,
-                           label=media)
+                           fmt="o-", capsize=3, label=media)
     ax[0].set(xlabel="disc speed [min^-1]", ylabel="mean peak normal force [N]",
               title="Every DEM contact on the contact body")
     ax[1].set(xlabel="disc speed [min^-1]", ylabel="mean contact force [N]",
@@ -293,8 +292,8 @@ def main():
         protocol = (f"{machine.get('spin_up_time', nan):g} / {machine.get('duration', nan):g}, "
                     f"{len(windows[(media, speed)])}")
         lines.append(f"| {media} | {speed:g} | {protocol} | {n} | {f:.3f} | {with_error(mf, ef, 3)} | {with_error(mq, eq, 1)} "
-                     f"| {nw} | {fw:.3f} | {1e3 * s.get('bed_top_centre_m', float('nan')):.0f} / "
-                     f"{1e3 * s.get('bed_top_wall_m', float('nan')):.0f} |")
+                     f"| {nw} | {fw:.3f} | {1e3 * s.get('bed_top_centre_m', nan):.0f} / "
+                     f"{1e3 * s.get('bed_top_wall_m', nan):.0f} |")
     lines += ["", "Forces grow with disc speed (rising at every step; 'yes' when lowest to highest speed "
                   "differ by more than 2 standard errors):"]
     for media in measured:
