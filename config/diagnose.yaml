@@ -25,10 +25,17 @@ diagnose:
     kernel_m: 0.0015               # m, [1e-5, 0.01]: width of the I_c kernel across the face (ours:
                                    #   a short run has tens of face contacts)
     interval_m: 0.002              # m, [1e-4, 0.02]: analysis interval of the dRa profile
+    min_face_contacts: 5           # -, [0, 1e6]: a dRa interval is compared only where the simulation's
+                                   #   DEM runs together put at least this many face contacts within
+                                   #   kernel_m of its positions (mean): fewer do not resolve a profile,
+                                   #   only show where they landed (ours; 0 compares every interval)
     peak_bands_n: [0.5, 1.5, 4, 10, 25]  # N, increasing, > 0: edges of the peak-force bands in which
                                    #   impulse / peak (the pulse's effective length) is compared (ours)
     impact_max_s: 0.001            # s, [1e-5, 1]: events up to this long count as impacts in those
                                    #   bands; longer ones are media pressed by the bed (ours)
+    follow_up_gap_s: 0.001         # s, [0, 1]: an event starting within this of the end of the one before
+                                   #   follows it (the contact body's ringing): counted in the follow-up
+                                   #   share, left out of the bands, which compare primary impacts (ours)
   rank:                            # explain and model: candidates fitted by a bracketing search
     grid_points: 5                 # -, whole number in [3, 100]: coarse grid over a parameter's range
     refine_steps: 5                # -, whole number in [0, 100]: golden-section steps after it

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 
 #include "virtual_finishing/dem/config_error.hpp"
 #include "virtual_finishing/dem/materials.hpp"
@@ -142,6 +143,7 @@ TEST(Predict, SimulatedProfileIsThatOfAllRunsTogether) {
   plan.name = "test";
   for (int i = 0; i <= 20; ++i) plan.x_w.push_back(0.001 * i);
   ForwardSettings fs_;
+  fs_.analysis.min_face_contacts = 0;  // 40 contacts over 20 mm: compare every interval
   const ForwardModel one({{whole}}, {plan}, sensor, predictor, fs_), two({{a, b}}, {plan}, sensor, predictor, fs_);
   const auto o1 = one.observe(one.baseline(), 4, false, true, 3), o2 = two.observe(two.baseline(), 4, false, true, 3);
   ASSERT_EQ(o1.size(), o2.size());
@@ -172,6 +174,61 @@ TEST(Predict, SlidingWorkRaisesDRaWhereTheMediaSlid) {
   // At the corner the work is 1 + 0.5 x 10 = 6 times the pressing alone: dRa x 6^0.153.
   EXPECT_NEAR(slid[0] / base[0], std::pow(6.0, predictor.exponent), 1e-3);
   EXPECT_NEAR(slid[1], base[1], 1e-6 * base[1]);  // 10 mm away nothing slid
+}
+
+// impulse / peak in a band is that of the primary impacts: the contact body's ringing lobes that
+// follow a hard impact last as long as the body's own period whatever the contact law, and a band
+// holding both kinds had a median that jumped between them.
+TEST(Observables, BandsCompareThePrimaryImpactsNotTheRingingAfterThem) {
+  ForceWindow w;
+  w.duration = 1.0;
+  for (int i = 0; i < 6; ++i) {
+    const double t = 0.1 * i;
+    w.events.push_back({t, 2e-4, 6.0, 6.0 * 0.12e-3});            // impact: impulse / peak 0.12 ms
+    w.events.push_back({t + 4e-4, 1e-4, 5.0, 5.0 * 0.08e-3});     // ringing 0.2 ms after it: 0.08 ms
+  }
+  SettingData d;
+  d.setting = "s";
+  d.windows = {w};
+  Analysis a;
+  auto band = [&] {
+    for (const Observable& o : observables(d, a))
+      if (o.name == "impulse_over_peak_4_10N") return o.value;
+    return double(NAN);
+  };
+  EXPECT_NEAR(band(), 0.12, 1e-9);
+  a.follow_up_gap = 1e-4;  // the lobes now count as impacts of their own: the median falls between
+  EXPECT_NEAR(band(), 0.10, 1e-9);
+}
+
+// A simulated dRa interval whose positions have fewer face contacts near them than the minimum is
+// not compared: a profile from a handful of contacts only shows where they landed. Recorded
+// profiles keep every interval.
+TEST(Observables, ProfileIntervalsTheSimulationHardlyTouchedAreNotCompared) {
+  SettingData sim;
+  sim.setting = "s";
+  sim.profile.x_w = {0.0, 0.001, 0.002, 0.003};
+  sim.profile.dra = {{10, 11, 12, 13}, {11, 12, 13, 14}};
+  sim.profile.expected = {10.5, 11.5, 12.5, 13.5};
+  sim.profile.replicates = true;
+  sim.profile.contacts_near = {8, 6, 5, 4};  // interval 0..2 mm: 7, interval 2..4 mm: 4.5
+  Analysis a;
+  a.interval = 0.002;
+  a.min_face_contacts = 5;
+  auto intervals = [&](const SettingData& d) {
+    std::vector<double> lo;
+    for (const Observable& o : observables(d, a))
+      if (o.name == "dra") lo.push_back(o.x_lo);
+    return lo;
+  };
+  EXPECT_EQ(intervals(sim), std::vector<double>({0.0}));
+  SettingData real = sim;
+  real.profile.replicates = false;
+  real.profile.expected.clear();
+  real.profile.contacts_near.clear();
+  EXPECT_EQ(intervals(real), std::vector<double>({0.0, 0.002}));
+  a.min_face_contacts = 0;
+  EXPECT_EQ(intervals(sim), std::vector<double>({0.0, 0.002}));
 }
 
 TEST(Locate, HolmCorrectionAndAgreement) {
@@ -208,6 +265,12 @@ TEST(DiagnoseConfig, BadValuesAreRefusedByName) {
     FAIL() << "the truth's DEM seed equal to the tool's was accepted";
   } catch (const vf::dem::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("population_seed"), std::string::npos) << e.what();
+  }
+  try {
+    load_diagnose_config(good, {"diagnose.replay.min_face_contacts=-1"});
+    FAIL() << "a negative face contact minimum was accepted";
+  } catch (const vf::dem::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("min_face_contacts"), std::string::npos) << e.what();
   }
   try {
     load_diagnose_config(good, {"diagnose.replay.peak_bands_n=[4, 1.5, 10]"});
@@ -330,6 +393,8 @@ double fitted(const DiagnosisResult& r, const std::string& parameter) {
 // from the null value) within `tolerance`, and the fit removes located differences.
 void expect_found(const DiagnosisResult& r, const GeneratedTruth& hidden, const std::string& mechanism,
                   const std::string& parameter, double null_value, double truth, double tolerance) {
+  // Printed on success too: how far above the evidence level a pass was is what shows a marginal test.
+  std::cout << mechanism << ": " << ranking_summary(r) << '\n';
   EXPECT_TRUE(hidden.concealed);
   EXPECT_NEAR(hidden.headline_force, hidden.headline_force_baseline, 0.02 * hidden.headline_force_baseline);
   EXPECT_GT(r.before.significant, 0) << "nothing located";
@@ -339,19 +404,21 @@ void expect_found(const DiagnosisResult& r, const GeneratedTruth& hidden, const 
   EXPECT_LT(r.after.chi2, r.before.chi2);
 }
 
-// On the reduced machine three 0.4 s runs leave the exponent uncertain and it comes out low (about
-// 1.3 for 1.6); named first and clearly stiffening is what is asserted here. bench_diagnose.py
-// checks the 25 % of issue 5 on the longer runs of the bench machine.
+// The tolerances are what the DEM realisation leaves on the reduced machine. Over five sets of DEM
+// seeds for the truth (100, 200, 300, 400, 11; the tool's 1-3) the exponent came out 1.47-1.60 for
+// 1.6 (delta BIC 68-115) and the offset -0.109 to -0.177 N for -0.15 N (delta BIC 81-107): the
+// realisation is the largest uncertainty of three 0.4 s runs, larger than the fit's own.
+// bench_diagnose.py checks the 25 % of issue 5 on the longer runs of the bench machine.
 TEST(BlindDiagnosis, ConcealedHertzContactIsFound) {
   GeneratedTruth hidden;
   const DiagnosisResult r = blind_case("hertz", {{{"hertz", 1.6}}}, hidden);
-  expect_found(r, hidden, "hertz", "force_exponent", 1.0, 1.6, 0.6);
+  expect_found(r, hidden, "hertz", "force_exponent", 1.0, 1.6, 0.3);
 }
 
 TEST(BlindDiagnosis, ConcealedZeroOffsetOfTheInstrumentIsFound) {
   GeneratedTruth hidden;
   const DiagnosisResult r = blind_case("offset", {{{"zero_offset", -0.15}}}, hidden);
-  expect_found(r, hidden, "zero_offset", "zero_offset_n", 0.0, -0.15, 0.25);
+  expect_found(r, hidden, "zero_offset", "zero_offset_n", 0.0, -0.15, 0.4);
 }
 
 TEST(BlindDiagnosis, NullCaseNamesNoMechanism) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <sstream>
 
 #include "virtual_finishing/dem/config_error.hpp"
@@ -39,6 +40,25 @@ std::vector<std::string> located_findings(const Comparison& c, double alpha) {
   return out;
 }
 
+// Recorded dRa intervals that the simulation could not be compared with, per setting: its DEM runs
+// put too few face contacts there (observables.cpp). Saying so is part of the answer.
+std::vector<std::string> uncompared_findings(const std::vector<Observable>& real, const Comparison& c, double min_contacts) {
+  std::map<std::string, int> compared, recorded;
+  for (const Difference& d : c.differences)
+    if (d.real.part == "roughness") ++compared[d.real.setting];
+  for (const Observable& o : real)
+    if (o.part == "roughness") ++recorded[o.setting];
+  std::vector<std::string> out;
+  for (const auto& [setting, n] : recorded)
+    if (const int left = n - compared[setting]; left > 0) {
+      std::ostringstream s;
+      s << setting << ": " << left << " of " << n << " dRa intervals not compared: the simulation's DEM runs put fewer than "
+        << min_contacts << " face contacts near them (longer runs, or more workpieces, resolve them).";
+      out.push_back(s.str());
+    }
+  return out;
+}
+
 std::string values_of(const Fit& f) {
   std::ostringstream s;
   s.precision(4);
@@ -60,6 +80,8 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
   Diagnoser diagnoser(model, r.real, config.rank, seed, std::move(log));
   r.before = compare(r.real, diagnoser.simulated(model.baseline()), diagnoser.variance(), config.alpha);
   r.findings = located_findings(r.before, config.alpha);
+  for (const std::string& f : uncompared_findings(r.real, r.before, model.settings().analysis.min_face_contacts))
+    r.findings.push_back(f);
   if (!explain) {
     r.best = "baseline";
     r.after = r.before;

@@ -1,6 +1,7 @@
 #include "virtual_finishing/diagnose/forward_model.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <exception>
 #include <stdexcept>
 
@@ -123,6 +124,9 @@ std::vector<SettingData> ForwardModel::simulate(const ModelParameters& p, int re
       out[s].profile.x_w = plans_[s].x_w;
       out[s].profile.replicates = true;
       out[s].profile.expected = expected_profile(static_cast<int>(s), p);
+      for (double x : plans_[s].x_w)
+        out[s].profile.contacts_near.push_back(static_cast<double>(std::count_if(
+            pooled_[s].face.begin(), pooled_[s].face.end(), [&](const FaceContact& c) { return std::abs(c.x_w - x) < settings_.kernel; })));
       for (int r = 0; r < replicates; ++r) out[s].profile.dra.push_back(profile(static_cast<int>(s), r, p, mix(seed, s, r, 7777)));
     }
   return out;

@@ -77,15 +77,23 @@ double follow_up_fraction(const ForceWindow& w, double gap) {
   return static_cast<double>(n) / (w.events.size() - 1);
 }
 
-// Median impulse / peak (ms) of the impacts (events up to `longest` s) with peaks in [lo, hi) N;
-// NaN when the window has fewer than five. For a half-sine pulse it is 2/pi of its length: a
-// linear contact law gives the same in every band, a stiffening one shorter pulses in the strong
-// bands. Media pressed by the bed (the sensor's weight, ms long) would set the median of the band
-// of that weight by how often a run saw them, so they are left out.
-double impulse_over_peak(const ForceWindow& w, double lo, double hi, double longest) {
+// Median impulse / peak (ms) of the primary impacts (events up to `longest` s that do not follow
+// another within `gap` s) with peaks in [lo, hi) N; NaN when the window has fewer than five. For a
+// half-sine pulse it is 2/pi of its length: a linear contact law gives the same in every band, a
+// stiffening one shorter pulses in the strong bands. Media pressed by the bed (the sensor's weight,
+// ms long) would set the median of the band of that weight by how often a run saw them, so they are
+// left out. So are the lobes of the contact body's ringing after a hard impact: they last as long as
+// the body's own period, whatever the contact law, and they are about half of all events. With them
+// a weak band held two kinds of pulse, and its median jumped from one to the other when a run's
+// impacts were a little softer (the stiffness that conceals an effect moves them so).
+double impulse_over_peak(const ForceWindow& w, double lo, double hi, double longest, double gap) {
   std::vector<double> v;
-  for (const auto& e : w.events)
-    if (e.peak_force >= lo && e.peak_force < hi && e.duration <= longest) v.push_back(1e3 * e.impulse / e.peak_force);
+  for (std::size_t i = 0; i < w.events.size(); ++i) {
+    const auto& e = w.events[i];
+    const bool follows = i > 0 && e.start_time - (w.events[i - 1].start_time + w.events[i - 1].duration) < gap;
+    if (!follows && e.peak_force >= lo && e.peak_force < hi && e.duration <= longest)
+      v.push_back(1e3 * e.impulse / e.peak_force);
+  }
   return v.size() >= 5 ? quantile(v, 0.5) : NAN;
 }
 
@@ -103,9 +111,9 @@ double quantile_ratio(const ForceWindow& w, double q) {
   return median > 0 ? quantile(peaks, q) / median : 0.0;
 }
 
-const std::vector<Statistic>& statistics() {
+std::vector<Statistic> statistics(double follow_up_gap) {
   using E = sensor::SensorEvent;
-  static const std::vector<Statistic> s = {
+  return {
       {"event_rate", "1/s", [](const ForceWindow& w) { return w.events.size() / w.duration; }},
       {"peak_force_mean", "N", [](const ForceWindow& w) { return mean(field(w, &E::peak_force, 1)); }},
       {"peak_force_q50", "N", [](const ForceWindow& w) { return quantile(field(w, &E::peak_force, 1), 0.50); }},
@@ -115,9 +123,8 @@ const std::vector<Statistic>& statistics() {
       {"duration_mean", "ms", [](const ForceWindow& w) { return mean(field(w, &E::duration, 1e3)); }},
       {"impulse_q50", "mN s", [](const ForceWindow& w) { return quantile(field(w, &E::impulse, 1e3), 0.50); }},
       {"impulse_peak_exponent", "-", impulse_peak_exponent},
-      {"follow_up_fraction", "-", [](const ForceWindow& w) { return follow_up_fraction(w, 1e-3); }},
+      {"follow_up_fraction", "-", [=](const ForceWindow& w) { return follow_up_fraction(w, follow_up_gap); }},
   };
-  return s;
 }
 
 
@@ -173,10 +180,11 @@ std::vector<Observable> observables(const SettingData& d, const Analysis& analys
   for (const ForceWindow& w : d.windows) groups[w.replicate >= 0 ? w.replicate : next_real++].push_back(&w);
   const bool replicates = !d.windows.empty() && d.windows.front().replicate >= 0;
   if (!d.windows.empty()) {
-    std::vector<Statistic> stats = statistics();
+    std::vector<Statistic> stats = statistics(analysis.follow_up_gap);
     for (std::size_t b = 0; b + 1 < peak_bands.size(); ++b) {
       const double lo = peak_bands[b], hi = peak_bands[b + 1], longest = analysis.impact_max_duration;
-      stats.push_back({band_name(lo, hi), "ms", [=](const ForceWindow& w) { return impulse_over_peak(w, lo, hi, longest); }});
+      const double gap = analysis.follow_up_gap;
+      stats.push_back({band_name(lo, hi), "ms", [=](const ForceWindow& w) { return impulse_over_peak(w, lo, hi, longest, gap); }});
     }
     for (const Statistic& s : stats) {
       std::vector<double> group_means, single;
@@ -236,6 +244,11 @@ std::vector<Observable> observables(const SettingData& d, const Analysis& analys
         if (!v.empty()) rows.push_back(mean(v));
       }
       if (rows.empty()) continue;
+      // A profile from a handful of contacts is where they happened to land: a spot no contact
+      // touched would read as certainly unmachined, and mechanisms that flatten the profile would
+      // seem to fit. Such intervals are not compared (diagnosis.cpp reports them).
+      if (p.replicates && !p.contacts_near.empty() && mean(in_interval(p.contacts_near)) < analysis.min_face_contacts)
+        continue;
       const double value = p.expected.empty() ? mean(rows) : mean(in_interval(p.expected));
       Observable o{d.setting, "dra", "%", "roughness", lo, lo + interval, value, 0, sd(rows), static_cast<int>(rows.size())};
       o.se = p.replicates ? simulation_se(rows, d.dem_runs) : o.spread / std::sqrt(std::max(1, o.n));

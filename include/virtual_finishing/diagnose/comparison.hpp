@@ -13,7 +13,7 @@ namespace vf::diagnose {
 
 // Variance (squared standard error) of the simulated value of each observable, by key. The few
 // DEM runs of one setting give a rough estimate, so it is pooled over the settings (the same
-// observable, or the same dRa interval, has one variance), and counted `factor` times: a
+// observable has one variance) and, for the dRa profile, over its intervals, and counted `factor` times: a
 // recording differs from a finite simulation also by the simulation's model discrepancy, taken
 // to be of the same order (config: locate.simulation_variance_factor).
 using SimulationVariance = std::map<std::string, double>;

@@ -30,6 +30,8 @@ struct Profile {
   bool replicates = false;                 // rows are simulation replicates, not measured repetitions
   std::vector<double> expected;            // %, simulation: the value at each position (all DEM runs'
                                            //   contacts together); the rows give its uncertainty
+  std::vector<double> contacts_near;       // -, simulation: those face contacts within a kernel width
+                                           //   of each position
 };
 
 struct SettingData {
@@ -45,6 +47,11 @@ struct Analysis {
   std::vector<double> peak_bands = {0.5, 1.5, 4, 10, 25};  // N, edges of the impulse / peak bands
   double impact_max_duration = 1e-3;                    // s, events at most this long are impacts in
                                                         //   the bands (longer: media pressed by the bed)
+  double min_face_contacts = 5;                         // -, a simulated dRa interval whose positions have
+                                                        //   fewer face contacts near them (mean) is not
+                                                        //   compared: too few to resolve it
+  double follow_up_gap = 1e-3;                          // s, an event starting within this of the end
+                                                        //   of the one before follows it (ringing)
 };
 
 // One observable of one setting with its uncertainty.
