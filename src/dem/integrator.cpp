@@ -19,8 +19,7 @@ inline Quat rotation_quaternion(const Vec3& w, double dt) {
 
 // The same rotation from the series of cos(x) and sin(x)/x (x = |w| dt / 2) to x^8, which
 // are exact to rounding for x < 0.01 (a step turns a body by far less) and need neither sincos
-// nor a square root. Not bit-identical to the above, so used only where the orientation acts
-// on nothing (Simulation::spin_only_).
+// nor a square root (in a 30 kg RS 07/15 ZS bed sincos alone took an eighth of the bodies' drift: perf).
 inline Quat small_rotation_quaternion(const Vec3& w, double dt) {
   const double half_dt = 0.5 * dt;
   const double x2 = w.squaredNorm() * half_dt * half_dt;
@@ -33,23 +32,43 @@ inline Quat small_rotation_quaternion(const Vec3& w, double dt) {
   return Quat(c, v.x(), v.y(), v.z());
 }
 
+// A unit rotation of a unit quaternion is unit to rounding: the first-order correction
+// (3 - |q|^2) / 2 keeps it there without the square root and division of normalized().
+inline Quat renormalized(Quat q) {
+  q.coeffs() *= 0.5 * (3.0 - q.squaredNorm());
+  return q;
+}
+
+// q turned by the rotation vector w * dt.
+inline Quat turned(const Quat& q, const Vec3& w, double dt) {
+  return renormalized(small_rotation_quaternion(w, dt) * q);
+}
+
 inline bool isotropic(const Vec3& inertia) {
   return inertia.x() == inertia.y() && inertia.y() == inertia.z();
 }
 
+// v turned by the unit quaternion q: Eigen's formula (Quaternion::_transformVector) with the
+// cross products of types.hpp, inlined instead of called.
+inline Vec3 rotated(const Quat& q, const Vec3& v) {
+  const Vec3 u = q.vec();
+  Vec3 uv = cross(u, v);
+  uv += uv;
+  return v + q.w() * uv + cross(u, uv);
+}
+
 // World angular velocity of a body with world angular momentum L in orientation q.
 inline Vec3 omega_from_momentum(const Quat& q, const Vec3& inv_inertia, const Vec3& L) {
-  return q * inv_inertia.cwiseProduct(q.conjugate() * L);
+  return rotated(q, inv_inertia.cwiseProduct(rotated(q.conjugate(), L)));
 }
 
 inline Vec3 momentum_from_omega(const Quat& q, const Vec3& inertia, const Vec3& w) {
-  return q * inertia.cwiseProduct(q.conjugate() * w);
+  return rotated(q, inertia.cwiseProduct(rotated(q.conjugate(), w)));
 }
 
-// Kick of a body with isotropic inertia, and drift of a spin-only body (a centred sphere, whose
-// orientation acts on nothing): small enough to be inlined into the loops over the media, nearly
-// all of them such bodies, without the general body's calls and branches. drift_body's isotropic
-// case turns the orientation exactly (sincos); this series agrees with it to rounding.
+// Kick and drift of a body with isotropic inertia, whose angular velocity is constant between
+// kicks: small enough to be inlined into the loops over the media, nearly all of them such
+// bodies (centred spheres), without the general body's calls and branches.
 inline void kick_sphere_body(Vec3& velocity, Vec3& angular_velocity, const Vec3& force, const Vec3& torque,
                              double inv_mass, double inv_inertia, double h) {
   velocity += force * (inv_mass * h);
@@ -59,11 +78,7 @@ inline void kick_sphere_body(Vec3& velocity, Vec3& angular_velocity, const Vec3&
 inline void drift_sphere_body(Vec3& position, Quat& orientation, const Vec3& velocity, const Vec3& angular_velocity,
                               double dt) {
   position += velocity * dt;
-  // A unit rotation of a unit quaternion is unit to rounding: the first-order correction
-  // (3 - |q|^2) / 2 keeps it there without the square root and division of normalized().
-  Quat q = small_rotation_quaternion(angular_velocity, dt) * orientation;
-  q.coeffs() *= 0.5 * (3.0 - q.squaredNorm());
-  orientation = q;
+  orientation = turned(orientation, angular_velocity, dt);
 }
 
 }  // namespace
@@ -76,30 +91,38 @@ inline void Simulation::kick_body(int b, double h) {
     return;
   }
   bodies_.velocity[b] += bodies_.force[b] * (bodies_.inv_mass[b] * h);
-  const Quat& q = bodies_.orientation[b];
-  const Vec3 L = momentum_from_omega(q, bodies_.inertia[b], bodies_.angular_velocity[b]) + bodies_.torque[b] * h;
-  bodies_.angular_velocity[b] = omega_from_momentum(q, bodies_.inv_inertia[b], L);
+  bodies_.angular_velocity[b] = omega_from_momentum(bodies_.orientation[b], bodies_.inv_inertia[b], kicked_momentum(b, h));
 }
 
-inline void Simulation::drift_body(int b, double dt) {
-  bodies_.position[b] += bodies_.velocity[b] * dt;
-  const Quat q0 = bodies_.orientation[b];
-  const Vec3 w0 = bodies_.angular_velocity[b];
+// World angular momentum of body b after a half kick over h by this step's torque.
+inline Vec3 Simulation::kicked_momentum(int b, double h) const {
+  return momentum_from_omega(bodies_.orientation[b], bodies_.inertia[b], bodies_.angular_velocity[b]) +
+         bodies_.torque[b] * h;
+}
+
+// The half kick and the drift of body b in one pass: the body turns at the angular momentum
+// the kick left, without a round trip through the angular velocity (reading back the angular
+// velocity just stored stalled the drift on a store-to-load forward: perf, 30 kg of RS 07/15 ZS).
+inline void Simulation::kick_drift_body(int b, double h, double dt) {
+  Vec3& v = bodies_.velocity[b];
+  Vec3& w = bodies_.angular_velocity[b];
   if (isotropic(bodies_.inertia[b])) {
-    bodies_.orientation[b] = (rotation_quaternion(w0, dt) * q0).normalized();
+    kick_sphere_body(v, w, bodies_.force[b], bodies_.torque[b], bodies_.inv_mass[b], bodies_.inv_inertia[b].x(), h);
+    drift_sphere_body(bodies_.position[b], bodies_.orientation[b], v, w, dt);
     return;
   }
+  v += bodies_.force[b] * (bodies_.inv_mass[b] * h);
+  bodies_.position[b] += v * dt;
+  const Quat q0 = bodies_.orientation[b];
   // Free rotation over the step: L is constant, the orientation turns at the angular velocity
   // of the mid-step orientation (two fixed-point passes make it second order).
-  const Vec3 L = momentum_from_omega(q0, bodies_.inertia[b], w0);
-  Vec3 w_mid = w0;
-  for (int pass = 0; pass < 2; ++pass) {
-    const Quat q_mid = (rotation_quaternion(w_mid, 0.5 * dt) * q0).normalized();
-    w_mid = omega_from_momentum(q_mid, bodies_.inv_inertia[b], L);
-  }
-  const Quat q1 = (rotation_quaternion(w_mid, dt) * q0).normalized();
+  const Vec3 L = kicked_momentum(b, h);
+  const Vec3& inv_inertia = bodies_.inv_inertia[b];
+  Vec3 w_mid = omega_from_momentum(q0, inv_inertia, L);
+  for (int pass = 0; pass < 2; ++pass) w_mid = omega_from_momentum(turned(q0, w_mid, 0.5 * dt), inv_inertia, L);
+  const Quat q1 = turned(q0, w_mid, dt);
   bodies_.orientation[b] = q1;
-  bodies_.angular_velocity[b] = omega_from_momentum(q1, bodies_.inv_inertia[b], L);
+  w = omega_from_momentum(q1, inv_inertia, L);
 }
 
 void Simulation::kick(double h) {
@@ -141,10 +164,7 @@ bool Simulation::kick_drift_place(double h, double dt) {
       if (records) fill_motion(motion_[neighbors_.row_of(s)], s);
       continue;
     }
-    if (bodies_.inv_mass[b] != 0.0) {
-      kick_body(b, h);
-      drift_body(b, dt);
-    }
+    if (bodies_.inv_mass[b] != 0.0) kick_drift_body(b, h, dt);
     place_spheres(b);
     if (check)
       for (int s = bodies_.first_sphere[b], s1 = s + bodies_.sphere_count[b]; s < s1; ++s) {

@@ -114,7 +114,8 @@ class Simulation {
   void add_surface_reactions();
   void kick(double half_dt);
   void kick_body(int b, double half_dt);
-  void drift_body(int b, double dt);
+  Vec3 kicked_momentum(int b, double half_dt) const;
+  void kick_drift_body(int b, double half_dt, double dt);
   bool kick_drift_place(double half_dt, double dt);
   void apply_constraints_position();
   void apply_constraints_velocity();
