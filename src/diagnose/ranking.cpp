@@ -81,7 +81,11 @@ Diagnoser::Diagnoser(const ForwardModel& model, std::vector<Observable> real, Ra
                                   settings_.simulation_variance_factor);
   const auto sim = model_.observe(model_.baseline(), 1, force, roughness, seed_);
   for (const Observable& r : real_)
-    for (const Observable& s : sim) n_ += r.key() == s.key() ? 1 : 0;
+    for (const Observable& s : sim)
+      if (r.key() == s.key()) {
+        ++n_;
+        (r.part == "force" ? force_compared_ : roughness_compared_) = true;
+      }
 }
 
 std::vector<Observable> Diagnoser::simulated(const ModelParameters& p) const {
@@ -101,6 +105,8 @@ Diagnoser::Score Diagnoser::evaluate(const ModelParameters& p, bool force, bool 
 double Diagnoser::fit_ordinary(ModelParameters& p, bool force, bool roughness, Score& s) {
   // From the baseline's values (or the configured ones) with a step of 15 % (first fit: 35 %).
   const double step = have_baseline_ ? 0.15 : 0.35;
+  force = force && force_compared_;
+  roughness = roughness && roughness_compared_;
   if (force) {
     double best = 0;
     const double x = parabolic(
@@ -128,6 +134,12 @@ double Diagnoser::fit_ordinary(ModelParameters& p, bool force, bool roughness, S
   return s.force + s.roughness;
 }
 
+int Diagnoser::ordinary_values(const ModelParameters& p, std::vector<FittedValue>& values) const {
+  if (force_compared_) values.push_back({"stiffness_scale", "-", p.stiffness_scale, 0});
+  if (roughness_compared_) values.push_back({"coefficient_scale", "-", p.coefficient_scale, 0});
+  return (force_compared_ ? 1 : 0) + (roughness_compared_ ? 1 : 0);
+}
+
 Fit Diagnoser::fit_baseline() {
   if (have_baseline_) return baseline_;
   const int before = evaluations_;
@@ -139,9 +151,8 @@ Fit Diagnoser::fit_baseline() {
   f.chi2_force = s.force;
   f.chi2_roughness = s.roughness;
   f.chi2 = s.force + s.roughness;
-  f.parameters = 2;
+  f.parameters = ordinary_values(f.params, f.values);
   f.bic = f.chi2 + f.parameters * std::log(std::max(1, n_));
-  f.values = {{"stiffness_scale", "-", f.params.stiffness_scale, 0}, {"coefficient_scale", "-", f.params.coefficient_scale, 0}};
   f.evaluations = evaluations_ - before;
   baseline_ = f;
   have_baseline_ = true;
@@ -219,9 +230,7 @@ Fit Diagnoser::fit(const std::vector<const Mechanism*>& mechanisms) {
     const double error = curvature > 0 ? std::sqrt(2.0 / curvature) : (q->hi - q->lo);
     f.values.push_back({q->name, q->unit, x0, std::min(error, q->hi - q->lo)});
   }
-  f.values.push_back({"stiffness_scale", "-", p.stiffness_scale, 0});
-  f.values.push_back({"coefficient_scale", "-", p.coefficient_scale, 0});
-  f.parameters = 2 + static_cast<int>(params.size());
+  f.parameters = ordinary_values(p, f.values) + static_cast<int>(params.size());
   f.bic = f.chi2 + f.parameters * std::log(std::max(1, n_));
   f.delta_bic = base.bic - f.bic;
   f.evaluations = evaluations_ - before;

@@ -75,6 +75,8 @@ class Diagnoser {
   };
   Score evaluate(const ModelParameters& p, bool force, bool roughness);
   double fit_ordinary(ModelParameters& p, bool force, bool roughness, Score& s);
+  // Appends the fitted ordinary parameters of the compared parts to `values`; returns their count.
+  int ordinary_values(const ModelParameters& p, std::vector<FittedValue>& values) const;
 
   const ForwardModel& model_;
   std::vector<Observable> real_;
@@ -83,6 +85,10 @@ class Diagnoser {
   std::function<void(const std::string&)> log_;
   SimulationVariance variance_;
   int n_ = 0;
+  // Whether any recorded force / roughness observable has a simulated one to be compared with. A
+  // part without any has no ordinary parameter to fit (its value would be wherever the search
+  // stopped) and none to count in the BIC.
+  bool force_compared_ = false, roughness_compared_ = false;
   int evaluations_ = 0;
   bool have_baseline_ = false;
   Fit baseline_;
