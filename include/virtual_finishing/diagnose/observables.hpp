@@ -1,11 +1,11 @@
 // The observables a recording holds, computed the same way from real recordings and from the
 // simulation: per setting, contact-event statistics of each 30 s measurement (event rate; peak
 // force mean, median and the shape of its distribution; mean duration; median impulse; how impulse
-// grows with peak across events; the share of events following another within 1 ms) and the drift
-// of the mean peak over the process time; impulse / peak within fixed bands of peak force (how long
-// a pulse of a given strength lasts: set by the contact law and the instrument, not by how fast or
-// how often media arrive, so it does not vary with the DEM run as rates and peaks do); and the
-// dRa profile along x_w in analysis intervals.
+// grows with peak across events; the share of events following another within the follow-up gap)
+// and the drift of the mean peak over the process time; impulse / peak of the primary impacts
+// within fixed bands of peak force (how long a pulse of a given strength lasts: set by the contact
+// law and the instrument, not by how fast or how often media arrive, so it does not vary with the
+// DEM run as rates and peaks do); and the dRa profile along x_w in analysis intervals.
 #pragma once
 
 #include <string>
