@@ -39,6 +39,12 @@ ForwardModel::ForwardModel(std::vector<SettingRuns> runs, std::vector<SettingPla
   for (const SettingRuns& r : runs_)
     if (r.empty()) throw std::invalid_argument("ForwardModel: a setting without a DEM run");
   for (const SettingRuns& r : runs_) pooled_.push_back(merge_runs(r));
+  for (std::size_t s = 0; s < plans_.size(); ++s) {
+    contacts_near_.emplace_back();
+    for (double x : plans_[s].x_w)
+      contacts_near_.back().push_back(static_cast<double>(std::count_if(
+          pooled_[s].face.begin(), pooled_[s].face.end(), [&](const FaceContact& c) { return std::abs(c.x_w - x) < settings_.kernel; })));
+  }
   if (!(settings_.replay.reference_speed > 0)) settings_.replay.reference_speed = median_approach_speed(runs_);
 }
 
@@ -124,9 +130,7 @@ std::vector<SettingData> ForwardModel::simulate(const ModelParameters& p, int re
       out[s].profile.x_w = plans_[s].x_w;
       out[s].profile.replicates = true;
       out[s].profile.expected = expected_profile(static_cast<int>(s), p);
-      for (double x : plans_[s].x_w)
-        out[s].profile.contacts_near.push_back(static_cast<double>(std::count_if(
-            pooled_[s].face.begin(), pooled_[s].face.end(), [&](const FaceContact& c) { return std::abs(c.x_w - x) < settings_.kernel; })));
+      out[s].profile.contacts_near = contacts_near_[s];
       for (int r = 0; r < replicates; ++r) out[s].profile.dra.push_back(profile(static_cast<int>(s), r, p, mix(seed, s, r, 7777)));
     }
   return out;

@@ -65,15 +65,19 @@ double impulse_peak_exponent(const ForceWindow& w) {
   return n > 2 && d > 0 ? (n * sxy - sx * sy) / d : 0.0;
 }
 
-// Share of events that start within `gap` s of the end of the one before: contacts split by the
+// Whether event i starts within `gap` s of the end of the one before: a contact split off by the
 // contact body's ringing after a hard impact (or media arriving in bursts).
+bool follows(const ForceWindow& w, std::size_t i, double gap) {
+  if (i == 0) return false;
+  const auto& a = w.events[i - 1];
+  return w.events[i].start_time - (a.start_time + a.duration) < gap;
+}
+
+// Share of events that follow the one before (see follows).
 double follow_up_fraction(const ForceWindow& w, double gap) {
   if (w.events.size() < 2) return 0.0;
   int n = 0;
-  for (std::size_t i = 1; i < w.events.size(); ++i) {
-    const auto& a = w.events[i - 1];
-    n += w.events[i].start_time - (a.start_time + a.duration) < gap ? 1 : 0;
-  }
+  for (std::size_t i = 1; i < w.events.size(); ++i) n += follows(w, i, gap) ? 1 : 0;
   return static_cast<double>(n) / (w.events.size() - 1);
 }
 
@@ -90,8 +94,7 @@ double impulse_over_peak(const ForceWindow& w, double lo, double hi, double long
   std::vector<double> v;
   for (std::size_t i = 0; i < w.events.size(); ++i) {
     const auto& e = w.events[i];
-    const bool follows = i > 0 && e.start_time - (w.events[i - 1].start_time + w.events[i - 1].duration) < gap;
-    if (!follows && e.peak_force >= lo && e.peak_force < hi && e.duration <= longest)
+    if (!follows(w, i, gap) && e.peak_force >= lo && e.peak_force < hi && e.duration <= longest)
       v.push_back(1e3 * e.impulse / e.peak_force);
   }
   return v.size() >= 5 ? quantile(v, 0.5) : NAN;

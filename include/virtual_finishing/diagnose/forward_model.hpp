@@ -76,6 +76,7 @@ class ForwardModel {
  private:
   std::vector<SettingRuns> runs_;
   std::vector<ContactPopulation> pooled_;  // per setting, its runs merged
+  std::vector<std::vector<double>> contacts_near_;  // per setting and x_w: pooled face contacts within a kernel width
   std::vector<SettingPlan> plans_;
   sensor::SensorConfig sensor_;
   predict::PredictorConfig predictor_;
