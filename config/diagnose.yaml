@@ -43,7 +43,7 @@ diagnose:
                                    #   (successive parabolic interpolation)
     stiffness_scale: [0.2, 5.0]    # -, range of f_k / f_k baseline (the ordinary force parameter)
     coefficient_scale: [0.5, 2.0]  # -, range of the roughness law's coefficient / 61.315
-    fit_replicates: 4              # -, whole number, a multiple of population.runs: simulation
+    fit_replicates: 8              # -, whole number, a multiple of population.runs: simulation
                                    #   replicates per evaluation (replicate r from DEM run r mod runs)
     uncertainty_replicates: 8      # -, whole number, a multiple of population.runs, at least twice it:
                                    #   replicates for the simulation's uncertainty

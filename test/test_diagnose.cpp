@@ -4,6 +4,7 @@
 // instrument mechanism (a zero offset of the load cell) and a null case must be told apart.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -379,12 +380,15 @@ std::string ranking_summary(const DiagnosisResult& r) {
   return out.str();
 }
 
-double fitted(const DiagnosisResult& r, const std::string& parameter) {
+FittedValue fitted(const DiagnosisResult& r, const std::string& parameter) {
   for (const Fit& f : r.ranking)
     if (f.label == r.best)
       for (const FittedValue& v : f.values)
-        if (v.name == parameter) return v.value;
-  return NAN;
+        if (v.name == parameter) return v;
+  FittedValue none;
+  none.name = parameter;
+  none.value = NAN;
+  return none;
 }
 
 }  // namespace
@@ -399,7 +403,7 @@ void expect_found(const DiagnosisResult& r, const GeneratedTruth& hidden, const 
   EXPECT_NEAR(hidden.headline_force, hidden.headline_force_baseline, 0.02 * hidden.headline_force_baseline);
   EXPECT_GT(r.before.significant, 0) << "nothing located";
   EXPECT_EQ(r.best, mechanism) << ranking_summary(r);
-  EXPECT_NEAR(fitted(r, parameter) - null_value, truth - null_value, tolerance * std::abs(truth - null_value));
+  EXPECT_NEAR(fitted(r, parameter).value - null_value, truth - null_value, tolerance * std::abs(truth - null_value));
   EXPECT_LT(r.after.significant, r.before.significant);
   EXPECT_LT(r.after.chi2, r.before.chi2);
 }
@@ -419,10 +423,28 @@ TEST(BlindDiagnosis, ConcealedZeroOffsetOfTheInstrumentIsFound) {
   GeneratedTruth hidden;
   const DiagnosisResult r = blind_case("offset", {{{"zero_offset", -0.15}}}, hidden);
   expect_found(r, hidden, "zero_offset", "zero_offset_n", 0.0, -0.15, 0.4);
+  // -0.15 N lies well inside the range searched (-0.25 to 0.25 N): an estimate, not the range's limit.
+  const FittedValue offset = fitted(r, "zero_offset_n");
+  EXPECT_EQ(offset.at_end, "") << "the offset was reported at the " << offset.at_end << " end of its range";
+  EXPECT_GT(offset.error, 0.0);
+  EXPECT_LT(offset.error, 0.1);
 }
 
 TEST(BlindDiagnosis, NullCaseNamesNoMechanism) {
   GeneratedTruth hidden;
   const DiagnosisResult r = blind_case("null", {}, hidden);
   EXPECT_EQ(r.best, "baseline");
+  // Three 0.4 s runs leave few face contacts: where no dRa interval is compared, the roughness-only
+  // mechanisms are listed as untested, not ranked behind the baseline as if the data had spoken
+  // against them; where one is, they are ranked.
+  const auto compared = std::count_if(r.before.differences.begin(), r.before.differences.end(),
+                                      [](const Difference& d) { return d.real.part == "roughness"; });
+  std::cout << "null case: " << compared << " dRa intervals compared; " << ranking_summary(r) << '\n';
+  for (const std::string m : {"fluid_abrasion", "sliding_work"}) {
+    const bool listed = std::find(r.untested.begin(), r.untested.end(), m) != r.untested.end();
+    const bool ranked = std::any_of(r.ranking.begin(), r.ranking.end(), [&](const Fit& f) { return f.label == m; });
+    EXPECT_EQ(listed, compared == 0) << m;
+    EXPECT_NE(listed, ranked) << m;
+  }
+  EXPECT_EQ(std::find(r.untested.begin(), r.untested.end(), "hertz"), r.untested.end());
 }

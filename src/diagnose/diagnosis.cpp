@@ -59,13 +59,21 @@ std::vector<std::string> uncompared_findings(const std::vector<Observable>& real
   return out;
 }
 
-std::string values_of(const Fit& f) {
+// "name = value +- error", and where the fit ended at an end of its range, which end: the value
+// is then a limit the range imposed, which a reader must not take for a measurement.
+std::string describe(const FittedValue& v) {
   std::ostringstream s;
   s.precision(4);
-  for (std::size_t i = 0; i < f.values.size(); ++i)
-    s << (i ? ", " : "") << f.values[i].name << " = " << f.values[i].value
-      << (f.values[i].error > 0 ? " +- " : "") << (f.values[i].error > 0 ? std::to_string(f.values[i].error).substr(0, 6) : "");
+  s << v.name << " = " << v.value;
+  if (v.error > 0) s << " +- " << v.error;
+  if (!v.at_end.empty()) s << " (at the " << v.at_end << " end of the range searched, " << v.lo << " to " << v.hi << ")";
   return s.str();
+}
+
+std::string values_of(const Fit& f) {
+  std::string s;
+  for (const FittedValue& v : f.values) s += (s.empty() ? "" : ", ") + describe(v);
+  return s;
 }
 
 }  // namespace
@@ -88,6 +96,13 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
     return r;
   }
   r.ranking = diagnoser.rank(config.mechanisms);
+  for (const Mechanism* m : diagnoser.untested()) r.untested.push_back(m->name);
+  if (!r.untested.empty()) {
+    std::string list;
+    for (const auto& u : r.untested) list += (list.empty() ? "" : ", ") + u;
+    r.findings.push_back("Not ranked: " + list + ". They act only on a part of the data (forces or the dRa profile) "
+                         "with no observable compared, so these data can neither show nor rule them out.");
+  }
   const Fit* baseline = nullptr;
   for (const Fit& f : r.ranking) {
     if (f.label == "baseline") baseline = &f;
@@ -151,6 +166,8 @@ void write_report(const DiagnosisResult& r, const std::string& dir) {
   json << "{\n  \"best\": " << quote(r.best) << ",\n  \"evaluations\": " << r.evaluations
        << ",\n  \"chi2_before\": " << r.before.chi2 << ",\n  \"chi2_after\": " << r.after.chi2 << ",\n  \"equally_good\": [";
   for (std::size_t i = 0; i < r.equally_good.size(); ++i) json << (i ? ", " : "") << quote(r.equally_good[i]);
+  json << "],\n  \"untested\": [";
+  for (std::size_t i = 0; i < r.untested.size(); ++i) json << (i ? ", " : "") << quote(r.untested[i]);
   json << "],\n  \"findings\": [";
   for (std::size_t i = 0; i < r.findings.size(); ++i) json << (i ? ",\n    " : "\n    ") << quote(r.findings[i]);
   json << "],\n  \"observables\": [";
@@ -174,7 +191,8 @@ void write_report(const DiagnosisResult& r, const std::string& dir) {
          << ", \"bic\": " << f.bic << ", \"chi2\": " << f.chi2 << ", \"parameters\": " << f.parameters << ", \"values\": [";
     for (std::size_t k = 0; k < f.values.size(); ++k)
       json << (k ? ", " : "") << "{\"name\": " << quote(f.values[k].name) << ", \"unit\": " << quote(f.values[k].unit)
-           << ", \"value\": " << f.values[k].value << ", \"error\": " << f.values[k].error << "}";
+           << ", \"value\": " << f.values[k].value << ", \"error\": " << f.values[k].error
+           << ", \"at_end\": " << quote(f.values[k].at_end) << "}";
     json << "]}";
   }
   json << "]\n}\n";
@@ -185,8 +203,7 @@ void write_report(const DiagnosisResult& r, const std::string& dir) {
   md << "\n## Candidates (best first)\n\n| candidate | delta BIC | chi^2 | k | fitted |\n|---|---|---|---|---|\n";
   for (const Fit& f : r.ranking) {
     md << "| " << f.label << " | " << f.delta_bic << " | " << f.chi2 << " | " << f.parameters << " | ";
-    for (const FittedValue& v : f.values) md << v.name << " = " << v.value << (v.error > 0 ? " +- " + std::to_string(v.error).substr(0, 6) : "") << "; ";
-    md << "|\n";
+    md << values_of(f) << " |\n";
   }
   md << "\n## Observables (z = (recorded - simulated) / uncertainty)\n\n| setting | observable | recorded | baseline | z before | best | z after |\n|---|---|---|---|---|---|---|\n";
   for (const Difference& b : r.before.differences) {

@@ -70,6 +70,13 @@ double parabolic(const std::function<double(double)>& f, double x0, double step,
   return xs[i];
 }
 
+// Which end of [lo, hi] x lies within `tolerance` of, if any.
+std::string end_of_range(double x, double lo, double hi, double tolerance) {
+  if (x <= lo + tolerance) return "lower";
+  if (x >= hi - tolerance) return "upper";
+  return "";
+}
+
 }  // namespace
 
 Diagnoser::Diagnoser(const ForwardModel& model, std::vector<Observable> real, RankSettings settings, std::uint64_t seed,
@@ -135,8 +142,14 @@ double Diagnoser::fit_ordinary(ModelParameters& p, bool force, bool roughness, S
 }
 
 int Diagnoser::ordinary_values(const ModelParameters& p, std::vector<FittedValue>& values) const {
-  if (force_compared_) values.push_back({"stiffness_scale", "-", p.stiffness_scale, 0});
-  if (roughness_compared_) values.push_back({"coefficient_scale", "-", p.coefficient_scale, 0});
+  // The parabolic search clamps to its range, so an optimum beyond it lands on the end itself.
+  const auto ordinary = [&](const char* name, double x, double lo, double hi) {
+    values.push_back({name, "-", x, 0, lo, hi, end_of_range(x, lo, hi, 1e-3 * (hi - lo))});
+  };
+  if (force_compared_)
+    ordinary("stiffness_scale", p.stiffness_scale, settings_.stiffness_scale_lo, settings_.stiffness_scale_hi);
+  if (roughness_compared_)
+    ordinary("coefficient_scale", p.coefficient_scale, settings_.coefficient_scale_lo, settings_.coefficient_scale_hi);
   return (force_compared_ ? 1 : 0) + (roughness_compared_ ? 1 : 0);
 }
 
@@ -228,7 +241,8 @@ Fit Diagnoser::fit(const std::vector<const Mechanism*>& mechanisms) {
     }
     const double curvature = (cs[0] - 2.0 * cs[1] + cs[2]) / (h * h);
     const double error = curvature > 0 ? std::sqrt(2.0 / curvature) : (q->hi - q->lo);
-    f.values.push_back({q->name, q->unit, x0, std::min(error, q->hi - q->lo)});
+    // Within a step of an end, the golden-section search was pressing against the range.
+    f.values.push_back({q->name, q->unit, x0, std::min(error, q->hi - q->lo), q->lo, q->hi, end_of_range(x0, q->lo, q->hi, h)});
   }
   f.parameters = ordinary_values(p, f.values) + static_cast<int>(params.size());
   f.bic = f.chi2 + f.parameters * std::log(std::max(1, n_));
@@ -242,7 +256,13 @@ Fit Diagnoser::fit(const std::vector<const Mechanism*>& mechanisms) {
 std::vector<Fit> Diagnoser::rank(const std::vector<Mechanism>& library) {
   std::vector<Fit> fits{fit_baseline()};
   std::vector<Fit> singles;
-  for (const Mechanism& m : library) singles.push_back(fit({&m}));
+  untested_.clear();
+  for (const Mechanism& m : library) {
+    // Fitted where nothing compared can change, it would only pay ln n per parameter.
+    const bool acts = (m.changes_forces && force_compared_) || (m.changes_roughness && roughness_compared_);
+    if (acts) singles.push_back(fit({&m}));
+    else untested_.push_back(&m);
+  }
   std::sort(singles.begin(), singles.end(), [](const Fit& a, const Fit& b) { return a.bic < b.bic; });
   // Pairs only when the best single leaves more than noise: chi^2 above n + 3 sqrt(2 n).
   const bool residual = !singles.empty() && singles.front().chi2 > n_ + 3.0 * std::sqrt(2.0 * n_);

@@ -21,6 +21,7 @@ struct DiagnosisResult {
   std::vector<Fit> ranking;        // best first
   std::string best;                // label of the chosen candidate ("baseline": nothing is missing)
   std::vector<std::string> equally_good;  // other candidates within tie_bic of the best
+  std::vector<std::string> untested;      // mechanisms acting only where nothing could be compared
   std::vector<std::string> findings;      // sentences for the person reading the report
   int evaluations = 0;             // forward-model runs
 };

@@ -36,7 +36,11 @@ struct RankSettings {
 
 struct FittedValue {
   std::string name, unit;
-  double value = 0, error = 0;     // error: from the curvature of chi^2 (delta chi^2 = 1)
+  double value = 0, error = 0;     // error: from the curvature of chi^2 (delta chi^2 = 1), at most hi - lo
+  double lo = 0, hi = 0;           // the range searched
+  // "lower" or "upper" when the fit ended at that end of the range: the data may ask for a value
+  // beyond it, so the value is a limit, not an estimate, and the error is one-sided.
+  std::string at_end;
 };
 
 struct Fit {
@@ -63,8 +67,11 @@ class Diagnoser {
 
   Fit fit_baseline();
   Fit fit(const std::vector<const Mechanism*>& mechanisms);
-  // Baseline, every single mechanism, pairs of the best; sorted by BIC (best first).
+  // Baseline, every single mechanism, pairs of the best; sorted by BIC (best first). A mechanism
+  // that acts only on parts with no compared observable is not fitted: see untested().
   std::vector<Fit> rank(const std::vector<Mechanism>& library);
+  // The mechanisms rank() left out: the data can neither show nor rule them out.
+  const std::vector<const Mechanism*>& untested() const { return untested_; }
 
   // The simulated observables of a fit (with the uncertainty replicates).
   std::vector<Observable> simulated(const ModelParameters& p) const;
@@ -89,6 +96,7 @@ class Diagnoser {
   // part without any has no ordinary parameter to fit (its value would be wherever the search
   // stopped) and none to count in the BIC.
   bool force_compared_ = false, roughness_compared_ = false;
+  std::vector<const Mechanism*> untested_;
   int evaluations_ = 0;
   bool have_baseline_ = false;
   Fit baseline_;
