@@ -149,7 +149,8 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
   std::ostringstream fit;
   fit.precision(4);
   fit << "Fit: chi^2 " << r.before.chi2 << " before (baseline as configured), " << r.after.chi2 << " after ("
-      << chosen.label << "), over " << r.real.size() << " observables.";
+      << chosen.label << "), over the " << r.before.differences.size() << " observables compared (of "
+      << r.real.size() << " recorded).";
   r.findings.push_back(fit.str());
   return r;
 }
