@@ -356,7 +356,9 @@ std::vector<SettingRuns> runs(const ReducedCase& c, unsigned long first_seed, in
 }
 
 // Generates recordings from `truth` and diagnoses them blind; returns the diagnosis.
-DiagnosisResult blind_case(const std::string& name, const TruthSpec& truth, GeneratedTruth& hidden) {
+// `tool_min_face_contacts` >= 0 replaces the tool's replay.min_face_contacts.
+DiagnosisResult blind_case(const std::string& name, const TruthSpec& truth, GeneratedTruth& hidden,
+                           double tool_min_face_contacts = -1) {
   ReducedCase& c = reduced();
   auto truth_runs = runs(c, c.config.generator.population_seed, c.config.generator.population_runs);
   for (auto& setting : truth_runs) setting = {merge_runs(setting)};
@@ -367,9 +369,11 @@ DiagnosisResult blind_case(const std::string& name, const TruthSpec& truth, Gene
   hidden = generate_recordings(truth_model, c.config, c.settings, truth, c.sensor, dir.string(), 7);
   // The tool sees the recordings and the baseline, nothing else.
   const Recordings rec = read_recordings((dir / "recordings.yaml").string());
+  DiagnoseConfig tool_config = c.config;
+  if (tool_min_face_contacts >= 0) tool_config.forward.analysis.min_face_contacts = tool_min_face_contacts;
   const ForwardModel tool(runs(c, c.config.population_seed, c.config.population_runs), plans_of(rec), c.sensor,
-                          c.predictor, c.config.forward);
-  return diagnose(tool, load_recordings(rec, c.sensor), c.config, 1);
+                          c.predictor, tool_config.forward);
+  return diagnose(tool, load_recordings(rec, c.sensor), tool_config, 1);
 }
 
 // The candidates as ranked, for a failure message: which one came first, and by how much.
@@ -447,4 +451,20 @@ TEST(BlindDiagnosis, NullCaseNamesNoMechanism) {
     EXPECT_NE(listed, ranked) << m;
   }
   EXPECT_EQ(std::find(r.untested.begin(), r.untested.end(), "hertz"), r.untested.end());
+}
+
+// With no dRa interval compared (every interval needs more face contacts than any run gives), the
+// roughness-only mechanisms can be neither shown nor ruled out: listed as untested, not fitted.
+TEST(BlindDiagnosis, MechanismsActingOnlyOnAnUncomparedPartAreListedNotRanked) {
+  GeneratedTruth hidden;
+  const DiagnosisResult r = blind_case("null_uncompared", {}, hidden, 1e9);
+  EXPECT_TRUE(std::none_of(r.before.differences.begin(), r.before.differences.end(),
+                           [](const Difference& d) { return d.real.part == "roughness"; }));
+  EXPECT_EQ(r.untested, (std::vector<std::string>{"fluid_abrasion", "sliding_work"}));
+  for (const Fit& f : r.ranking) {
+    EXPECT_EQ(f.label.find("fluid_abrasion"), std::string::npos) << f.label;
+    EXPECT_EQ(f.label.find("sliding_work"), std::string::npos) << f.label;
+    for (const FittedValue& v : f.values) EXPECT_NE(v.name, "coefficient_scale") << f.label;
+  }
+  EXPECT_TRUE(std::any_of(r.ranking.begin(), r.ranking.end(), [](const Fit& f) { return f.label == "hertz"; }));
 }

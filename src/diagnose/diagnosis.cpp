@@ -70,10 +70,16 @@ std::string describe(const FittedValue& v) {
   return s.str();
 }
 
-std::string values_of(const Fit& f) {
+std::string joined(const std::vector<std::string>& items) {
   std::string s;
-  for (const FittedValue& v : f.values) s += (s.empty() ? "" : ", ") + describe(v);
+  for (const std::string& i : items) s += (s.empty() ? "" : ", ") + i;
   return s;
+}
+
+std::string values_of(const Fit& f) {
+  std::vector<std::string> values;
+  for (const FittedValue& v : f.values) values.push_back(describe(v));
+  return joined(values);
 }
 
 }  // namespace
@@ -97,12 +103,9 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
   }
   r.ranking = diagnoser.rank(config.mechanisms);
   for (const Mechanism* m : diagnoser.untested()) r.untested.push_back(m->name);
-  if (!r.untested.empty()) {
-    std::string list;
-    for (const auto& u : r.untested) list += (list.empty() ? "" : ", ") + u;
-    r.findings.push_back("Not ranked: " + list + ". They act only on a part of the data (forces or the dRa profile) "
+  if (!r.untested.empty())
+    r.findings.push_back("Not ranked: " + joined(r.untested) + ". They act only on a part of the data (forces or the dRa profile) "
                          "with no observable compared, so these data can neither show nor rule them out.");
-  }
   const Fit* baseline = nullptr;
   for (const Fit& f : r.ranking) {
     if (f.label == "baseline") baseline = &f;
@@ -135,12 +138,9 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
   for (const Fit& f : r.ranking)
     if (&f != &chosen && f.label != "baseline" && std::abs(f.bic - chosen.bic) <= config.rank.tie_bic && evidence)
       r.equally_good.push_back(f.label);
-  if (!r.equally_good.empty()) {
-    std::string list;
-    for (const auto& l : r.equally_good) list += (list.empty() ? "" : ", ") + l;
+  if (!r.equally_good.empty())
     r.findings.push_back("Equally good (within " + std::to_string(config.rank.tie_bic).substr(0, 4) +
-                         " in BIC): " + list + "; the data do not tell them apart.");
-  }
+                         " in BIC): " + joined(r.equally_good) + "; the data do not tell them apart.");
   if (r.after.significant > 0) {
     r.findings.push_back(std::to_string(r.after.significant) + " difference(s) remain after the fit: the library lacks what explains them:");
     for (const Difference& d : r.after.differences)
@@ -164,12 +164,15 @@ void write_report(const DiagnosisResult& r, const std::string& dir) {
     for (char c : t) o += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
     return o + "\"";
   };
+  auto quoted = [&](const std::vector<std::string>& items) {
+    std::vector<std::string> q;
+    for (const std::string& i : items) q.push_back(quote(i));
+    return joined(q);
+  };
   json << "{\n  \"best\": " << quote(r.best) << ",\n  \"evaluations\": " << r.evaluations
-       << ",\n  \"chi2_before\": " << r.before.chi2 << ",\n  \"chi2_after\": " << r.after.chi2 << ",\n  \"equally_good\": [";
-  for (std::size_t i = 0; i < r.equally_good.size(); ++i) json << (i ? ", " : "") << quote(r.equally_good[i]);
-  json << "],\n  \"untested\": [";
-  for (std::size_t i = 0; i < r.untested.size(); ++i) json << (i ? ", " : "") << quote(r.untested[i]);
-  json << "],\n  \"findings\": [";
+       << ",\n  \"chi2_before\": " << r.before.chi2 << ",\n  \"chi2_after\": " << r.after.chi2
+       << ",\n  \"equally_good\": [" << quoted(r.equally_good) << "],\n  \"untested\": [" << quoted(r.untested)
+       << "],\n  \"findings\": [";
   for (std::size_t i = 0; i < r.findings.size(); ++i) json << (i ? ",\n    " : "\n    ") << quote(r.findings[i]);
   json << "],\n  \"observables\": [";
   for (std::size_t i = 0; i < r.before.differences.size(); ++i) {
