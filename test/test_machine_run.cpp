@@ -7,7 +7,10 @@
 #include <fstream>
 #include <map>
 
+#include "virtual_finishing/dem/media_config.hpp"
+#include "virtual_finishing/dem/yaml_reader.hpp"
 #include "virtual_finishing/experiments/experiment.hpp"
+#include "virtual_finishing/experiments/machine_setup.hpp"
 
 namespace fs = std::filesystem;
 using vf::experiments::ExperimentResult;
@@ -73,6 +76,64 @@ TEST(MachineRun, FillIsSavedReusedAndTheWorkpieceIsHitInTheBulk) {
   fs::remove_all(dir);
 }
 
+// A saved fill is reused only for the same physics: each input that shapes the settled bed
+// changes its key, while the thread count and what follows the fill (disc speed, run length)
+// do not. A stiffer contact or a longer settling used to reuse the bed poured for another.
+TEST(MachineRun, FillKeyChangesWithEveryInputThatShapesTheBed) {
+  using namespace vf::dem;
+  using vf::experiments::fill_cache_key;
+  const fs::path dir = fs::temp_directory_path() / ("vf_fill_key_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string cfg = write_config(dir, "key.yaml", "  media: RS 07/15 ZS\n  media_mass: 2.0\n");
+  const MaterialTable materials = load_materials(kRoot + "/config/materials.yaml");
+  const Settings settings = load_settings(kRoot + "/config/dem.yaml");
+  auto setup_with = [&](const std::vector<std::string>& set) {
+    return vf::experiments::parse_machine_setup(YamlReader::open(cfg, set).child("machine"));
+  };
+  const auto setup = setup_with({});
+  const MediaType media = load_media_type(setup.media_file, setup.media);
+  const int mat = materials.id(media.material);
+  const std::string base = fill_cache_key(setup, media.shape, mat, materials, settings, 1000);
+  EXPECT_EQ(base, fill_cache_key(setup, media.shape, mat, materials, settings, 1000));
+
+  // Not the bed's business.
+  Settings threads = settings;
+  threads.threads = 1;
+  EXPECT_EQ(base, fill_cache_key(setup, media.shape, mat, materials, threads, 1000));
+  EXPECT_EQ(base, fill_cache_key(setup_with({"machine.disc_speed_rpm=160", "machine.duration=5"}), media.shape, mat,
+                                 materials, settings, 1000));
+
+  // The bed's business.
+  Settings stiffer = settings;
+  stiffer.stiffness_factor *= 10;
+  EXPECT_NE(base, fill_cache_key(setup, media.shape, mat, materials, stiffer, 1000));
+  EXPECT_NE(base, fill_cache_key(setup_with({"machine.settle_time=0.6"}), media.shape, mat, materials, settings, 1000));
+  EXPECT_NE(base, fill_cache_key(setup_with({"machine.seed=2"}), media.shape, mat, materials, settings, 1000));
+  EXPECT_NE(base, fill_cache_key(setup, media.shape, mat, materials, settings, 1001));
+  MediaShapeParams finer = media.shape.params;
+  finer.clump.sphere_count += 2;
+  EXPECT_NE(base, fill_cache_key(setup, make_media_shape(finer), mat, materials, settings, 1000));
+  MaterialTable slippery = materials;
+  PairParams pair = materials.pair(mat, mat);
+  pair.friction *= 0.5;
+  slippery.set_pair(mat, mat, pair);
+  EXPECT_NE(base, fill_cache_key(setup, media.shape, mat, slippery, settings, 1000));
+  // A regenerated bowl of the same triangle count has the same file name and size.
+  const fs::path meshes = dir / "meshes";
+  fs::copy(kRoot + "/meshes", meshes);
+  {
+    std::fstream bowl(meshes / fs::path(setup.bowl.mesh_file).filename(), std::ios::in | std::ios::out | std::ios::binary);
+    bowl.seekg(84 + 12);  // the first triangle's first vertex
+    const char byte = static_cast<char>(bowl.get());
+    bowl.seekp(84 + 12);
+    bowl.put(static_cast<char>(byte ^ 1));
+  }
+  const auto moved = setup_with({"machine.meshes_dir=" + meshes.string()});
+  EXPECT_EQ(fs::file_size(moved.bowl.mesh_file), fs::file_size(setup.bowl.mesh_file));
+  EXPECT_NE(base, fill_cache_key(moved, media.shape, mat, materials, settings, 1000));
+  fs::remove_all(dir);
+}
+
 // Released five layers at a time, a fill of five layers is in the bowl in well under half the
 // simulated time of one layer at a time, without deep overlaps although each layer falls
 // further, and settles into a bed as dense within 3 % (mean height of the media; seen 2 %
@@ -99,7 +160,7 @@ TEST(MachineRun, BadPourSettingsAreRefusedByName) {
   const fs::path dir = fs::temp_directory_path() / ("vf_pour_bad_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const std::string fill = "  media: RS 11 G\n  media_mass: 2.0\n";
-  for (const std::string& bad : {"  pour_layers: 2.5\n", "  pour_layers: 0\n", "  profile_bins: 7.5\n"}) {
+  for (const std::string bad : {"  pour_layers: 2.5\n", "  pour_layers: 0\n", "  profile_bins: 7.5\n"}) {
     const std::string cfg = write_config(dir, "bad.yaml", fill + bad);
     try {
       vf::experiments::run_experiment(cfg, (dir / "out").string());

@@ -1,7 +1,8 @@
 # Finishing run: 30 kg of one media type, disc at n_d, workpiece A (or B) dropped in; the
 # roughness predictor maps I_c and dRa on its measured face (launch/finishing.launch).
 # Long: a 30 kg fill takes several minutes on 2 cores the first time; it is saved under
-# fill_cache and reused by every later run with the same media, mass, meshes and seed.
+# fill_cache and reused by every later run with the same media, mass, meshes, seed and physics
+# of the pour (clump, materials, f_k, timestep, settling: fill_cache_key in machine_setup.hpp).
 experiment: machine
 materials: ../materials.yaml
 dem: ../dem.yaml

@@ -98,7 +98,7 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   sim.set_logger(in.log);
   add_wall(sim, setup.bowl);
   const int disc = add_wall(sim, setup.disc);
-  const std::string fill_key = fill_cache_key(setup, media.name, count);
+  const std::string fill_key = fill_cache_key(setup, media.shape, media_mat, in.materials, in.settings, count);
   const std::string fill_file = setup.fill_cache.empty() ? "" : setup.fill_cache + "/" + fill_file_name(fill_key);
 
   RunLayout layout;

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "virtual_finishing/dem/config_error.hpp"
@@ -79,12 +80,67 @@ MachineSetup parse_machine_setup(const YamlReader& p) {
   return s;
 }
 
-std::string fill_cache_key(const MachineSetup& s, const std::string& media, long count) {
+namespace {
+
+// FNV-1a, 64 bit: the same text gives the same fingerprint on every machine and in every run.
+std::uint64_t fnv1a(const std::string& text, std::uint64_t h = 14695981039346656037ull) {
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+std::uint64_t file_fingerprint(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path + ": cannot read the mesh");
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return fnv1a(bytes.str());
+}
+
+}  // namespace
+
+std::string fill_cache_key(const MachineSetup& s, const MediaShape& shape, int media_material,
+                           const MaterialTable& materials, const Settings& settings, long count) {
+  std::ostringstream physics;
+  physics.precision(17);
+  auto vec = [&](const Vec3& v) { physics << v.x() << ' ' << v.y() << ' ' << v.z() << ' '; };
+  physics << "clump ";
+  for (const SphereSpec& c : shape.spheres) {
+    vec(c.offset);
+    physics << c.radius << ' ';
+  }
+  physics << "volume " << shape.mass.volume << " moments ";
+  vec(shape.mass.principal_moments);
+  const Material& m = materials.material(media_material);
+  physics << "material " << m.density << ' ' << m.youngs_modulus << ' ' << m.poisson_ratio << ' ';
+  auto pair = [&](const std::string& name, int other) {
+    const Material& o = materials.material(other);
+    const PairParams& p = materials.pair(media_material, other);
+    physics << name << ' ' << o.youngs_modulus << ' ' << o.poisson_ratio << ' ' << p.friction << ' ' << p.restitution
+            << ' ' << p.stiffness << ' ' << p.rolling_friction << ' ';
+  };
+  pair("media", media_material);
+  pair("bowl", materials.id(s.bowl.material));
+  pair("disc", materials.id(s.disc.material));
+  physics << "engine " << settings.stiffness_factor << ' ' << settings.timestep << ' ' << settings.timestep_fraction
+          << ' ' << settings.mesh_merge_angle_deg << ' ';
+  vec(settings.gravity);
+  physics << "fluid " << settings.fluid.density << ' ' << settings.fluid.viscosity << ' ' << settings.fluid.level << ' '
+          << settings.fluid.wet_friction << ' ';
+  physics << "pour " << s.settle_time << ' ' << s.layer_clearance << ' ' << s.bowl_radius << ' ' << s.wall_height << ' ';
+  for (const WallConfig* w : {&s.bowl, &s.disc}) {
+    physics << "mesh " << w->transform.scale << ' ' << w->transform.flip_normals << ' ';
+    vec(w->transform.translation);
+  }
+  std::uint64_t h = fnv1a(physics.str());
+  h = fnv1a(std::to_string(file_fingerprint(s.bowl.mesh_file)) + " " + std::to_string(file_fingerprint(s.disc.mesh_file)), h);
+
   std::ostringstream k;
-  k << media << " x" << count << " in " << std::filesystem::path(s.bowl.mesh_file).filename().string() << "+"
-    << std::filesystem::path(s.disc.mesh_file).filename().string() << " (" << std::filesystem::file_size(s.bowl.mesh_file)
-    << "+" << std::filesystem::file_size(s.disc.mesh_file) << " bytes) seed " << s.seed;
+  k << shape.params.name << " x" << count << " in " << std::filesystem::path(s.bowl.mesh_file).filename().string() << "+"
+    << std::filesystem::path(s.disc.mesh_file).filename().string() << " seed " << s.seed;
   if (s.pour_layers != 1) k << " poured " << s.pour_layers << " layers at a time";
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  k << " physics " << hex;
   return k.str();
 }
 

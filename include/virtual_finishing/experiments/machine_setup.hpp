@@ -4,8 +4,10 @@
 #include <string>
 #include <vector>
 
+#include "virtual_finishing/dem/materials.hpp"
 #include "virtual_finishing/dem/media_shape.hpp"
 #include "virtual_finishing/dem/scene.hpp"
+#include "virtual_finishing/dem/settings.hpp"
 #include "virtual_finishing/experiments/experiment.hpp"
 
 namespace vf::experiments {
@@ -41,8 +43,14 @@ struct MachineSetup {
 
 MachineSetup parse_machine_setup(const dem::YamlReader& params);
 
-// What a settled fill belongs to (media, count, machine meshes and their sizes), and its file name.
-std::string fill_cache_key(const MachineSetup& s, const std::string& media, long count);
+// What a settled fill belongs to, and its file name. The key names the media, the count, the
+// machine's meshes, the seed and the pour, and ends in a fingerprint of everything else that
+// shapes the bed: the clump, the materials of the pairs it touches, the engine's physics (f_k,
+// timestep, gravity, fluid), the settling time, the pour's clearance and the meshes' bytes. A
+// fill is reused only where all of them are the same; the thread count and what happens after
+// the fill (disc speed, workpieces, duration) are not in it.
+std::string fill_cache_key(const MachineSetup& s, const dem::MediaShape& shape, int media_material,
+                           const dem::MaterialTable& materials, const dem::Settings& settings, long count);
 std::string fill_file_name(const std::string& key);
 
 // Pours `count` media bodies in layers (random orientations, from a seed), `pour_layers` at a
