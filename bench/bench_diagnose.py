@@ -117,7 +117,7 @@ def main():
         report = json.load(open(os.path.join(d, "diagnosis", "report.json")))
         expected = "+".join(sorted(n for n, _ in truth)) or "baseline"
         best = "+".join(sorted(x.strip() for x in report["best"].split("+")))
-        errors = []
+        errors, pulls = [], []
         for name, value in truth:
             for cand in report["ranking"]:
                 if cand["label"] == report["best"]:
@@ -130,12 +130,20 @@ def main():
                             ref = value - 1 if name == "hertz" else value
                             got = v["value"] - 1 if name == "hertz" else v["value"]
                             errors.append(abs(got - ref) / abs(ref))
+                            # distance from the truth in its reported errors: the recordings' alone,
+                            # and combined with the spread over the DEM runs (dem_error)
+                            fit_err = v["error"]
+                            both = math.hypot(fit_err, v.get("dem_error") or 0.0)
+                            pulls.append((abs(v["value"] - value) / fit_err if fit_err > 0 else float("inf"),
+                                          abs(v["value"] - value) / both if both > 0 else float("inf")))
         n_obs = len(report["observables"])
         truth_text = open(os.path.join(d, "truth.yaml")).read()
         concealed = "concealed: true" in truth_text
         signal = float(truth_text.split("signal_chi2:")[1].split("#")[0])
         rows.append({"case": label, "seed": seed, "expected": expected, "best": best, "right": best == expected,
-                     "param_error": max(errors) if errors else None, "chi2_before": report["chi2_before"],
+                     "param_error": max(errors) if errors else None,
+                     "pull": [max(p[0] for p in pulls), max(p[1] for p in pulls)] if pulls else None,
+                     "chi2_before": report["chi2_before"],
                      "chi2_after": report["chi2_after"], "n": n_obs, "concealed": concealed, "signal_chi2": signal,
                      # a perfect simulation would need this much to name one mechanism (BIC, k + 1)
                      "resolvable": signal >= evidence + math.log(n_obs)})
@@ -161,6 +169,12 @@ def main():
     print("parameter within 25 %%: %d of %d correctly ranked (median error %.0f %%)"
           % (sum(r["param_error"] <= 0.25 for r in within), len(within),
              100 * sorted(r["param_error"] for r in within)[len(within) // 2] if within else float("nan")))
+    pulled = [r for r in within if r["pull"] is not None]
+    print("truth within 2 reported errors: %d of %d with the spread over the DEM runs, %d of %d with the "
+          "recordings' error alone (median distance %.1f and %.1f errors)"
+          % (sum(r["pull"][1] <= 2 for r in pulled), len(pulled), sum(r["pull"][0] <= 2 for r in pulled), len(pulled),
+             sorted(r["pull"][1] for r in pulled)[len(pulled) // 2] if pulled else float("nan"),
+             sorted(r["pull"][0] for r in pulled)[len(pulled) // 2] if pulled else float("nan")))
     print("fit (chi^2 / n): before %.2f, after %.2f (mechanism cases, medians); within the noise is ~1"
           % (sorted(r["chi2_before"] / r["n"] for r in mech)[len(mech) // 2] if mech else float("nan"),
              sorted(r["chi2_after"] / r["n"] for r in mech)[len(mech) // 2] if mech else float("nan")))

@@ -51,6 +51,9 @@ diagnose:
                                    #   (10: "very strong" on the Kass-Raftery scale)
     tie_bic: 2.0                   # -, >= 0: candidates within this of the best are equally good
     pair_top: 3                    # -, whole number: pairs are tried among this many best singles
+    dem_spread: true               # true / false: the chosen candidate's values also get their spread
+                                   #   over the DEM realisation, a jackknife that fits it again with
+                                   #   each DEM run left out (population.runs more fits; needs runs >= 3)
   locate:
     alpha: 0.05                    # -, (0, 0.5]: family-wise significance (Holm correction)
     simulation_variance_factor: 2.0  # -, [1, 100]: the simulation's variance (from its DEM runs) is

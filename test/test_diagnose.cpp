@@ -432,6 +432,14 @@ TEST(BlindDiagnosis, ConcealedZeroOffsetOfTheInstrumentIsFound) {
   EXPECT_EQ(offset.at_end, "") << "the offset was reported at the " << offset.at_end << " end of its range";
   EXPECT_GT(offset.error, 0.0);
   EXPECT_LT(offset.error, 0.1);
+  // The error from the recordings' noise alone missed the truth by up to 3.5 of itself on other
+  // DEM seeds; with the spread over the DEM runs (a jackknife over the three) the truth lies
+  // within three combined errors.
+  std::cout << "zero offset: " << offset.value << " +- " << offset.error << " (recordings) +- " << offset.dem_error
+            << " (DEM runs)\n";
+  EXPECT_GT(offset.dem_error, 0.0);
+  EXPECT_LT(offset.dem_error, 0.1);
+  EXPECT_LT(std::abs(offset.value + 0.15), 3.0 * std::hypot(offset.error, offset.dem_error));
 }
 
 TEST(BlindDiagnosis, NullCaseNamesNoMechanism) {
@@ -451,6 +459,9 @@ TEST(BlindDiagnosis, NullCaseNamesNoMechanism) {
     EXPECT_NE(listed, ranked) << m;
   }
   EXPECT_EQ(std::find(r.untested.begin(), r.untested.end(), "hertz"), r.untested.end());
+  // Nothing named: the baseline's ordinary parameters are the answer, with their spread over the
+  // DEM runs (they have no curvature error).
+  EXPECT_GT(fitted(r, "stiffness_scale").dem_error, 0.0);
 }
 
 // With no dRa interval compared (every interval needs more face contacts than any run gives), the

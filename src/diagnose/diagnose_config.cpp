@@ -62,7 +62,7 @@ DiagnoseConfig load_diagnose_config(const std::string& path, const std::vector<s
 
   const dem::YamlReader rk = d.child("rank");
   rk.only_keys({"grid_points", "refine_steps", "nuisance_steps", "stiffness_scale", "coefficient_scale", "fit_replicates",
-                "uncertainty_replicates", "evidence_bic", "tie_bic", "pair_top"});
+                "uncertainty_replicates", "evidence_bic", "tie_bic", "pair_top", "dem_spread"});
   c.rank.grid_points = whole(rk, "grid_points", 3, 100);
   c.rank.refine_steps = whole(rk, "refine_steps", 0, 100);
   c.rank.nuisance_steps = whole(rk, "nuisance_steps", 3, 100);
@@ -78,6 +78,8 @@ DiagnoseConfig load_diagnose_config(const std::string& path, const std::vector<s
   c.rank.evidence_bic = range(rk, "evidence_bic", 0, 1e6);
   c.rank.tie_bic = range(rk, "tie_bic", 0, 1e6);
   c.rank.pair_top = whole(rk, "pair_top", 0, 100);
+  if (!rk.has("dem_spread")) rk.fail("dem_spread", "is required (true or false)");
+  c.dem_spread = rk.flag("dem_spread", true);
   // Replicate r comes from DEM run r mod runs: every run must weigh the same.
   if (c.rank.fit_replicates % c.population_runs != 0)
     rk.fail("fit_replicates", "= " + std::to_string(c.rank.fit_replicates) + ": must be a multiple of population.runs = " +

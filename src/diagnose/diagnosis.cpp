@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "virtual_finishing/dem/config_error.hpp"
+#include "virtual_finishing/diagnose/dem_spread.hpp"
 
 namespace vf::diagnose {
 
@@ -66,6 +67,7 @@ std::string describe(const FittedValue& v) {
   s.precision(4);
   s << v.name << " = " << v.value;
   if (v.error > 0) s << " +- " << v.error;
+  if (v.dem_error >= 0) s << (v.error > 0 ? " (recordings) +- " : " +- ") << v.dem_error << " (DEM runs)";
   if (!v.at_end.empty()) s << " (at the " << v.at_end << " end of the range searched, " << v.lo << " to " << v.hi << ")";
   return s.str();
 }
@@ -91,7 +93,7 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
     auto o = observables(d, model.settings().analysis);
     r.real.insert(r.real.end(), o.begin(), o.end());
   }
-  Diagnoser diagnoser(model, r.real, config.rank, seed, std::move(log));
+  Diagnoser diagnoser(model, r.real, config.rank, seed, log);
   r.before = compare(r.real, diagnoser.simulated(model.baseline()), diagnoser.variance(), config.alpha);
   r.findings = located_findings(r.before, config.alpha);
   for (const std::string& f : uncompared_findings(r.real, r.before, model.settings().analysis.min_face_contacts))
@@ -117,7 +119,8 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
   for (const Fit& f : r.ranking)
     if (f.mechanisms.size() < top->mechanisms.size() && f.bic < top->bic + config.rank.evidence_bic) top = &f;
   const bool evidence = top->label != "baseline" && top->delta_bic >= config.rank.evidence_bic;
-  const Fit& chosen = evidence ? *top : *baseline;
+  Fit& chosen = r.ranking[(evidence ? top : baseline) - r.ranking.data()];
+  if (config.dem_spread) add_dem_spread(chosen, model, r.real, config.rank, seed, log);
   r.best = chosen.label;
   r.after = compare(r.real, diagnoser.simulated(chosen.params), diagnoser.variance(), config.alpha);
 
@@ -193,10 +196,14 @@ void write_report(const DiagnosisResult& r, const std::string& dir) {
     const Fit& f = r.ranking[i];
     json << (i ? ",\n    " : "\n    ") << "{\"label\": " << quote(f.label) << ", \"delta_bic\": " << f.delta_bic
          << ", \"bic\": " << f.bic << ", \"chi2\": " << f.chi2 << ", \"parameters\": " << f.parameters << ", \"values\": [";
-    for (std::size_t k = 0; k < f.values.size(); ++k)
-      json << (k ? ", " : "") << "{\"name\": " << quote(f.values[k].name) << ", \"unit\": " << quote(f.values[k].unit)
-           << ", \"value\": " << f.values[k].value << ", \"error\": " << f.values[k].error
-           << ", \"at_end\": " << quote(f.values[k].at_end) << "}";
+    for (std::size_t k = 0; k < f.values.size(); ++k) {
+      const FittedValue& v = f.values[k];
+      json << (k ? ", " : "") << "{\"name\": " << quote(v.name) << ", \"unit\": " << quote(v.unit)
+           << ", \"value\": " << v.value << ", \"error\": " << v.error << ", \"dem_error\": ";
+      if (v.dem_error >= 0) json << v.dem_error;
+      else json << "null";
+      json << ", \"at_end\": " << quote(v.at_end) << "}";
+    }
     json << "]}";
   }
   json << "]\n}\n";

@@ -32,6 +32,7 @@ struct DiagnoseConfig {
   double process_length_min = 120; // min, process length of generated recordings
   ForwardSettings forward;
   RankSettings rank;
+  bool dem_spread = true;          // the chosen fit's values get their spread over the DEM runs (dem_spread.hpp)
   double alpha = 0.05;             // family-wise significance of the located differences
   std::vector<Mechanism> mechanisms;
   GeneratorSettings generator;

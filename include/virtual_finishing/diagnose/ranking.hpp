@@ -41,6 +41,7 @@ struct FittedValue {
   // "lower" or "upper" when the fit ended at that end of the range: the data may ask for a value
   // beyond it, so the value is a limit, not an estimate, and the error is one-sided.
   std::string at_end;
+  double dem_error = -1;           // the spread from the DEM realisation (dem_spread.hpp); < 0: not estimated
 };
 
 struct Fit {
