@@ -5,7 +5,7 @@
   fit_roughness.png  per setting, dRa along x_w (interval midpoints, mm): real with error bars,
                      baseline with a +-se band, best fit; significant intervals shaded red;
   ranking.png        delta_BIC per candidate (best at top), dashed line at 10 ("evidence"),
-                     each candidate's fitted values (name=value±error) next to its bar.
+                     each candidate's fitted values (name=value±error, ±spread(DEM) for the chosen one) next to its bar.
 
 usage: /usr/bin/python3 scripts/plot_diagnosis.py REPORT.json [--out DIR]   (DIR: the JSON's folder)
 Each written path is printed; a plot without data is skipped with the reason on stderr.
@@ -101,7 +101,15 @@ def plot_roughness(groups, best, path):
 
 
 def describe(values):
-    return ", ".join(f"{v.get('name', '?')}={num(v.get('value')):.3g}±{num(v.get('error')):.2g}" for v in values)
+    """name=value±error, and ±spread(DEM) where the spread over the DEM runs was estimated."""
+    def one(v):
+        text = f"{v.get('name', '?')}={num(v.get('value')):.3g}"
+        if num(v.get("error")) > 0:  # the ordinary parameters have no curvature error
+            text += f"±{num(v.get('error')):.2g}"
+        if v.get("dem_error") is not None:
+            text += f"±{num(v.get('dem_error')):.2g}(DEM)"
+        return text
+    return ", ".join(one(v) for v in values)
 
 
 def plot_ranking(ranking, best, path):
