@@ -15,6 +15,10 @@ diagnose:
     runs: 4                        # -, whole number >= 1: DEM runs per setting (seeds seed, seed + 1,
                                    #   ...): where a tumbling sensor goes in a short run is chance, and
                                    #   the spread between runs is part of the simulation's uncertainty
+    parallel_runs: 0               # -, whole number in [0, 256]: DEM runs made at once, each on cores / parallel_runs
+                                   #   engine threads (0: one per core; 1: one after another on dem.yaml's threads).
+                                   #   Results do not depend on it; the reduced machine's small bed keeps a second
+                                   #   core no faster than one, so side by side its runs take half the time
     cache: ../results/populations  # folder for the populations ("" = none), relative to this file
   replay:                          # contact populations -> load on the contact body -> instrument
     window_s: 10.0                 # s, [0.01, 3600]: simulated length of one measurement window

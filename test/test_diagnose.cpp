@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 
 #include "virtual_finishing/dem/config_error.hpp"
 #include "virtual_finishing/dem/materials.hpp"
@@ -343,17 +344,52 @@ ReducedCase& reduced() {
 }
 
 std::vector<SettingRuns> runs(const ReducedCase& c, unsigned long first_seed, int count) {
-  std::vector<SettingRuns> out;
-  for (const RecordedSetting& s : c.settings) {
-    out.emplace_back();
-    for (int k = 0; k < count; ++k)
-      out.back().push_back(dem_population({c.config.baseline, s.name, s.media, s.disc_speed_rpm,
-                                           c.config.run_stiffness_factor, first_seed + k,
-                                           c.cache.string()},
-                                          nullptr));
-  }
-  return out;
+  return setting_runs(c.config, c.settings, first_seed, count, nullptr);
 }
+
+std::string file_text(const fs::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+}  // namespace
+
+// The DEM stage's runs side by side, each on one engine thread, give what they give one at a time
+// on all cores: the runs share no state, a run depends neither on the thread count nor on whether
+// it poured its fill itself (seed 1 at 120 min^-1) or read the one another run poured (seed 1 at 160).
+TEST(DemStage, RunsSideBySideGiveWhatTheyGiveOneAtATime) {
+  const ReducedCase& c = reduced();
+  const std::string base = file_text(c.config.baseline);
+  std::vector<std::string> populations[2];
+  for (int side_by_side = 0; side_by_side < 2; ++side_by_side) {
+    const fs::path dir = c.dir / ("side_by_side_" + std::to_string(side_by_side));
+    fs::create_directories(dir);
+    std::string text = base;
+    auto replace = [&](const std::string& a, const std::string& b) {
+      const auto at = text.find(a);
+      ASSERT_NE(at, std::string::npos) << a;
+      text.replace(at, a.size(), b);
+    };
+    replace("fill_cache: " + (c.dir / "fills").string(), "fill_cache: " + (dir / "fills").string());
+    const std::string machine = (dir / "machine.yaml").string();
+    std::ofstream(machine) << text;
+    std::vector<PopulationRequest> requests;
+    for (const auto& [rpm, seed] : {std::pair{120.0, 1UL}, {120.0, 2UL}, {160.0, 1UL}})
+      requests.push_back({machine, "RS 11 G " + std::to_string(int(rpm)), "RS 11 G", rpm, c.config.run_stiffness_factor, seed, ""});
+    const auto made = dem_populations(requests, side_by_side ? 2 : 1, nullptr);
+    ASSERT_EQ(made.size(), requests.size());
+    for (std::size_t i = 0; i < made.size(); ++i) {
+      const fs::path file = dir / ("population_" + std::to_string(i) + ".csv");
+      write_population(file.string(), made[i]);
+      populations[side_by_side].push_back(file_text(file));
+      EXPECT_FALSE(made[i].sensor.empty());
+    }
+  }
+  for (std::size_t i = 0; i < populations[0].size(); ++i) EXPECT_EQ(populations[1][i], populations[0][i]) << "request " << i;
+  EXPECT_NE(populations[0][0], populations[0][1]);  // another seed is another run
+}
+
+namespace {
 
 // Generates recordings from `truth` and diagnoses them blind; returns the diagnosis.
 // `tool_min_face_contacts` >= 0 replaces the tool's replay.min_face_contacts.

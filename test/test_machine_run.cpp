@@ -1,10 +1,12 @@
 // A machine run end to end on a reduced fill: the fill has the right mass and no deep
-// media-media overlaps, it is saved and reused, and a workpiece dropped into the running
-// machine reaches the bulk and is hit by media on its measured face.
+// media-media overlaps, it is saved and reused (the run that pours it and the runs that reuse it
+// give the same result), and a workpiece dropped into the running machine reaches the bulk and
+// is hit by media.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 
 #include "virtual_finishing/dem/media_config.hpp"
@@ -18,6 +20,11 @@ using vf::experiments::ExperimentResult;
 namespace {
 
 const std::string kRoot = VF_SOURCE_DIR;
+
+std::string file_text(const fs::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
 
 std::map<std::string, double> figures(const ExperimentResult& r) {
   return {r.figures.begin(), r.figures.end()};
@@ -58,21 +65,27 @@ TEST(MachineRun, FillIsSavedReusedAndTheWorkpieceIsHitInTheBulk) {
   ASSERT_EQ(std::distance(fs::directory_iterator(dir / "fills"), fs::directory_iterator()), 1);
 
   const int wp = static_cast<int>(first.at("media_bodies"));  // the workpiece comes after the media
-  const std::string face = "contacts_" + std::to_string(wp) + "_measured_face";
-  ASSERT_TRUE(first.count(face)) << "no media contact on the measured face";
-  EXPECT_GT(first.at(face), 5.0);
+  // Media hit it, on whichever of its regions faces the flow in this short run.
+  const std::string hits = "contacts_" + std::to_string(wp) + "_";
+  double contacts = 0.0;
+  for (const auto& [key, value] : first)
+    if (key.rfind(hits, 0) == 0) contacts += value;
+  EXPECT_GT(contacts, 50.0);
   // Dropped 50 mm above the disc onto a bed of two layers, it sinks into the bed.
   EXPECT_LT(first.at("final_height_m_" + std::to_string(wp)), 0.035);
 
   const auto second = figures(vf::experiments::run_experiment(cfg, (dir / "b").string()));
   EXPECT_EQ(second.at("fill_reused"), 1.0);
   EXPECT_EQ(second.at("media_bodies"), first.at("media_bodies"));
-  // The reused fill is the saved one: the same bodies inside the bowl, at the same heights (to
-  // round-off: the bodies are added in another order).
-  EXPECT_DOUBLE_EQ(second.at("fill_mass_kg"), first.at("fill_mass_kg"));
-  EXPECT_NEAR(second.at("settled_mean_media_height_m"), first.at("settled_mean_media_height_m"),
-              1e-12 * first.at("settled_mean_media_height_m"));
-  EXPECT_LT(second.at("largest_media_overlap_fraction"), 0.01);
+  // The run that poured the fill and the run that reused it start from the same states and give
+  // the same result to the bit (the first used to go on from its pour, with the pour's contact
+  // springs, body order and clock, and went elsewhere).
+  for (const char* key : {"fill_mass_kg", "settled_mean_media_height_m", "largest_media_overlap_fraction"})
+    EXPECT_EQ(second.at(key), first.at(key)) << key;
+  for (const auto& [key, value] : first)
+    if (key.rfind(hits, 0) == 0) EXPECT_EQ(second.at(key), value) << key;
+  for (const char* file : {"workpiece_path.csv", "region_contacts.csv", "flow_profile.csv"})
+    EXPECT_EQ(file_text(dir / "b" / file), file_text(dir / "a" / file)) << file;
   fs::remove_all(dir);
 }
 

@@ -1,10 +1,17 @@
 #include "virtual_finishing/diagnose/dem_population.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <mutex>
 #include <sstream>
+#include <thread>
+
+#include <omp.h>
 
 #include "virtual_finishing/dem/config_error.hpp"
 #include "virtual_finishing/dem/settings.hpp"
@@ -33,8 +40,9 @@ class Collector : public experiments::FrameSink {
   Collector() : stream_(1.0, "contact_body") {}
   void on_layout(dem::Simulation& sim, const experiments::RunLayout& layout) override {
     this->layout = layout;
-    if (!attached_) sim.add_observer(&stream_);
-    attached_ = true;
+    // A machine run pours its fill in a simulation of its own, then runs in another.
+    if (&sim != observed_) sim.add_observer(&stream_);
+    observed_ = &sim;
     stream_.set_layout(sim, layout);
     for (const auto& p : layout.pieces) {
       if (p.type != "sensor" || p.surface_wall < 0) continue;
@@ -56,7 +64,7 @@ class Collector : public experiments::FrameSink {
     stream_.take_loads();
   }
   experiments::ContactStream stream_;
-  bool attached_ = false;
+  const dem::Simulation* observed_ = nullptr;
 };
 
 double baseline_stiffness_factor(const std::string& experiment) {
@@ -112,9 +120,10 @@ ContactPopulation dem_population(const PopulationRequest& r, const std::function
   fk.precision(17);
   speed << r.disc_speed_rpm;
   fk << fk_run;
-  const std::vector<std::string> overrides = {"machine.media=" + r.media, "machine.disc_speed_rpm=" + speed.str(),
-                                              "dem_overrides.stiffness_factor=" + fk.str(),
-                                              "machine.seed=" + std::to_string(r.seed)};
+  std::vector<std::string> overrides = {"machine.media=" + r.media, "machine.disc_speed_rpm=" + speed.str(),
+                                        "dem_overrides.stiffness_factor=" + fk.str(),
+                                        "machine.seed=" + std::to_string(r.seed)};
+  if (r.engine_threads > 0) overrides.push_back("dem_overrides.threads=" + std::to_string(r.engine_threads));
   Collector collector;
   if (log) log("DEM run of " + r.setting + " (seed " + std::to_string(r.seed) + ")");
   experiments::run_experiment(r.baseline_experiment, "", &collector, log, overrides);
@@ -155,6 +164,61 @@ ContactPopulation dem_population(const PopulationRequest& r, const std::function
     write_population(cached, p);
   }
   return p;
+}
+
+std::vector<ContactPopulation> dem_populations(const std::vector<PopulationRequest>& requests, int parallel,
+                                               const std::function<void(const std::string&)>& log) {
+  std::map<unsigned long, std::vector<std::size_t>> by_seed;
+  for (std::size_t i = 0; i < requests.size(); ++i) by_seed[requests[i].seed].push_back(i);
+  std::vector<std::vector<std::size_t>> groups;
+  for (auto& [seed, members] : by_seed) groups.push_back(std::move(members));
+  const int cores = std::max(1, omp_get_num_procs());
+  const int workers = std::max(1, std::min<int>(parallel > 0 ? parallel : cores, static_cast<int>(groups.size())));
+  const int engine_threads = workers > 1 ? std::max(1, cores / workers) : 0;
+
+  std::vector<ContactPopulation> out(requests.size());
+  std::vector<std::exception_ptr> failures(requests.size());
+  std::mutex log_mutex;
+  const std::function<void(const std::string&)> locked_log = [&](const std::string& line) {
+    if (!log) return;
+    std::lock_guard<std::mutex> lock(log_mutex);
+    log(line);
+  };
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t g; (g = next++) < groups.size();)
+      for (std::size_t i : groups[g]) {
+        PopulationRequest r = requests[i];
+        if (r.engine_threads == 0) r.engine_threads = engine_threads;
+        try {
+          out[i] = dem_population(r, locked_log);
+        } catch (...) {
+          failures[i] = std::current_exception();
+          break;  // the rest of the group would meet the same fill
+        }
+      }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& f : failures)
+    if (f) std::rethrow_exception(f);
+  return out;
+}
+
+std::vector<std::vector<ContactPopulation>> setting_runs(const DiagnoseConfig& c,
+                                                         const std::vector<RecordedSetting>& settings,
+                                                         unsigned long first_seed, int runs,
+                                                         const std::function<void(const std::string&)>& log) {
+  std::vector<PopulationRequest> requests;
+  for (const RecordedSetting& s : settings)
+    for (int k = 0; k < runs; ++k)
+      requests.push_back({c.baseline, s.name, s.media, s.disc_speed_rpm, c.run_stiffness_factor, first_seed + k, c.cache_dir});
+  std::vector<ContactPopulation> flat = dem_populations(requests, c.population_parallel, log);
+  std::vector<std::vector<ContactPopulation>> out(settings.size());
+  for (std::size_t i = 0; i < flat.size(); ++i) out[i / runs].push_back(std::move(flat[i]));
+  return out;
 }
 
 }  // namespace vf::diagnose

@@ -37,10 +37,11 @@ DiagnoseConfig load_diagnose_config(const std::string& path, const std::vector<s
   c.process_length_min = range(d, "process_length_min", 1e-3, 1e5);
 
   const dem::YamlReader pop = d.child("population");
-  pop.only_keys({"stiffness_factor", "seed", "runs", "cache"});
+  pop.only_keys({"stiffness_factor", "seed", "runs", "parallel_runs", "cache"});
   c.run_stiffness_factor = pop.positive("stiffness_factor");
   c.population_seed = whole(pop, "seed", 0, 1 << 30);
   c.population_runs = whole(pop, "runs", 1, 1000);
+  c.population_parallel = whole(pop, "parallel_runs", 0, 256);
   c.cache_dir = pop.text("cache").empty() ? "" : dem::resolve_path(path, pop.text("cache"));
 
   const dem::YamlReader rp = d.child("replay");

@@ -80,6 +80,53 @@ std::string piece_frame(const std::vector<WorkpieceDrop>& drops, std::size_t k) 
   return earlier == 0 ? "sensor" : "sensor_" + std::to_string(earlier);
 }
 
+// Pours `count` bodies into the machine and lets them settle with the disc at rest, in a
+// simulation of its own, and saves the settled states as the fill (when `fill_file` is set).
+// The run then starts from these states exactly as a later run starts from the saved fill, so
+// the run that pours and every run that reuses its fill give the same result (continuing the
+// pour's own simulation kept its contact springs, body order and clock, and went elsewhere).
+std::vector<BodyState> pour_and_settle(const ExperimentInput& in, const MachineSetup& setup, const MediaType& media,
+                                       int media_mat, double density, long count, const RunLayout& layout,
+                                       const std::string& fill_file, const std::string& fill_key,
+                                       ExperimentResult& r) {
+  Simulation pour(in.materials, in.settings);
+  pour.set_logger(in.log);
+  add_wall(pour, setup.bowl);
+  add_wall(pour, setup.disc);
+  if (in.sink) in.sink->on_layout(pour, layout);
+  const auto pour_start = std::chrono::steady_clock::now();
+  pour_fill(pour, media.shape, media_mat, density, static_cast<int>(count), setup, in.sink, in.sink_period, in.log);
+  r.figures.push_back({"pour_simulated_seconds", pour.time()});
+  if (in.log) in.log("settling for " + std::to_string(setup.settle_time) + " s");
+  pour.run_until(pour.time() + setup.settle_time);
+  r.figures.push_back({"fill_compute_seconds",
+                       std::chrono::duration<double>(std::chrono::steady_clock::now() - pour_start).count()});
+  std::vector<BodyState> settled = body_states(pour, 0, static_cast<int>(count));
+  if (!fill_file.empty()) {
+    save_states(fill_file, fill_key, pour.time(), settled);
+    r.notes.push_back("settled fill saved to " + fill_file);
+  }
+  return settled;
+}
+
+// The settled media, added along a space-filling curve: the saved order is the order of
+// pouring, and the force loops run much faster when neighbours in the bed are neighbours in memory.
+void add_settled_media(Simulation& sim, const std::vector<BodyState>& states, const MediaType& media, int media_mat,
+                       double density) {
+  std::vector<Vec3> at;
+  for (const BodyState& s : states) at.push_back(s.position);
+  for (int k : space_filling_order(at, media.shape.mass.equivalent_diameter)) {
+    const BodyState& s = states[k];
+    BodySpec b = make_media_body(media.shape, media_mat, density, Vec3::Zero());
+    b.position = s.position;
+    b.orientation = s.orientation;
+    b.velocity = s.velocity;
+    b.angular_velocity = s.angular_velocity;
+    sim.add_body(b);
+  }
+  sim.initialize();
+}
+
 }  // namespace
 
 ExperimentResult run_machine(const ExperimentInput& in) {
@@ -105,41 +152,14 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   layout.media.push_back({media.name, media.shape.mass.equivalent_diameter, 0, static_cast<int>(count)});
   layout.walls.push_back({"world", 0, setup.bowl.mesh_file});
   layout.walls.push_back({"disc", disc, setup.disc.mesh_file});
-  if (in.sink) in.sink->on_layout(sim, layout);
-
   // The fill: from the cache, or poured in layers and settled with the disc at rest.
-  bool reused = false;
-  if (!fill_file.empty() && std::filesystem::exists(fill_file)) {
-    // Added along a space-filling curve: the saved order is the order of pouring, and the
-    // force loops run much faster when neighbours in the bed are neighbours in memory.
-    const std::vector<BodyState> states = load_states(fill_file, fill_key);
-    std::vector<Vec3> at;
-    for (const BodyState& s : states) at.push_back(s.position);
-    for (int k : space_filling_order(at, media.shape.mass.equivalent_diameter)) {
-      const BodyState& s = states[k];
-      BodySpec b = make_media_body(media.shape, media_mat, density, Vec3::Zero());
-      b.position = s.position;
-      b.orientation = s.orientation;
-      b.velocity = s.velocity;
-      b.angular_velocity = s.angular_velocity;
-      sim.add_body(b);
-    }
-    sim.initialize();
-    reused = true;
-    r.notes.push_back("fill reused from " + fill_file);
-  } else {
-    const auto pour_start = std::chrono::steady_clock::now();
-    pour_fill(sim, media.shape, media_mat, density, static_cast<int>(count), setup, in.sink, in.sink_period, in.log);
-    r.figures.push_back({"pour_simulated_seconds", sim.time()});
-    if (in.log) in.log("settling for " + std::to_string(setup.settle_time) + " s");
-    sim.run_until(sim.time() + setup.settle_time);
-    r.figures.push_back({"fill_compute_seconds",
-                         std::chrono::duration<double>(std::chrono::steady_clock::now() - pour_start).count()});
-    if (!fill_file.empty()) {
-      save_states(fill_file, fill_key, sim.time(), body_states(sim, 0, static_cast<int>(count)));
-      r.notes.push_back("settled fill saved to " + fill_file);
-    }
-  }
+  const bool reused = !fill_file.empty() && std::filesystem::exists(fill_file);
+  const std::vector<BodyState> settled =
+      reused ? load_states(fill_file, fill_key)
+             : pour_and_settle(in, setup, media, media_mat, density, count, layout, fill_file, fill_key, r);
+  if (reused) r.notes.push_back("fill reused from " + fill_file);
+  if (in.sink) in.sink->on_layout(sim, layout);
+  add_settled_media(sim, settled, media, media_mat, density);
   r.figures.push_back({"media_bodies", static_cast<double>(count)});
   // The fill is weighed, not counted: a body that tunnelled through the disc or the wall is not in
   // it. The mean height says how densely the bed has settled.

@@ -14,21 +14,14 @@
 
 namespace vf::tools {
 
-// `runs` DEM runs per setting with machine seeds first_seed, first_seed + 1, ...
+// `runs` DEM runs per setting with machine seeds first_seed, first_seed + 1, ..., telling which
+// run starts and which population comes from the cache.
 inline std::vector<diagnose::SettingRuns> runs_of(const diagnose::DiagnoseConfig& c,
                                                  const std::vector<diagnose::RecordedSetting>& settings,
                                                  unsigned long first_seed, int runs) {
-  std::vector<diagnose::SettingRuns> out;
-  for (const auto& s : settings) {
-    out.emplace_back();
-    for (int k = 0; k < runs; ++k)
-      out.back().push_back(diagnose::dem_population(
-          {c.baseline, s.name, s.media, s.disc_speed_rpm, c.run_stiffness_factor, first_seed + k, c.cache_dir},
-          [](const std::string& line) {
-            if (line.rfind("DEM run", 0) == 0 || line.rfind("population", 0) == 0) std::cerr << line << '\n';
-          }));
-  }
-  return out;
+  return diagnose::setting_runs(c, settings, first_seed, runs, [](const std::string& line) {
+    if (line.rfind("DEM run", 0) == 0 || line.rfind("population", 0) == 0) std::cerr << line << '\n';
+  });
 }
 
 }  // namespace vf::tools

@@ -29,6 +29,7 @@ struct DiagnoseConfig {
   unsigned long population_seed = 1;  // machine.seed of the first DEM run of a setting
   int population_runs = 2;         // DEM runs per setting (seeds population_seed, +1, ...)
   std::string cache_dir;           // absolute ("" = no cache)
+  int population_parallel = 0;     // DEM runs at once when populations are made (0: one per core)
   double process_length_min = 120; // min, process length of generated recordings
   ForwardSettings forward;
   RankSettings rank;

@@ -39,7 +39,8 @@ class FrameSink {
  public:
   virtual ~FrameSink() = default;
   // Before the first frame, and again whenever a workpiece joins (bodies listed in the layout
-  // may still be on their way in, as while pouring); the sink may attach contact observers here.
+  // may still be on their way in, as while pouring) or the run goes on in another simulation (a
+  // machine run pours its fill in one of its own); the sink may attach contact observers here.
   virtual void on_layout(dem::Simulation& /*sim*/, const RunLayout& /*layout*/) {}
   virtual void write(const dem::Simulation& sim) = 0;
   // After the last step, while the simulation still exists.
