@@ -20,6 +20,7 @@ import matplotlib
 
 matplotlib.use("Agg")  # no display needed
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.transforms  # noqa: E402
 import numpy as np  # noqa: E402
 
 MAX_COLUMNS = 4
@@ -101,13 +102,16 @@ def plot_roughness(groups, best, path):
 
 
 def describe(values):
-    """name=value±error, and ±spread(DEM) where the spread over the DEM runs was estimated."""
+    """name=value±error, ±spread(DEM) where the spread over the DEM runs was estimated, and
+    where the fit ended at an end of the range searched (a limit, not an estimate), which end."""
     def one(v):
         text = f"{v.get('name', '?')}={num(v.get('value')):.3g}"
         if num(v.get("error")) > 0:  # the ordinary parameters have no curvature error
             text += f"±{num(v.get('error')):.2g}"
         if v.get("dem_error") is not None:
             text += f"±{num(v.get('dem_error')):.2g}(DEM)"
+        if v.get("at_end"):
+            text += f" (at the {v['at_end']} end)"
         return text
     return ", ".join(one(v) for v in values)
 
@@ -116,15 +120,17 @@ def plot_ranking(ranking, best, path):
     ranking = sorted(ranking, key=lambda r: num(r.get("delta_bic")))
     delta = np.array([num(r.get("delta_bic")) for r in ranking])
     y = np.arange(len(ranking))
-    fig, ax = plt.subplots(figsize=(8, 1.0 + 0.5 * len(ranking)), layout="constrained")
+    # The fitted values stand to the right of the axes, which keep their width however long the
+    # values are (the saved figure grows to hold them).
+    fig, ax = plt.subplots(figsize=(5, 1.0 + 0.5 * len(ranking)))
     colours = ["tab:blue" if r.get("label") == best else "tab:gray" for r in ranking]
     ax.barh(y, np.nan_to_num(delta), color=colours)
     ax.axvline(10, color="k", ls="--", lw=0.8)
     ax.text(10, 0.01, " evidence", transform=ax.get_xaxis_transform(), va="bottom", fontsize=8)
-    for row, d, r in zip(y, delta, ranking):
-        ax.annotate(f"[{r.get('parameters', '?')} par.] {describe(r.get('values') or [])}", (max(np.nan_to_num(d), 0), row),
-                    xytext=(4, 0), textcoords="offset points", va="center", fontsize=7,
-                    bbox=dict(fc="white", ec="none", alpha=0.8, pad=1))
+    beside = matplotlib.transforms.blended_transform_factory(ax.transAxes, ax.transData)
+    for row, r in zip(y, ranking):
+        ax.text(1.02, row, f"[{r.get('parameters', '?')} par.] {describe(r.get('values') or [])}", transform=beside,
+                va="center", fontsize=7)
     ax.set_yticks(y, [r.get("label", "?") for r in ranking])
     ax.invert_yaxis()
     ax.set_xlim(left=0, right=max(12.0, 1.1 * np.nanmax(delta, initial=0)))
