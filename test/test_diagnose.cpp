@@ -305,7 +305,7 @@ class RemoveTheReducedCase : public ::testing::Environment {
 };
 ::testing::Environment* const kRemoveTheReducedCase = ::testing::AddGlobalTestEnvironment(new RemoveTheReducedCase);
 
-// 1 kg of media, 0.4 s of DEM per run, two settings, three DEM runs for the tool and three others
+// 1 kg of media, 0.4 s of DEM per run, two settings, four DEM runs for the tool and four others
 // (other seeds, other fills) for the truth, 3 s replay windows: a few minutes of DEM on 2 cores.
 ReducedCase& reduced() {
   static ReducedCase c = [] {
@@ -332,9 +332,9 @@ ReducedCase& reduced() {
     const fs::path machine = r.dir / "machine.yaml";
     std::ofstream(machine) << text;
     r.config = load_diagnose_config(kRoot + "/config/diagnose.yaml",
-                                    {"diagnose.baseline=" + machine.string(), "diagnose.population.runs=3",
-                                     "diagnose.population.cache=" + r.cache.string(), "diagnose.generator.population_runs=3", "diagnose.rank.fit_replicates=3",
-                                     "diagnose.replay.window_s=3", "diagnose.rank.uncertainty_replicates=6"});
+                                    {"diagnose.baseline=" + machine.string(), "diagnose.population.runs=4",
+                                     "diagnose.population.cache=" + r.cache.string(), "diagnose.generator.population_runs=4", "diagnose.rank.fit_replicates=4",
+                                     "diagnose.replay.window_s=3", "diagnose.rank.uncertainty_replicates=8"});
     r.sensor = vf::sensor::load_sensor_config(r.config.sensor_config);
     r.predictor = vf::predict::load_predictor_config(r.config.predictor_config);
     r.settings = {{"RS 11 G 120", "RS 11 G", 120, {}}, {"RS 11 G 160", "RS 11 G", 160, {}}};
@@ -451,7 +451,11 @@ void expect_found(const DiagnosisResult& r, const GeneratedTruth& hidden, const 
 // The tolerances are what the DEM realisation leaves on the reduced machine. Over five sets of DEM
 // seeds for the truth (100, 200, 300, 400, 11; the tool's 1-3) the exponent came out 1.47-1.60 for
 // 1.6 (delta BIC 68-115) and the offset -0.109 to -0.177 N for -0.15 N (delta BIC 81-107): the
-// realisation is the largest uncertainty of three 0.4 s runs, larger than the fit's own.
+// realisation is the largest uncertainty of three 0.4 s runs, larger than the fit's own. Since
+// every run starts from its saved fill (the run that poured one used to go on from its pour), the
+// three runs' realisation made the null case name ringing (delta BIC 11.3 against the evidence
+// level of 10) and put the offset at -0.207 N; with four runs per setting for the tool and the
+// truth the null case locates nothing and the offset is -0.177 N.
 // bench_diagnose.py checks the 25 % of issue 5 on the longer runs of the bench machine.
 TEST(BlindDiagnosis, ConcealedHertzContactIsFound) {
   GeneratedTruth hidden;
@@ -469,7 +473,7 @@ TEST(BlindDiagnosis, ConcealedZeroOffsetOfTheInstrumentIsFound) {
   EXPECT_GT(offset.error, 0.0);
   EXPECT_LT(offset.error, 0.1);
   // The error from the recordings' noise alone missed the truth by up to 3.5 of itself on other
-  // DEM seeds; with the spread over the DEM runs (a jackknife over the three) the truth lies
+  // DEM seeds; with the spread over the DEM runs (a jackknife over the four) the truth lies
   // within three combined errors.
   std::cout << "zero offset: " << offset.value << " +- " << offset.error << " (recordings) +- " << offset.dem_error
             << " (DEM runs)\n";
