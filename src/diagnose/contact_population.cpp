@@ -1,5 +1,6 @@
 #include "virtual_finishing/diagnose/contact_population.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -28,7 +29,9 @@ ContactPopulation merge_runs(const std::vector<ContactPopulation>& runs) {
   return m;
 }
 
-void write_population(const std::string& path, const ContactPopulation& p) {
+namespace {
+
+void write_population_to(const std::string& path, const ContactPopulation& p) {
   std::ofstream out(path);
   if (!out) throw ConfigError(path + ": cannot be written");
   out << std::setprecision(17);
@@ -42,6 +45,16 @@ void write_population(const std::string& path, const ContactPopulation& p) {
   out << "# face: x_w_m,work_J,sliding_work_J\n";
   for (const FaceContact& c : p.face) out << "f," << c.x_w << ',' << c.work << ',' << c.sliding_work << '\n';
   if (!out) throw ConfigError(path + ": write failed");
+}
+
+}  // namespace
+
+void write_population(const std::string& path, const ContactPopulation& p) {
+  // Written to a temporary name and renamed, so an interrupted run never leaves half a
+  // population in the cache for the next diagnosis to read.
+  const std::string tmp = path + ".part";
+  write_population_to(tmp, p);
+  std::filesystem::rename(tmp, path);
 }
 
 ContactPopulation read_population(const std::string& path) {

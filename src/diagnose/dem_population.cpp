@@ -185,8 +185,9 @@ std::vector<ContactPopulation> dem_populations(const std::vector<PopulationReque
     log(line);
   };
   std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};  // after a failure no new group starts: the error comes soon
   auto work = [&] {
-    for (std::size_t g; (g = next++) < groups.size();)
+    for (std::size_t g; !failed && (g = next++) < groups.size();)
       for (std::size_t i : groups[g]) {
         PopulationRequest r = requests[i];
         if (r.engine_threads == 0) r.engine_threads = engine_threads;
@@ -194,6 +195,7 @@ std::vector<ContactPopulation> dem_populations(const std::vector<PopulationReque
           out[i] = dem_population(r, locked_log);
         } catch (...) {
           failures[i] = std::current_exception();
+          failed = true;
           break;  // the rest of the group would meet the same fill
         }
       }
