@@ -30,6 +30,18 @@ namespace {
 
 const std::string kRoot = VF_SOURCE_DIR;
 
+std::string file_text(const fs::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Replaces the first `a` in a config text by `b`; a config that lacks `a` stops the test.
+void replace_once(std::string& text, const std::string& a, const std::string& b) {
+  const auto at = text.find(a);
+  if (at == std::string::npos) throw std::runtime_error("the config has no '" + a + "'");
+  text.replace(at, a.size(), b);
+}
+
 // A 10 mm ceramic sphere on the sensor at the study's f_k: m* ~ 1.32 g, k_n ~ 7.2e5 N/m, e = 0.95.
 SensorContact sphere_impact(double speed) {
   return {true, 0, 0, speed, 7.2e5, 1.32e-3, vf::dem::damping_ratio_from_restitution(0.95)};
@@ -251,8 +263,7 @@ TEST(Locate, HolmCorrectionAndAgreement) {
 TEST(DiagnoseConfig, BadValuesAreRefusedByName) {
   const fs::path dir = fs::temp_directory_path() / ("vf_diag_cfg_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  std::ifstream in(kRoot + "/config/diagnose.yaml");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string text = file_text(kRoot + "/config/diagnose.yaml");
   const std::string good = (dir / "good.yaml").string();
   std::ofstream(good) << text;
   EXPECT_NO_THROW(load_diagnose_config(good));
@@ -313,13 +324,8 @@ ReducedCase& reduced() {
     r.dir = reduced_case_dir();
     r.cache = r.dir / "populations";
     fs::create_directories(r.dir);
-    std::ifstream in(kRoot + "/config/experiments/diagnose_machine.yaml");
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    auto replace = [&](const std::string& a, const std::string& b) {
-      const auto at = text.find(a);
-      if (at == std::string::npos) throw std::runtime_error("diagnose_machine.yaml has no '" + a + "'");
-      text.replace(at, a.size(), b);
-    };
+    std::string text = file_text(kRoot + "/config/experiments/diagnose_machine.yaml");
+    auto replace = [&](const std::string& a, const std::string& b) { replace_once(text, a, b); };
     replace("materials: ../", "materials: " + kRoot + "/config/");
     replace("dem: ../", "dem: " + kRoot + "/config/");
     replace("machine: ../", "machine: " + kRoot + "/config/");
@@ -347,11 +353,6 @@ std::vector<SettingRuns> runs(const ReducedCase& c, unsigned long first_seed, in
   return setting_runs(c.config, c.settings, first_seed, count, nullptr);
 }
 
-std::string file_text(const fs::path& file) {
-  std::ifstream in(file);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 }  // namespace
 
 // The DEM stage's runs side by side, each on one engine thread, give what they give one at a time
@@ -365,12 +366,7 @@ TEST(DemStage, RunsSideBySideGiveWhatTheyGiveOneAtATime) {
     const fs::path dir = c.dir / ("side_by_side_" + std::to_string(side_by_side));
     fs::create_directories(dir);
     std::string text = base;
-    auto replace = [&](const std::string& a, const std::string& b) {
-      const auto at = text.find(a);
-      ASSERT_NE(at, std::string::npos) << a;
-      text.replace(at, a.size(), b);
-    };
-    replace("fill_cache: " + (c.dir / "fills").string(), "fill_cache: " + (dir / "fills").string());
+    replace_once(text, "fill_cache: " + (c.dir / "fills").string(), "fill_cache: " + (dir / "fills").string());
     const std::string machine = (dir / "machine.yaml").string();
     std::ofstream(machine) << text;
     std::vector<PopulationRequest> requests;

@@ -80,6 +80,12 @@ std::string piece_frame(const std::vector<WorkpieceDrop>& drops, std::size_t k) 
   return earlier == 0 ? "sensor" : "sensor_" + std::to_string(earlier);
 }
 
+// The bowl and the disc; returns the disc's wall index.
+int add_machine_walls(Simulation& sim, const MachineSetup& setup) {
+  add_wall(sim, setup.bowl);
+  return add_wall(sim, setup.disc);
+}
+
 // Pours `count` bodies into the machine and lets them settle with the disc at rest, in a
 // simulation of its own, and saves the settled states as the fill (when `fill_file` is set).
 // The run then starts from these states exactly as a later run starts from the saved fill, so
@@ -91,8 +97,7 @@ std::vector<BodyState> pour_and_settle(const ExperimentInput& in, const MachineS
                                        ExperimentResult& r) {
   Simulation pour(in.materials, in.settings);
   pour.set_logger(in.log);
-  add_wall(pour, setup.bowl);
-  add_wall(pour, setup.disc);
+  add_machine_walls(pour, setup);
   if (in.sink) in.sink->on_layout(pour, layout);
   const auto pour_start = std::chrono::steady_clock::now();
   pour_fill(pour, media.shape, media_mat, density, static_cast<int>(count), setup, in.sink, in.sink_period, in.log);
@@ -143,8 +148,7 @@ ExperimentResult run_machine(const ExperimentInput& in) {
 
   Simulation sim(in.materials, in.settings);
   sim.set_logger(in.log);
-  add_wall(sim, setup.bowl);
-  const int disc = add_wall(sim, setup.disc);
+  const int disc = add_machine_walls(sim, setup);
   const std::string fill_key = fill_cache_key(setup, media.shape, media_mat, in.materials, in.settings, count);
   const std::string fill_file = setup.fill_cache.empty() ? "" : setup.fill_cache + "/" + fill_file_name(fill_key);
 
