@@ -26,13 +26,24 @@ diagnose:
     enduring_factor: 3.0           # -, [1, 1000]: a contact longer than this many linear impact
                                    #   durations is a lasting contact, replayed as recorded
     steps_per_impact: 60           # -, whole number in [10, 10000]: integration steps per impact
-    kernel_m: 0.0015               # m, [1e-5, 0.01]: width of the I_c kernel across the face (ours:
-                                   #   a short run has tens of face contacts)
+    kernel_m: 0.0025               # m, [1e-5, 0.01]: half-width of the I_c kernel across the face, an
+                                   #   Epanechnikov kernel: a contact's work spreads no further (ours: a short
+                                   #   run has tens of face contacts; half the 5 mm strip beside variant B's
+                                   #   adapters that 10 mm spheres cannot touch, so that strip stays unmachined)
     interval_m: 0.002              # m, [1e-4, 0.02]: analysis interval of the dRa profile
+    trace_band_m: 0.015            # m, [0, 0.1]: the profile comes from the face contacts within this
+                                   #   central strip along y, where Ra is traced (ours: the middle 15 mm of the
+                                   #   20 mm face). Media outside the open channel ends touch the face's
+                                   #   edges at every x_w, which a trace across the middle never sees; 0: all
     min_face_contacts: 5           # -, [0, 1e6]: a dRa interval is compared only where the simulation's
                                    #   DEM runs together put at least this many face contacts within
                                    #   kernel_m of its positions (mean): fewer do not resolve a profile,
-                                   #   only show where they landed (ours; 0 compares every interval)
+                                   #   only show where they landed (ours; 0 compares every interval).
+                                   #   Also compared: an interval beyond kernel_m outside the span of x_w
+                                   #   the face contacts cover (media do not reach it: no machining by media)
+    min_reach_contacts: 50         # -, [1, 1e6]: the face contacts of all DEM runs of a setting (in the trace
+                                   #   band) needed before their span says where media reach the face; fewer:
+                                   #   no interval counts as out of reach (ours)
     peak_bands_n: [0.5, 1.5, 4, 10, 25]  # N, increasing, > 0: edges of the peak-force bands in which
                                    #   impulse / peak (the pulse's effective length) is compared (ours)
     impact_max_s: 0.001            # s, [1e-5, 1]: events up to this long count as impacts in those

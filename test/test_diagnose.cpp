@@ -190,6 +190,48 @@ TEST(Predict, SlidingWorkRaisesDRaWhereTheMediaSlid) {
   EXPECT_NEAR(slid[1], base[1], 1e-6 * base[1]);  // 10 mm away nothing slid
 }
 
+// A contact spreads its work over a kernel width and no further: where no medium reaches the face
+// (next to variant B's adapters, spheres of 5 mm radius touch it no closer than 5 mm) the media
+// machine nothing, and fluid abrasion is all there is. The interval there is compared although no
+// simulated contact is near it.
+TEST(Predict, MediaDoNotMachineBeyondTheirReach) {
+  ContactPopulation p;
+  p.simulated_time = 1.0;
+  p.face_width = 0.02;
+  p.contact_body_rate = 10;
+  p.sensor.push_back(sphere_impact(0.5));
+  for (int i = 0; i <= 100; ++i) p.face.push_back({0.005 + 1e-4 * i, 1e-8, 0.0});  // x_w 5 .. 15 mm
+  const auto predictor = vf::predict::load_predictor_config(kRoot + "/config/predictor.yaml");
+  const std::vector<double> centres = {0.0, 0.002, 0.01, 0.019};
+  const double kernel = 0.0025;
+  const auto dry = dra_profile(p, ModelParameters{}, predictor, centres, kernel, 2.0, 0);
+  ModelParameters fluid;
+  fluid.fluid_removal = 0.3;
+  const auto wet = dra_profile(p, fluid, predictor, centres, kernel, 2.0, 0);
+  EXPECT_EQ(dry[0], 0.0);
+  EXPECT_EQ(dry[1], 0.0);  // 3 mm from the nearest contact
+  EXPECT_EQ(dry[3], 0.0);
+  EXPECT_GT(dry[2], 20.0);
+  EXPECT_NEAR(wet[0], 30.0, 1e-9);
+  EXPECT_NEAR(wet[2], 100.0 - (100.0 - dry[2]) * 0.7, 1e-9);
+
+  SettingPlan plan;
+  plan.name = "test";
+  for (int i = 0; i <= 20; ++i) plan.x_w.push_back(0.001 * i);
+  ForwardSettings settings;
+  settings.kernel = kernel;
+  const auto sensor = vf::sensor::load_sensor_config(kRoot + "/config/sensor.yaml");
+  const ForwardModel model({{p}}, {plan}, sensor, predictor, settings);
+  EXPECT_NEAR(model.face_reach(0).first, 0.005, 1e-12);
+  EXPECT_NEAR(model.face_reach(0).second, 0.015, 1e-12);
+  std::vector<long> compared;  // mm
+  for (const Observable& o : model.observe(model.baseline(), 4, false, true, 3)) compared.push_back(std::lround(1e3 * o.x_lo));
+  // 0..2 and 18..20 mm (and 20) lie beyond the reach. 2..4 mm holds 2 mm (beyond) and 3 mm, which
+  // five contacts are near: neither beyond the reach nor resolved (2.5 on average, fewer than
+  // min_face_contacts), so not compared.
+  EXPECT_EQ(compared, std::vector<long>({0, 4, 6, 8, 10, 12, 14, 16, 18, 20}));
+}
+
 // impulse / peak in a band is that of the primary impacts: the contact body's ringing lobes that
 // follow a hard impact last as long as the body's own period whatever the contact law, and a band
 // holding both kinds had a median that jumped between them.
@@ -243,6 +285,40 @@ TEST(Observables, ProfileIntervalsTheSimulationHardlyTouchedAreNotCompared) {
   EXPECT_EQ(intervals(real), std::vector<double>({0.0, 0.002}));
   a.min_face_contacts = 0;
   EXPECT_EQ(intervals(sim), std::vector<double>({0.0, 0.002}));
+  // Where no medium reaches, no contact is not chance: compared.
+  a.min_face_contacts = 5;
+  sim.profile.contacts_near = {8, 6, 0, 0};
+  sim.profile.unreached = {0, 0, 1, 1};
+  EXPECT_EQ(intervals(sim), std::vector<double>({0.0, 0.002}));
+  sim.profile.unreached = {0, 0, 0, 1};  // a spot inside the span that no contact happened to touch
+  EXPECT_EQ(intervals(sim), std::vector<double>({0.0}));
+}
+
+// Where no medium reaches, the simulation's dRa is certain: its variance is not pooled with that of
+// the intervals the media reach. A recorded profile's scatter is pooled over its intervals: three
+// workpieces can agree by chance in one of them, which would then look certain.
+TEST(Locate, ProfileVariancesArePooledWhereTheyAreAlike) {
+  std::vector<Observable> sim = {{"s", "dra", "%", "roughness", 0.000, 0.002, 0.0, 0.0, 0.0, 8},
+                                 {"s", "dra", "%", "roughness", 0.002, 0.004, 60.0, 4.0, 9.0, 8},
+                                 {"s", "dra", "%", "roughness", 0.004, 0.006, 70.0, 2.0, 5.0, 8}};
+  sim[0].beyond_reach = true;
+  const SimulationVariance v = simulation_variance(sim, 2.0);
+  EXPECT_EQ(v.at(sim[0].key()), 0.0);
+  EXPECT_NEAR(v.at(sim[1].key()), 2.0 * (16.0 + 4.0) / 2.0, 1e-12);
+  EXPECT_NEAR(v.at(sim[2].key()), v.at(sim[1].key()), 1e-12);
+
+  SettingData real;
+  real.setting = "s";
+  real.profile.x_w = {0.0, 0.001, 0.002, 0.003};
+  real.profile.dra = {{10, 10, 50, 52}, {10, 10, 58, 60}, {10, 10, 54, 56}};  // the first interval agrees exactly
+  Analysis a;
+  a.interval = 0.002;
+  std::vector<double> se;
+  for (const Observable& o : observables(real, a))
+    if (o.name == "dra") se.push_back(o.se);
+  ASSERT_EQ(se.size(), 2u);
+  EXPECT_NEAR(se[0], std::sqrt((0.0 + 16.0 / 3.0) / 2.0), 1e-9);  // sd 4 over 3 workpieces in the second
+  EXPECT_EQ(se[1], se[0]);
 }
 
 TEST(Locate, HolmCorrectionAndAgreement) {
@@ -379,6 +455,21 @@ TEST(DemStage, RunsSideBySideGiveWhatTheyGiveOneAtATime) {
       write_population(file.string(), made[i]);
       populations[side_by_side].push_back(file_text(file));
       EXPECT_FALSE(made[i].sensor.empty());
+      // Face contacts lie on the face. Inside variant B's channel (away from its open ends, where
+      // media from outside touch the face's edge) a 10 mm sphere (RS 11 G) touches the floor no
+      // nearer than its radius to an adapter's wall; 0.3 mm is more than the overlap with steel.
+      // (Contacts on the face's edge lie up to a few um beyond it: 10 um is allowed.)
+      const double w = made[i].face_width, r = 0.005, edge = 1e-5;
+      for (const FaceContact& f : made[i].face) {
+        EXPECT_GE(f.x_w, -edge);
+        EXPECT_LE(f.x_w, w + edge);
+        EXPECT_GE(f.y_w, -edge);
+        EXPECT_LE(f.y_w, w + edge);
+        if (f.y_w > 5e-4 && f.y_w < w - 5e-4) {
+          EXPECT_GT(f.x_w, r - 3e-4) << "request " << i;
+          EXPECT_LT(f.x_w, w - r + 3e-4) << "request " << i;
+        }
+      }
     }
   }
   for (std::size_t i = 0; i < populations[0].size(); ++i) EXPECT_EQ(populations[1][i], populations[0][i]) << "request " << i;
@@ -388,7 +479,8 @@ TEST(DemStage, RunsSideBySideGiveWhatTheyGiveOneAtATime) {
 namespace {
 
 // Generates recordings from `truth` and diagnoses them blind; returns the diagnosis.
-// `tool_min_face_contacts` >= 0 replaces the tool's replay.min_face_contacts.
+// `tool_min_face_contacts` >= 0 replaces the tool's replay.min_face_contacts, and its
+// min_reach_contacts (at least 1), so that no interval counts as beyond the media's reach either.
 DiagnosisResult blind_case(const std::string& name, const TruthSpec& truth, GeneratedTruth& hidden,
                            double tool_min_face_contacts = -1) {
   ReducedCase& c = reduced();
@@ -402,7 +494,10 @@ DiagnosisResult blind_case(const std::string& name, const TruthSpec& truth, Gene
   // The tool sees the recordings and the baseline, nothing else.
   const Recordings rec = read_recordings((dir / "recordings.yaml").string());
   DiagnoseConfig tool_config = c.config;
-  if (tool_min_face_contacts >= 0) tool_config.forward.analysis.min_face_contacts = tool_min_face_contacts;
+  if (tool_min_face_contacts >= 0) {
+    tool_config.forward.analysis.min_face_contacts = tool_min_face_contacts;
+    tool_config.forward.analysis.min_reach_contacts = std::max(1.0, tool_min_face_contacts);
+  }
   const ForwardModel tool(runs(c, c.config.population_seed, c.config.population_runs), plans_of(rec), c.sensor,
                           c.predictor, tool_config.forward);
   return diagnose(tool, load_recordings(rec, c.sensor), tool_config, 1);

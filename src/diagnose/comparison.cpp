@@ -15,9 +15,14 @@ std::map<std::string, const Observable*> by_key(const std::vector<Observable>& o
 SimulationVariance simulation_variance(const std::vector<Observable>& sim, double factor) {
   // Pooled by what the observable is, whatever the setting (and for a profile, whatever the
   // interval): a variance from a few DEM runs has as many degrees of freedom as runs less one, and a
-  // profile interval where by chance no run had a contact would otherwise count as certain.
+  // profile interval where by chance no run had a contact would otherwise count as certain. Where
+  // no medium reaches the face, none machines it in any run: those intervals are certain, a pool
+  // of their own.
   std::map<std::string, std::pair<double, int>> pooled;
-  auto kind = [](const Observable& o) { return o.part == "roughness" ? o.name : o.key().substr(o.setting.size()); };
+  auto kind = [](const Observable& o) {
+    if (o.part == "roughness") return o.name + (o.beyond_reach ? " beyond reach" : "");
+    return o.key().substr(o.setting.size());
+  };
   for (const Observable& o : sim) {
     auto& p = pooled[kind(o)];
     p.first += o.se * o.se;

@@ -22,6 +22,7 @@ ContactPopulation merge_runs(const std::vector<ContactPopulation>& runs) {
     m.sensor.insert(m.sensor.end(), p.sensor.begin(), p.sensor.end());
     m.face.insert(m.face.end(), p.face.begin(), p.face.end());
     if (p.faces != m.faces) throw ConfigError("merge_runs: runs with different numbers of measured faces");
+    if (p.face_length != m.face_length) throw ConfigError("merge_runs: runs with different strips of the faces");
     m.simulated_time += p.simulated_time;
     contacts += p.contact_body_rate * p.simulated_time;
   }
@@ -35,15 +36,15 @@ void write_population_to(const std::string& path, const ContactPopulation& p) {
   std::ofstream out(path);
   if (!out) throw ConfigError(path + ": cannot be written");
   out << std::setprecision(17);
-  out << "# vf contact population 2\nsetting," << p.setting << "\nsimulated_time_s," << p.simulated_time
+  out << "# vf contact population 3\nsetting," << p.setting << "\nsimulated_time_s," << p.simulated_time
       << "\nface_width_m," << p.face_width << "\nfaces," << p.faces << "\ncontact_body_rate_hz," << p.contact_body_rate
-      << "\nstiffness_rescale," << p.stiffness_rescale << '\n';
+      << "\nstiffness_rescale," << p.stiffness_rescale << "\nface_length_m," << p.face_length << '\n';
   out << "# sensor: on_contact_body,duration_s,peak_force_N,approach_speed_m_s,stiffness_N_m,effective_mass_kg,damping_ratio\n";
   for (const SensorContact& c : p.sensor)
     out << "s," << c.on_contact_body << ',' << c.duration << ',' << c.peak_force << ',' << c.approach_speed << ','
         << c.stiffness << ',' << c.effective_mass << ',' << c.damping_ratio << '\n';
-  out << "# face: x_w_m,work_J,sliding_work_J\n";
-  for (const FaceContact& c : p.face) out << "f," << c.x_w << ',' << c.work << ',' << c.sliding_work << '\n';
+  out << "# face: x_w_m,work_J,sliding_work_J,y_w_m\n";
+  for (const FaceContact& c : p.face) out << "f," << c.x_w << ',' << c.work << ',' << c.sliding_work << ',' << c.y_w << '\n';
   if (!out) throw ConfigError(path + ": write failed");
 }
 
@@ -66,10 +67,10 @@ ContactPopulation read_population(const std::string& path) {
   bool magic = false, has_faces = false;
   while (std::getline(in, line)) {
     ++number;
-    if (line.rfind("# vf contact population 2", 0) == 0) magic = true;
-    if (line.rfind("# vf contact population 1", 0) == 0)
-      throw ConfigError(path + ": a population of an older version (its face contacts have no sliding work): "
-                               "delete it and the DEM stage runs again");
+    if (line.rfind("# vf contact population 3", 0) == 0) magic = true;
+    if (line.rfind("# vf contact population 1", 0) == 0 || line.rfind("# vf contact population 2", 0) == 0)
+      throw ConfigError(path + ": a population of an older version (its face contacts have no position along the "
+                               "face): delete it and the DEM stage runs again");
     if (line.empty() || line[0] == '#') continue;
     const std::string where = path + ":" + std::to_string(number);
     std::vector<std::string> f;
@@ -82,16 +83,18 @@ ContactPopulation read_population(const std::string& path) {
       else if (f[0] == "faces" && f.size() == 2) p.faces = std::stoi(f[1]), has_faces = true;
       else if (f[0] == "contact_body_rate_hz" && f.size() == 2) p.contact_body_rate = std::stod(f[1]);
       else if (f[0] == "stiffness_rescale" && f.size() == 2) p.stiffness_rescale = std::stod(f[1]);
+      else if (f[0] == "face_length_m" && f.size() == 2) p.face_length = std::stod(f[1]);
       else if (f[0] == "s" && f.size() == 8)
         p.sensor.push_back({f[1] == "1", std::stod(f[2]), std::stod(f[3]), std::stod(f[4]), std::stod(f[5]),
                             std::stod(f[6]), std::stod(f[7])});
-      else if (f[0] == "f" && f.size() == 4) p.face.push_back({std::stod(f[1]), std::stod(f[2]), std::stod(f[3])});
+      else if (f[0] == "f" && f.size() == 5)
+        p.face.push_back({std::stod(f[1]), std::stod(f[2]), std::stod(f[3]), std::stod(f[4])});
       else throw ConfigError(where + ": unexpected line '" + line + "'");
     } catch (const std::logic_error&) {
       throw ConfigError(where + ": not a number in '" + line + "'");
     }
   }
-  if (!magic) throw ConfigError(path + ": not a contact population file (no '# vf contact population 2' line)");
+  if (!magic) throw ConfigError(path + ": not a contact population file (no '# vf contact population 3' line)");
   if (!(p.simulated_time > 0)) throw ConfigError(path + ": simulated_time_s missing or not > 0");
   if (!has_faces || p.faces < 1) throw ConfigError(path + ": faces missing or not >= 1 (a population of an older version)");
   return p;

@@ -97,7 +97,7 @@ std::string baseline_text(const std::string& experiment) {
 
 std::string cache_name(const PopulationRequest& r, double fk_run) {
   std::stringstream text;
-  text << "population 3|" << baseline_text(r.baseline_experiment) << '|' << r.media << '|' << r.disc_speed_rpm << '|'
+  text << "population 4|" << baseline_text(r.baseline_experiment) << '|' << r.media << '|' << r.disc_speed_rpm << '|'
        << fk_run << '|' << r.seed;
   std::string safe = r.setting;
   for (char& c : safe)
@@ -142,14 +142,14 @@ ContactPopulation dem_population(const PopulationRequest& r, const std::function
       p.sensor.push_back({c.region == "contact_body", c.duration, c.peak_normal_force, v, c.stiffness,
                           c.effective_mass, c.damping_ratio});
     } else if (c.region == "measured_face") {
-      p.face.push_back({c.point.x(), c.work_loading, c.work_sliding});
+      p.face.push_back({c.point.x(), c.work_loading, c.work_sliding, c.point.y()});
     }
   }
-  // The measured face spans x in [-edge/2, edge/2] in the piece frame.
+  // The measured face spans x and y in [-edge/2, edge/2] in the piece frame.
   const dem::YamlReader machine = root.child("machine");
   const dem::YamlReader pieces = dem::YamlReader::open(dem::resolve_path(r.baseline_experiment, machine.text("workpieces_file")));
   const double edge = pieces.child("workpiece").positive("cube_edge");
-  for (FaceContact& f : p.face) f.x_w += 0.5 * edge;
+  for (FaceContact& f : p.face) f.x_w += 0.5 * edge, f.y_w += 0.5 * edge;
   p.face_width = edge;
   p.faces = 0;
   for (const auto& piece : collector.layout.pieces) p.faces += piece.type != "sensor" ? 1 : 0;

@@ -46,15 +46,17 @@ DiagnoseConfig load_diagnose_config(const std::string& path, const std::vector<s
 
   const dem::YamlReader rp = d.child("replay");
   rp.only_keys({"window_s", "enduring_factor", "steps_per_impact", "kernel_m", "interval_m", "peak_bands_n",
-                "impact_max_s", "follow_up_gap_s", "min_face_contacts"});
+                "impact_max_s", "follow_up_gap_s", "min_face_contacts", "min_reach_contacts", "trace_band_m"});
   c.forward.window_s = range(rp, "window_s", 0.01, 3600);
   c.forward.replay.enduring_factor = range(rp, "enduring_factor", 1, 1000);
   c.forward.replay.steps_per_impact = whole(rp, "steps_per_impact", 10, 10000);
   c.forward.kernel = range(rp, "kernel_m", 1e-5, 0.01);
+  c.forward.trace_band = range(rp, "trace_band_m", 0, 0.1);
   c.forward.analysis.interval = range(rp, "interval_m", 1e-4, 0.02);
   c.forward.analysis.impact_max_duration = range(rp, "impact_max_s", 1e-5, 1);
   c.forward.analysis.follow_up_gap = range(rp, "follow_up_gap_s", 0, 1);
   c.forward.analysis.min_face_contacts = range(rp, "min_face_contacts", 0, 1e6);
+  c.forward.analysis.min_reach_contacts = range(rp, "min_reach_contacts", 1, 1e6);
   const std::string bands_rule = "a list of at least two increasing forces > 0 (N)";
   c.forward.analysis.peak_bands = rp.numbers("peak_bands_n", 2, 1000, bands_rule);
   for (std::size_t i = 0; i < c.forward.analysis.peak_bands.size(); ++i)

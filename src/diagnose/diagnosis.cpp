@@ -60,6 +60,23 @@ std::vector<std::string> uncompared_findings(const std::vector<Observable>& real
   return out;
 }
 
+// Where the simulation's media touch the measured faces: outside that span it predicts no
+// machining by media, and a recorded dRa there is machining by something else.
+std::vector<std::string> reach_findings(const ForwardModel& model) {
+  std::vector<std::string> out;
+  for (std::size_t s = 0; s < model.plans().size(); ++s) {
+    const auto [lo, hi] = model.face_reach(static_cast<int>(s));
+    if (!std::isfinite(lo) || model.plans()[s].x_w.empty()) continue;
+    std::ostringstream t;
+    t.precision(3);
+    t << model.plans()[s].name << ": the simulation's media touch the measured faces only from x_w = " << 1e3 * lo
+      << " to " << 1e3 * hi << " mm; more than a kernel width (" << 1e3 * model.settings().kernel
+      << " mm) outside that they do not machine them at all, and those dRa intervals are compared.";
+    out.push_back(t.str());
+  }
+  return out;
+}
+
 // "name = value +- error", and where the fit ended at an end of its range, which end: the value
 // is then a limit the range imposed, which a reader must not take for a measurement.
 std::string describe(const FittedValue& v) {
@@ -98,6 +115,7 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
   r.findings = located_findings(r.before, config.alpha);
   for (const std::string& f : uncompared_findings(r.real, r.before, model.settings().analysis.min_face_contacts))
     r.findings.push_back(f);
+  for (const std::string& f : reach_findings(model)) r.findings.push_back(f);
   if (!explain) {
     r.best = "baseline";
     r.after = r.before;

@@ -18,6 +18,18 @@ std::uint64_t mix(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uin
   return x | 1;  // never 0: 0 means "no resampling" to replay_load
 }
 
+// The face contacts within the central strip of width `band` along y: the stylus traces the
+// middle of the face. At the face's ends (variant B: where the channel opens) media from outside
+// touch its edge at every x_w, which a trace across the middle never sees.
+void keep_trace_band(ContactPopulation& p, double band) {
+  const double mid = 0.5 * p.face_width;
+  std::vector<FaceContact> kept;
+  for (const FaceContact& c : p.face)
+    if (std::abs(c.y_w - mid) <= 0.5 * band) kept.push_back(c);
+  p.face.swap(kept);
+  p.face_length = band;
+}
+
 }  // namespace
 
 double median_approach_speed(const std::vector<SettingRuns>& runs) {
@@ -38,12 +50,30 @@ ForwardModel::ForwardModel(std::vector<SettingRuns> runs, std::vector<SettingPla
   if (runs_.size() != plans_.size()) throw std::invalid_argument("ForwardModel: one set of DEM runs per setting");
   for (const SettingRuns& r : runs_)
     if (r.empty()) throw std::invalid_argument("ForwardModel: a setting without a DEM run");
+  if (settings_.trace_band > 0)
+    for (SettingRuns& r : runs_)
+      for (ContactPopulation& p : r) keep_trace_band(p, settings_.trace_band);
   for (const SettingRuns& r : runs_) pooled_.push_back(merge_runs(r));
   for (std::size_t s = 0; s < plans_.size(); ++s) {
+    const std::vector<FaceContact>& face = pooled_[s].face;
+    // The workpieces are symmetric across the face (variant B's adapters stand at both ends of
+    // x_w): the media reach as near to one end as to the other, so the span is the nearer approach
+    // mirrored. A few contacts that all landed mid-face would otherwise leave both ends unreached.
+    std::pair<double, double> reach{NAN, NAN};
+    if (!face.empty() && face.size() >= settings_.analysis.min_reach_contacts) {
+      const auto [lo, hi] = std::minmax_element(face.begin(), face.end(),
+                                                [](const FaceContact& a, const FaceContact& b) { return a.x_w < b.x_w; });
+      const double nearest = std::min(lo->x_w, pooled_[s].face_width - hi->x_w);
+      reach = {nearest, pooled_[s].face_width - nearest};
+    }
+    reach_.push_back(reach);
     contacts_near_.emplace_back();
-    for (double x : plans_[s].x_w)
-      contacts_near_.back().push_back(static_cast<double>(std::count_if(
-          pooled_[s].face.begin(), pooled_[s].face.end(), [&](const FaceContact& c) { return std::abs(c.x_w - x) < settings_.kernel; })));
+    unreached_.emplace_back();
+    for (double x : plans_[s].x_w) {
+      const auto near = std::count_if(face.begin(), face.end(), [&](const FaceContact& c) { return std::abs(c.x_w - x) < settings_.kernel; });
+      contacts_near_.back().push_back(static_cast<double>(near));
+      unreached_.back().push_back(near == 0 && (x < reach.first || x > reach.second) ? 1.0 : 0.0);
+    }
   }
   if (!(settings_.replay.reference_speed > 0)) settings_.replay.reference_speed = median_approach_speed(runs_);
 }
@@ -131,6 +161,7 @@ std::vector<SettingData> ForwardModel::simulate(const ModelParameters& p, int re
       out[s].profile.replicates = true;
       out[s].profile.expected = expected_profile(static_cast<int>(s), p);
       out[s].profile.contacts_near = contacts_near_[s];
+      out[s].profile.unreached = unreached_[s];
       for (int r = 0; r < replicates; ++r) out[s].profile.dra.push_back(profile(static_cast<int>(s), r, p, mix(seed, s, r, 7777)));
     }
   return out;

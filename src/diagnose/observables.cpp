@@ -249,13 +249,31 @@ std::vector<Observable> observables(const SettingData& d, const Analysis& analys
       if (rows.empty()) continue;
       // A profile from a handful of contacts is where they happened to land: a spot no contact
       // touched would read as certainly unmachined, and mechanisms that flatten the profile would
-      // seem to fit. Such intervals are not compared (diagnosis.cpp reports them).
-      if (p.replicates && !p.contacts_near.empty() && mean(in_interval(p.contacts_near)) < analysis.min_face_contacts)
+      // seem to fit. Such intervals are not compared (diagnosis.cpp reports them). Beyond the span
+      // the media reach (next to variant B's adapters) no contact is not chance: there the
+      // simulation says the media do not machine at all, which is what shows machining by
+      // anything else (fluid abrasion).
+      const std::vector<double> unreached = p.unreached.empty() ? std::vector<double>{} : in_interval(p.unreached);
+      const bool out_of_reach = !unreached.empty() && *std::min_element(unreached.begin(), unreached.end()) > 0.5;
+      if (p.replicates && !p.contacts_near.empty() && !out_of_reach &&
+          mean(in_interval(p.contacts_near)) < analysis.min_face_contacts)
         continue;
       const double value = p.expected.empty() ? mean(rows) : mean(in_interval(p.expected));
       Observable o{d.setting, "dra", "%", "roughness", lo, lo + interval, value, 0, sd(rows), static_cast<int>(rows.size())};
       o.se = p.replicates ? simulation_se(rows, d.dem_runs) : o.spread / std::sqrt(std::max(1, o.n));
+      o.beyond_reach = p.replicates && out_of_reach;
       out.push_back(o);
+    }
+    // Recorded: the scatter over a few workpieces (three: two degrees of freedom) can be small by
+    // chance in one interval, which would then look certain. The readings' scatter is the
+    // instrument's and the process's, alike across the face: pooled over the setting's intervals.
+    if (!p.replicates) {
+      double sum = 0;
+      int n = 0;
+      for (const Observable& o : out)
+        if (o.name == "dra") sum += o.se * o.se, ++n;
+      for (Observable& o : out)
+        if (o.name == "dra") o.se = std::sqrt(sum / n);
     }
   }
   return out;

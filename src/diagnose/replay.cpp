@@ -160,15 +160,24 @@ std::vector<double> dra_profile(const ContactPopulation& population, const Model
   const double width = population.face_width;
   const double mass = wear_mass_factor(p, 0.5 * process_time_h);  // mean over the process
   const double sliding_weight = predictor.sliding_work_weight + p.sliding_weight;
-  const auto gauss = [kernel](double d) { return std::exp(-0.5 * d * d / (kernel * kernel)) / (kernel * std::sqrt(2 * M_PI)); };
+  // Epanechnikov, of half-width `kernel`: a contact spreads its work no further than that. With a
+  // kernel of unbounded support the concave law turned the faint tail of a contact's work into
+  // dRa: where no medium can touch the face (next to variant B's adapters, SPEC 8) a Gaussian
+  // predicted about half the machining of the face's middle.
+  const auto spread = [kernel](double d) {
+    const double u = d / kernel;
+    return u * u < 1.0 ? 0.75 * (1.0 - u * u) / kernel : 0.0;
+  };
   std::vector<double> out;
   for (double x : centres) {
     double density = 0.0;  // J/m across the face
     for (const FaceContact* c : pool)  // mirrored at both edges: no work leaks off the face
       density += (c->work + sliding_weight * c->sliding_work) *
-                 (gauss(x - c->x_w) + gauss(x + c->x_w) + gauss(2 * width - x - c->x_w));
-    // W/m^2: the work on all the run's measured faces over their total area and the run's time.
-    const double intensity = mass * density / (population.simulated_time * width * population.faces);
+                 (spread(x - c->x_w) + spread(x + c->x_w) + spread(2 * width - x - c->x_w));
+    // W/m^2: the work on the run's measured faces (the strip of them whose contacts are kept) over
+    // their area and the run's time.
+    const double length = population.face_length > 0 ? population.face_length : width;
+    const double intensity = mass * density / (population.simulated_time * length * population.faces);
     double dra = intensity > 0.0 ? predictor.coefficient * p.coefficient_scale * std::pow(intensity, predictor.exponent) : 0.0;
     dra = std::min(dra, predictor.max_dra_percent);
     out.push_back(100.0 * (1.0 - (1.0 - dra / 100.0) * (1.0 - p.fluid_removal)));

@@ -28,6 +28,7 @@ struct FaceContact {
   double x_w = 0;                // m, position across the face, 0 .. face width
   double work = 0;               // J, W_c = loading work (SPEC 9)
   double sliding_work = 0;       // J, friction work: integral of |F_t| |slip velocity| dt
+  double y_w = 0;                // m, position along the face (variant B: along the channel), 0 .. face width
 };
 
 struct ContactPopulation {
@@ -36,6 +37,8 @@ struct ContactPopulation {
   std::vector<SensorContact> sensor;
   std::vector<FaceContact> face;
   double face_width = 0;         // m, extent of x_w (the measured face's edge)
+  double face_length = 0;        // m, extent along y of the strip of the faces whose contacts `face`
+                                 //   holds (0: the whole face, face_width)
   int faces = 1;                 // -, measured faces the face contacts came from (workpieces in the run)
   // Contacts per second on the contact body: all contacts on the case times the contact body's
   // share of the case's area (the sensor tumbles, so every face meets the flow; counting the few

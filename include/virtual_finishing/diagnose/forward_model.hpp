@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "virtual_finishing/diagnose/contact_population.hpp"
@@ -30,7 +31,10 @@ struct SettingPlan {
 struct ForwardSettings {
   ReplaySettings replay;
   double window_s = 10;                 // s, simulated length of one measurement window
-  double kernel = 0.001;                // m, width of the I_c kernel across the face
+  double kernel = 0.001;                // m, half-width of the I_c kernel across the face
+  double trace_band = 0;                // m, the profile comes from the face contacts within this central
+                                        //   strip along y (where Ra is traced, away from the face's ends);
+                                        //   0: the whole face
   Analysis analysis;                    // how recordings and simulation are analysed alike
 };
 
@@ -72,11 +76,17 @@ class ForwardModel {
   const sensor::SensorConfig& sensor() const { return sensor_; }
   const predict::PredictorConfig& predictor() const { return predictor_; }
   const std::vector<SettingRuns>& runs() const { return runs_; }
+  // m, the span of x_w the media reach: from the setting's DEM runs' face contacts together, their
+  // nearest approach to either end of the face, mirrored; {NaN, NaN} when they put fewer than
+  // analysis.min_reach_contacts there (too few to say where media reach).
+  std::pair<double, double> face_reach(int setting) const { return reach_[setting]; }
 
  private:
   std::vector<SettingRuns> runs_;
   std::vector<ContactPopulation> pooled_;  // per setting, its runs merged
   std::vector<std::vector<double>> contacts_near_;  // per setting and x_w: pooled face contacts within a kernel width
+  std::vector<std::pair<double, double>> reach_;    // per setting: face_reach()
+  std::vector<std::vector<double>> unreached_;      // per setting and x_w: Profile::unreached
   std::vector<SettingPlan> plans_;
   sensor::SensorConfig sensor_;
   predict::PredictorConfig predictor_;

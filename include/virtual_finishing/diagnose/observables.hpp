@@ -32,6 +32,10 @@ struct Profile {
                                            //   contacts together); the rows give its uncertainty
   std::vector<double> contacts_near;       // -, simulation: those face contacts within a kernel width
                                            //   of each position
+  std::vector<double> unreached;           // -, simulation: 1 where no medium reaches the face: no face
+                                           //   contact of any DEM run within a kernel width, and outside
+                                           //   the span of x_w they cover (next to variant B's adapters
+                                           //   spheres cannot touch the face); media machine it not at all
 };
 
 struct SettingData {
@@ -49,7 +53,10 @@ struct Analysis {
                                                         //   the bands (longer: media pressed by the bed)
   double min_face_contacts = 5;                         // -, a simulated dRa interval whose positions have
                                                         //   fewer face contacts near them (mean) is not
-                                                        //   compared: too few to resolve it
+                                                        //   compared: too few to resolve it; unless media
+                                                        //   reach none of them (Profile::unreached)
+  double min_reach_contacts = 50;                       // -, face contacts of all DEM runs needed before
+                                                        //   their span says where media reach the face
   double follow_up_gap = 1e-3;                          // s, an event starting within this of the end
                                                         //   of the one before follows it (ringing)
 };
@@ -63,6 +70,7 @@ struct Observable {
   double se = 0;                 // standard error of value (replicates: their spread, see below)
   double spread = 0;             // scatter of one window / repetition (standard deviation)
   int n = 0;                     // windows, repetitions or replicates
+  bool beyond_reach = false;     // simulated dRa where no medium reaches (Profile::unreached): certain
   std::string key() const;       // setting|name|interval: what a comparison matches on
 };
 
@@ -70,7 +78,8 @@ struct Observable {
 // resampled the population of one DEM run, so the spread of the replicate means is the
 // uncertainty one finite DEM run leaves, and the mean over `dem_runs` runs has se = that spread
 // / sqrt(dem_runs).
-// A simulated profile's value is its `expected` row; its se comes from the replicate rows.
+// A simulated profile's value is its `expected` row; its se comes from the replicate rows. A
+// recorded profile's se is pooled over the setting's intervals (see observables.cpp).
 std::vector<Observable> observables(const SettingData& d, const Analysis& analysis);
 
 }  // namespace vf::diagnose

@@ -60,8 +60,8 @@ std::vector<sensor::SensorEvent> detect_events(const std::vector<std::uint16_t>&
                                                const sensor::SensorConfig& base, double t0);
 
 // dRa (%) at each of `centres` (m, x_w) after the process: I_c from the face contacts (kernel
-// density of width `kernel` m across the face, over the population's simulated time, on a face
-// of `face_width` x `face_width`; a contact's work is W_c plus its friction work at the predictor's
+// density of half-width `kernel` m across the face, over the population's simulated time, on a
+// strip of `face_width` x `face_length` of each face; a contact's work is W_c plus its friction work at the predictor's
 // sliding_work_weight plus sliding_weight), the roughness law of `predictor` with coefficient_scale, fluid
 // abrasion on top: 1 - dRa_total = (1 - dRa_media)(1 - fluid_removal). Media wear lowers the work
 // by the mean mass factor over `process_time_h`. `pool_seed` != 0 resamples the face contacts.
