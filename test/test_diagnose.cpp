@@ -137,14 +137,24 @@ TEST(Replay, LastingContactsComeFromTheWholeCaseAtTheContactBodysShare) {
       << "the replay must not depend on which contacts the short DEM run put on the contact body";
 }
 
+namespace {
+
+// A population of 1 s on a 20 mm face with one sensor impact, to which a test adds face contacts.
+ContactPopulation one_second_on_a_20mm_face() {
+  ContactPopulation p;
+  p.simulated_time = 1.0;
+  p.face_width = 0.02;
+  p.contact_body_rate = 10;
+  p.sensor.push_back(sphere_impact(0.5));
+  return p;
+}
+
+}  // namespace
+
 // The simulated dRa is that of all DEM runs' face contacts together: splitting the same contacts
 // over two runs does not lower it (single runs' profiles are biased low: the law is concave).
 TEST(Predict, SimulatedProfileIsThatOfAllRunsTogether) {
-  ContactPopulation whole;
-  whole.simulated_time = 1.0;
-  whole.face_width = 0.02;
-  whole.contact_body_rate = 10;
-  whole.sensor.push_back(sphere_impact(0.5));
+  ContactPopulation whole = one_second_on_a_20mm_face();
   for (int i = 0; i < 40; ++i) whole.face.push_back({0.0005 * i, 2e-6 * (1 + i % 3)});
   ContactPopulation a = whole, b = whole;
   a.face.clear();
@@ -195,11 +205,7 @@ TEST(Predict, SlidingWorkRaisesDRaWhereTheMediaSlid) {
 // machine nothing, and fluid abrasion is all there is. The interval there is compared although no
 // simulated contact is near it.
 TEST(Predict, MediaDoNotMachineBeyondTheirReach) {
-  ContactPopulation p;
-  p.simulated_time = 1.0;
-  p.face_width = 0.02;
-  p.contact_body_rate = 10;
-  p.sensor.push_back(sphere_impact(0.5));
+  ContactPopulation p = one_second_on_a_20mm_face();
   for (int i = 0; i <= 100; ++i) p.face.push_back({0.005 + 1e-4 * i, 1e-8, 0.0});  // x_w 5 .. 15 mm
   const auto predictor = vf::predict::load_predictor_config(kRoot + "/config/predictor.yaml");
   const std::vector<double> centres = {0.0, 0.002, 0.01, 0.019};
@@ -296,7 +302,8 @@ TEST(Observables, ProfileIntervalsTheSimulationHardlyTouchedAreNotCompared) {
 
 // Where no medium reaches, the simulation's dRa is certain: its variance is not pooled with that of
 // the intervals the media reach. A recorded profile's scatter is pooled over its intervals: three
-// workpieces can agree by chance in one of them, which would then look certain.
+// workpieces can agree by chance in one of them, which would then look certain. A reading scatters
+// in proportion to the Ra it reads, so the pooled scatter is relative to Ra / Ra0 = 1 - dRa.
 TEST(Locate, ProfileVariancesArePooledWhereTheyAreAlike) {
   std::vector<Observable> sim = {{"s", "dra", "%", "roughness", 0.000, 0.002, 0.0, 0.0, 0.0, 8},
                                  {"s", "dra", "%", "roughness", 0.002, 0.004, 60.0, 4.0, 9.0, 8},
@@ -317,8 +324,11 @@ TEST(Locate, ProfileVariancesArePooledWhereTheyAreAlike) {
   for (const Observable& o : observables(real, a))
     if (o.name == "dra") se.push_back(o.se);
   ASSERT_EQ(se.size(), 2u);
-  EXPECT_NEAR(se[0], std::sqrt((0.0 + 16.0 / 3.0) / 2.0), 1e-9);  // sd 4 over 3 workpieces in the second
-  EXPECT_EQ(se[1], se[0]);
+  // The second interval: dRa 55 %, sd 4 over 3 workpieces, relative to Ra / Ra0 = 0.45; the first
+  // reads 10 %, Ra / Ra0 = 0.9, twice as high, so it scatters twice as much.
+  const double relative = std::sqrt((0.0 + 16.0 / 3.0 / (0.45 * 0.45)) / 2.0);
+  EXPECT_NEAR(se[1], relative * 0.45, 1e-9);
+  EXPECT_NEAR(se[0], relative * 0.9, 1e-9);
 }
 
 TEST(Locate, HolmCorrectionAndAgreement) {

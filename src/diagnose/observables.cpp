@@ -265,15 +265,19 @@ std::vector<Observable> observables(const SettingData& d, const Analysis& analys
       out.push_back(o);
     }
     // Recorded: the scatter over a few workpieces (three: two degrees of freedom) can be small by
-    // chance in one interval, which would then look certain. The readings' scatter is the
-    // instrument's and the process's, alike across the face: pooled over the setting's intervals.
+    // chance in one interval, which would then look certain. A roughness reading scatters in
+    // proportion to what it reads, so dRa = 1 - Ra / Ra0 scatters in proportion to Ra / Ra0: that
+    // relative scatter is pooled over the setting's intervals. (Pooled as it is, the well machined
+    // middle of a face, which reads low and scatters little, made an unmachined end look four
+    // standard errors off where it was two.)
     if (!p.replicates) {
+      auto left = [](const Observable& o) { return std::max(0.01, 1.0 - o.value / 100.0); };  // Ra / Ra0
       double sum = 0;
       int n = 0;
       for (const Observable& o : out)
-        if (o.name == "dra") sum += o.se * o.se, ++n;
+        if (o.name == "dra") sum += std::pow(o.se / left(o), 2), ++n;
       for (Observable& o : out)
-        if (o.name == "dra") o.se = std::sqrt(sum / n);
+        if (o.name == "dra") o.se = std::sqrt(sum / n) * left(o);
     }
   }
   return out;
