@@ -9,6 +9,7 @@
 #include <map>
 #include <mutex>
 #include <sstream>
+#include <system_error>
 #include <thread>
 
 #include <omp.h>
@@ -201,7 +202,16 @@ std::vector<ContactPopulation> dem_populations(const std::vector<PopulationReque
       }
   };
   std::vector<std::thread> pool;
-  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+  for (int w = 1; w < workers; ++w) {
+    try {
+      pool.emplace_back(work);
+    } catch (const std::system_error& e) {
+      // Each worker takes the next group when it is free, so fewer workers still make every run.
+      locked_log("DEM stage: " + std::to_string(pool.size() + 1) + " runs at a time instead of " +
+                 std::to_string(workers) + " (no further thread: " + e.what() + ")");
+      break;
+    }
+  }
   work();
   for (std::thread& t : pool) t.join();
   for (const std::exception_ptr& f : failures)
