@@ -68,14 +68,21 @@ ForwardModel::ForwardModel(std::vector<SettingRuns> runs, std::vector<SettingPla
     }
     reach_.push_back(reach);
     contacts_near_.emplace_back();
-    unreached_.emplace_back();
-    for (double x : plans_[s].x_w) {
-      const auto near = std::count_if(face.begin(), face.end(), [&](const FaceContact& c) { return std::abs(c.x_w - x) < settings_.kernel; });
-      contacts_near_.back().push_back(static_cast<double>(near));
-      unreached_.back().push_back(near == 0 && (x < reach.first || x > reach.second) ? 1.0 : 0.0);
-    }
+    for (double x : plans_[s].x_w)
+      contacts_near_.back().push_back(static_cast<double>(
+          std::count_if(face.begin(), face.end(), [&](const FaceContact& c) { return std::abs(c.x_w - x) < settings_.kernel; })));
   }
   if (!(settings_.replay.reference_speed > 0)) settings_.replay.reference_speed = median_approach_speed(runs_);
+}
+
+std::vector<double> ForwardModel::unreached(int setting) const {
+  const auto [lo, hi] = reach_[setting];  // NaN (reach unknown): every comparison is false
+  std::vector<double> out;
+  for (std::size_t i = 0; i < plans_[setting].x_w.size(); ++i) {
+    const double x = plans_[setting].x_w[i];
+    out.push_back(contacts_near_[setting][i] == 0 && (x < lo || x > hi) ? 1.0 : 0.0);
+  }
+  return out;
 }
 
 ModelParameters ForwardModel::baseline() const {
@@ -161,7 +168,7 @@ std::vector<SettingData> ForwardModel::simulate(const ModelParameters& p, int re
       out[s].profile.replicates = true;
       out[s].profile.expected = expected_profile(static_cast<int>(s), p);
       out[s].profile.contacts_near = contacts_near_[s];
-      out[s].profile.unreached = unreached_[s];
+      out[s].profile.unreached = unreached(static_cast<int>(s));
       for (int r = 0; r < replicates; ++r) out[s].profile.dra.push_back(profile(static_cast<int>(s), r, p, mix(seed, s, r, 7777)));
     }
   return out;

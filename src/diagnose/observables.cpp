@@ -254,7 +254,7 @@ std::vector<Observable> observables(const SettingData& d, const Analysis& analys
       // simulation says the media do not machine at all, which is what shows machining by
       // anything else (fluid abrasion).
       const std::vector<double> unreached = p.unreached.empty() ? std::vector<double>{} : in_interval(p.unreached);
-      const bool out_of_reach = !unreached.empty() && *std::min_element(unreached.begin(), unreached.end()) > 0.5;
+      const bool out_of_reach = !unreached.empty() && std::all_of(unreached.begin(), unreached.end(), [](double u) { return u > 0.5; });
       if (p.replicates && !p.contacts_near.empty() && !out_of_reach &&
           mean(in_interval(p.contacts_near)) < analysis.min_face_contacts)
         continue;

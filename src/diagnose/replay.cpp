@@ -160,6 +160,7 @@ std::vector<double> dra_profile(const ContactPopulation& population, const Model
   const double width = population.face_width;
   const double mass = wear_mass_factor(p, 0.5 * process_time_h);  // mean over the process
   const double sliding_weight = predictor.sliding_work_weight + p.sliding_weight;
+  const double length = population.face_length > 0 ? population.face_length : width;
   // Epanechnikov, of half-width `kernel`: a contact spreads its work no further than that. With a
   // kernel of unbounded support the concave law turned the faint tail of a contact's work into
   // dRa: where no medium can touch the face (next to variant B's adapters, SPEC 8) a Gaussian
@@ -176,7 +177,6 @@ std::vector<double> dra_profile(const ContactPopulation& population, const Model
                  (spread(x - c->x_w) + spread(x + c->x_w) + spread(2 * width - x - c->x_w));
     // W/m^2: the work on the run's measured faces (the strip of them whose contacts are kept) over
     // their area and the run's time.
-    const double length = population.face_length > 0 ? population.face_length : width;
     const double intensity = mass * density / (population.simulated_time * length * population.faces);
     double dra = intensity > 0.0 ? predictor.coefficient * p.coefficient_scale * std::pow(intensity, predictor.exponent) : 0.0;
     dra = std::min(dra, predictor.max_dra_percent);

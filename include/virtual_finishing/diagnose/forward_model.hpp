@@ -75,7 +75,7 @@ class ForwardModel {
   const ForwardSettings& settings() const { return settings_; }
   const sensor::SensorConfig& sensor() const { return sensor_; }
   const predict::PredictorConfig& predictor() const { return predictor_; }
-  const std::vector<SettingRuns>& runs() const { return runs_; }
+  const std::vector<SettingRuns>& runs() const { return runs_; }  // face contacts: those in the trace band
   // m, the span of x_w the media reach: from the setting's DEM runs' face contacts together, their
   // nearest approach to either end of the face, mirrored; {NaN, NaN} when they put fewer than
   // analysis.min_reach_contacts there (too few to say where media reach).
@@ -86,11 +86,11 @@ class ForwardModel {
   std::vector<ContactPopulation> pooled_;  // per setting, its runs merged
   std::vector<std::vector<double>> contacts_near_;  // per setting and x_w: pooled face contacts within a kernel width
   std::vector<std::pair<double, double>> reach_;    // per setting: face_reach()
-  std::vector<std::vector<double>> unreached_;      // per setting and x_w: Profile::unreached
   std::vector<SettingPlan> plans_;
   sensor::SensorConfig sensor_;
   predict::PredictorConfig predictor_;
   ForwardSettings settings_;
+  std::vector<double> unreached(int setting) const;  // Profile::unreached of the setting's positions
   // Noise tapes by instrument seed: a fit evaluates the same windows hundreds of times with the
   // same seeds, and drawing the noise is most of the instrument's cost. Bounded in size.
   std::shared_ptr<const sensor::NoiseTape> tape(std::uint64_t seed, std::size_t samples, bool keep) const;
