@@ -31,6 +31,8 @@ STRENGTHS = {
     "ringing": [0.12, 0.6],
     "fluid_abrasion": [0.15, 0.3],
     "sliding_work": [0.2, 0.5],
+    "rolling_resistance": [0.03, 0.08],
+    "fluid_drag": [0.01, 0.02],
 }
 
 
@@ -124,7 +126,8 @@ def main():
                     for v in cand["values"]:
                         param = {"hertz": "force_exponent", "lubrication": "lubrication_speed", "media_wear": "wear_rate",
                                  "zero_offset": "zero_offset_n", "ringing": "ringing_damping",
-                                 "fluid_abrasion": "fluid_removal", "sliding_work": "sliding_weight"}[name]
+                                 "fluid_abrasion": "fluid_removal", "sliding_work": "sliding_weight",
+                                 "rolling_resistance": "rolling_friction", "fluid_drag": "fluid_level_m"}[name]
                         if v["name"] == param:
                             # hertz: the strength is the departure from the linear law, n - 1
                             ref = value - 1 if name == "hertz" else value

@@ -20,6 +20,8 @@ diagnose:
                                    #   Results do not depend on it; the reduced machine's small bed keeps a second
                                    #   core no faster than one, so side by side its runs take half the time
     cache: ../results/populations  # folder for the populations ("" = none), relative to this file
+    fluid_density: 1000.0          # kg/m^3, (0, 5000]: the process fluid the fluid_drag candidate fills the
+                                   #   bowl with up to its level (SPEC 1: a 1 % solution in water)
   replay:                          # contact populations -> load on the contact body -> instrument
     window_s: 10.0                 # s, [0.01, 3600]: simulated length of one measurement window
                                    #   (the real ones last 30 s; rates and quantiles do not need as long)
@@ -66,6 +68,14 @@ diagnose:
                                    #   (10: "very strong" on the Kass-Raftery scale)
     tie_bic: 2.0                   # -, >= 0: candidates within this of the best are equally good
     pair_top: 3                    # -, whole number: pairs are tried among this many best singles
+    flow_values: 2                 # -, whole number in [0, 20]: values of a flow candidate's parameter (rolling
+                                   #   resistance, fluid drag) with DEM runs of their own, evenly over its range
+                                   #   beside the baseline's 0; observables in between are interpolated, and the
+                                   #   value a candidate that wins is fitted at gets DEM runs too, on which it is
+                                   #   scored against the baseline on its own seeds and on flow_values other sets
+                                   #   (seed + k runs: another machine is another DEM realisation). Each value or
+                                   #   set costs population.runs DEM runs per setting (cached).
+                                   #   0: these candidates are not fitted (listed as such)
     dem_spread: true               # true / false: the chosen candidate's values also get their spread
                                    #   over the DEM realisation, a jackknife that fits it again with
                                    #   each DEM run left out (population.runs more fits; needs runs >= 3)
@@ -90,6 +100,11 @@ diagnose:
     sliding_work:
       sliding_weight: [0.0, 1.0]   # -, friction work added to each contact's W_c at this weight (1: a joule
                                    #   of sliding machines as much as a joule of pressing in)
+    rolling_resistance:            # a flow candidate: its range must start at 0, the baseline's machine
+      rolling_friction: [0.0, 0.1] # -, mu_r of every contact (materials.yaml; about 0.01 to 0.1 for ceramic media)
+    fluid_drag:                    # a flow candidate: its range must start at 0 (no fluid)
+      fluid_level_m: [0.0, 0.04]   # m, world z of the fluid's surface (the disc centre is at z = 0; the reduced
+                                   #   machine's settled 1.5 kg are one layer, centres 8.6 mm high on average)
   generator:                       # vf_diagnose_generate: recordings from a hidden truth
     ra_noise: 0.03                 # -, [0, 0.5]: relative scatter of one Ra reading (ours)
     ra_resolution_um: 0.1          # um, [0, 10]: scatter floor of a reading, the stylus' resolution (ours)

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "virtual_finishing/dem/config_error.hpp"
 #include "virtual_finishing/experiments/experiment.hpp"
 
 using vf::experiments::ExperimentResult;
@@ -40,4 +41,14 @@ TEST(Calibration, InclineRecoversFrictionIndependentOfLoad) {
   for (std::size_t i = 0; i + 1 < r.measurements.size(); i += 2)
     EXPECT_NEAR(r.measurements[i].measured, r.measurements[i + 1].measured, 0.01 * r.measurements[i].configured)
         << r.measurements[i].label << " vs " << r.measurements[i + 1].label;
+}
+
+// An experiment's one rolling friction for every pair is checked before anything runs.
+TEST(Calibration, AnExperimentsRollingFrictionOutOfRangeIsRefusedByName) {
+  try {
+    run_experiment(experiment_config("drop_test"), "", nullptr, nullptr, {"rolling_friction=1.5"});
+    FAIL() << "rolling_friction = 1.5 was accepted";
+  } catch (const vf::dem::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("rolling_friction"), std::string::npos) << e.what();
+  }
 }

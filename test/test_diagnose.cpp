@@ -10,10 +10,12 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <memory>
 
 #include "virtual_finishing/dem/config_error.hpp"
 #include "virtual_finishing/dem/materials.hpp"
 #include "virtual_finishing/diagnose/comparison.hpp"
+#include "virtual_finishing/dem/random.hpp"
 #include "virtual_finishing/diagnose/dem_population.hpp"
 #include "virtual_finishing/diagnose/diagnose_config.hpp"
 #include "virtual_finishing/diagnose/diagnosis.hpp"
@@ -372,6 +374,18 @@ TEST(DiagnoseConfig, BadValuesAreRefusedByName) {
     EXPECT_NE(std::string(e.what()).find("min_face_contacts"), std::string::npos) << e.what();
   }
   try {
+    load_diagnose_config(good, {"diagnose.mechanisms.rolling_resistance.rolling_friction=[0.01, 0.1]"});
+    FAIL() << "a flow candidate's range that leaves out the baseline's 0 was accepted";
+  } catch (const vf::dem::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("rolling_friction"), std::string::npos) << e.what();
+  }
+  try {
+    load_diagnose_config(good, {"diagnose.rank.flow_values=-1"});
+    FAIL() << "a negative number of flow values was accepted";
+  } catch (const vf::dem::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("flow_values"), std::string::npos) << e.what();
+  }
+  try {
     load_diagnose_config(good, {"diagnose.replay.peak_bands_n=[4, 1.5, 10]"});
     FAIL() << "peak bands out of order were accepted";
   } catch (const vf::dem::ConfigError& e) {
@@ -484,6 +498,31 @@ TEST(DemStage, RunsSideBySideGiveWhatTheyGiveOneAtATime) {
   }
   for (std::size_t i = 0; i < populations[0].size(); ++i) EXPECT_EQ(populations[1][i], populations[0][i]) << "request " << i;
   EXPECT_NE(populations[0][0], populations[0][1]);  // another seed is another run
+}
+
+// A flow candidate's DEM runs are another machine: the same seed with rolling resistance in it
+// gives other contacts (in the sensor's and the faces' statistics, not just a reshuffle), is
+// cached under its own name, and reads back as it was made.
+TEST(DemStage, AFlowCandidatesRunsAreAnotherMachine) {
+  const ReducedCase& c = reduced();
+  const fs::path cache = c.dir / "flow_cache";
+  PopulationRequest plain{c.config.baseline, "RS 11 G 120", "RS 11 G", 120, c.config.run_stiffness_factor, 1, cache.string()};
+  PopulationRequest rolling = plain;
+  rolling.overrides = {"rolling_friction=0.1"};
+  const ContactPopulation a = dem_population(plain, nullptr), b = dem_population(rolling, nullptr);
+  EXPECT_EQ(std::distance(fs::directory_iterator(cache), fs::directory_iterator{}), 2);
+  auto mean_speed = [](const ContactPopulation& p) {
+    double sum = 0;
+    for (const SensorContact& s : p.sensor) sum += s.approach_speed;
+    return sum / p.sensor.size();
+  };
+  std::cout << "mean approach speed on the sensor: " << mean_speed(a) << " m/s without, " << mean_speed(b)
+            << " m/s with rolling resistance 0.1; sensor contacts " << a.sensor.size() << " and " << b.sensor.size()
+            << "; face contacts " << a.face.size() << " and " << b.face.size() << '\n';
+  EXPECT_NE(mean_speed(a), mean_speed(b));
+  const ContactPopulation again = dem_population(rolling, nullptr);
+  EXPECT_EQ(again.sensor.size(), b.sensor.size());
+  EXPECT_EQ(mean_speed(again), mean_speed(b));
 }
 
 namespace {
@@ -619,4 +658,104 @@ TEST(BlindDiagnosis, MechanismsActingOnlyOnAnUncomparedPartAreListedNotRanked) {
     for (const FittedValue& v : f.values) EXPECT_NE(v.name, "coefficient_scale") << f.label;
   }
   EXPECT_TRUE(std::any_of(r.ranking.begin(), r.ranking.end(), [](const Fit& f) { return f.label == "hertz"; }));
+}
+
+// ---- Flow candidates: DEM runs of their own -----------------------------------------------------
+
+namespace {
+
+// A stand-in for the reduced machine's DEM runs with rolling resistance mu_r: the sensor's impacts
+// of four 1 s runs (approach speeds spread about 0.15 m/s), each slower by a factor 1 - mu_r and
+// fewer by 1 - 3 mu_r, as a bulk slowed by rolling resistance would circulate and strike (the
+// real DEM's effect is what the bench measures; here the surrogate and its confirmation are
+// tested on a known one).
+SettingRuns slowed_runs(double mu_r, int first_seed = 100) {
+  SettingRuns runs;
+  for (int r = 0; r < 4; ++r) {
+    ContactPopulation p = one_second_on_a_20mm_face();
+    p.setting = "RS 11 G 140";
+    p.sensor.clear();
+    p.contact_body_rate = 60 * (1 - 3 * mu_r);
+    vf::dem::Random random(first_seed + r);
+    for (int i = 0; i < 600; ++i)
+      p.sensor.push_back(sphere_impact(0.15 * std::exp(0.5 * random.normal()) * (1 - mu_r)));
+    runs.push_back(p);
+  }
+  return runs;
+}
+
+}  // namespace
+
+// Recordings of a machine with rolling resistance (mu_r = 0.065, concealed by f_k): the baseline
+// cannot match them, the flow candidate's surrogate (DEM runs at 0, 0.05 and 0.1, interpolated)
+// finds the value, and the value it wins at gets DEM runs of its own, on which it is scored against
+// the baseline's machine on its own seeds and on two other sets.
+// Without a way to make DEM runs the flow candidates are listed as not fitted.
+TEST(FlowCandidates, AreFittedOnDemRunsAtTheirValue) {
+  const fs::path dir = fs::temp_directory_path() / ("vf_flow_" + std::to_string(::getpid()));
+  const DiagnoseConfig c = load_diagnose_config(kRoot + "/config/diagnose.yaml",
+                                                {"diagnose.replay.window_s=2", "diagnose.rank.fit_replicates=4",
+                                                 "diagnose.population.runs=4", "diagnose.rank.uncertainty_replicates=8",
+                                                 "diagnose.rank.dem_spread=false"});
+  const auto sensor = vf::sensor::load_sensor_config(c.sensor_config);
+  const auto predictor = vf::predict::load_predictor_config(c.predictor_config);
+  const std::vector<RecordedSetting> settings = {{"RS 11 G 140", "RS 11 G", 140, {}}};
+  const std::vector<SettingPlan> plans = generator_plans(settings, c, sensor, 0.02);
+  const ForwardModel truth({slowed_runs(0.065)}, plans, sensor, predictor, c.forward);
+  const ForwardModel truth_baseline({slowed_runs(0.0)}, plans, sensor, predictor, c.forward);
+  const GeneratedTruth hidden =
+      generate_recordings(truth, c, settings, {{{"rolling_resistance", 0.065}}}, sensor, dir.string(), 3, &truth_baseline);
+  EXPECT_TRUE(hidden.concealed) << "peak force " << hidden.headline_force << " N against " << hidden.headline_force_baseline
+                                << ", dRa " << hidden.headline_dra << " against " << hidden.headline_dra_baseline;
+  const Recordings rec = read_recordings((dir / "recordings.yaml").string());
+  const auto real = load_recordings(rec, sensor);
+
+  const ForwardModel tool({slowed_runs(0.0)}, plans_of(rec), sensor, predictor, c.forward);
+  std::vector<double> made;
+  FlowModels flow(
+      tool,
+      [&](const Mechanism& m, double value) {
+        made.push_back(value);
+        EXPECT_EQ(m.name, "rolling_resistance");
+        return std::make_unique<ForwardModel>(std::vector<SettingRuns>{slowed_runs(value)}, plans_of(rec), sensor, predictor, c.forward);
+      },
+      [&](int k) {
+        return std::make_unique<ForwardModel>(std::vector<SettingRuns>{slowed_runs(0.0, 100 + 10 * k)}, plans_of(rec), sensor,
+                                              predictor, c.forward);
+      },
+      2);
+  DiagnoseConfig only_rolling = c;
+  only_rolling.mechanisms = {find_mechanism(c.mechanisms, "rolling_resistance"), find_mechanism(c.mechanisms, "hertz")};
+  const DiagnosisResult r = diagnose(tool, real, only_rolling, 1, nullptr, true, &flow);
+  std::cout << "flow candidate: " << ranking_summary(r) << '\n';
+  EXPECT_GT(r.before.significant, 0) << "nothing located";
+  ASSERT_EQ(r.best, "rolling_resistance") << ranking_summary(r);
+  const FittedValue mu = fitted(r, "rolling_friction");
+  std::cout << "rolling_friction = " << mu.value << " +- " << mu.error << " for 0.065\n";
+  // Between the DEM grid's 0.05 and 0.1, and off the search's coarse grid (steps of 0.025): the
+  // interpolation found it, not the nearest value with DEM runs.
+  EXPECT_NEAR(mu.value, 0.065, 0.01);
+  // The grid's two values, then the fitted one: three sets of DEM runs, and no more.
+  ASSERT_EQ(made.size(), 3u);
+  EXPECT_EQ(made[0], 0.05);
+  EXPECT_EQ(made[1], 0.1);
+  EXPECT_EQ(made[2], mu.value);
+  EXPECT_EQ(flow.values(find_mechanism(c.mechanisms, "rolling_resistance")).size(), 4u);
+  const auto chosen = std::find_if(r.ranking.begin(), r.ranking.end(), [&](const Fit& f) { return f.label == r.best; });
+  EXPECT_GE(chosen->surrogate_chi2, 0.0) << "not scored on the DEM runs at its value";
+  // ... and against the best of the baseline's realisations: its own and two on other seeds.
+  ASSERT_EQ(chosen->other_baseline_chi2.size(), 2u);
+  const auto base = std::find_if(r.ranking.begin(), r.ranking.end(), [&](const Fit& f) { return f.label == "baseline"; });
+  const double best_baseline = std::min({base->chi2, chosen->other_baseline_chi2[0], chosen->other_baseline_chi2[1]});
+  EXPECT_NEAR(chosen->delta_bic, best_baseline + (base->bic - base->chi2) - chosen->bic, 1e-9);
+  EXPECT_EQ(flow.dem_sets(), 5);
+  EXPECT_LT(r.after.chi2, 0.2 * r.before.chi2);
+  EXPECT_LT(r.after.significant, r.before.significant);
+
+  // No DEM runs to be had: the flow candidates are not fitted, and the report says so.
+  only_rolling.mechanisms.push_back(find_mechanism(c.mechanisms, "fluid_drag"));
+  const DiagnosisResult without = diagnose(tool, real, only_rolling, 1);
+  EXPECT_EQ(without.not_run, (std::vector<std::string>{"rolling_resistance", "fluid_drag"}));
+  for (const Fit& f : without.ranking) EXPECT_EQ(f.label.find("rolling"), std::string::npos) << f.label;
+  fs::remove_all(dir);
 }

@@ -51,6 +51,24 @@ TEST(Materials, ConfigFileHasTheSpecValues) {
   EXPECT_NO_THROW(t.require_complete(kMaterials));
 }
 
+// An experiment's `rolling_friction` (the diagnosis's rolling-resistance candidate) gives every pair
+// the same mu_r and leaves the rest of each pair as the file has it.
+TEST(Materials, OneRollingFrictionForEveryPair) {
+  MaterialTable t = load_materials(kMaterials);
+  EXPECT_FALSE(t.any_rolling_friction());
+  const PairParams before = t.pair(t.id("ceramic"), t.id("polyurethane"));
+  t.set_rolling_friction(0.05);
+  EXPECT_TRUE(t.any_rolling_friction());
+  for (int a = 0; a < t.size(); ++a)
+    for (int b = 0; b < t.size(); ++b) EXPECT_EQ(t.pair(a, b).rolling_friction, 0.05) << a << " " << b;
+  const PairParams after = t.pair(t.id("ceramic"), t.id("polyurethane"));
+  EXPECT_EQ(after.friction, before.friction);
+  EXPECT_EQ(after.restitution, before.restitution);
+  EXPECT_EQ(after.damping_ratio, before.damping_ratio);
+  EXPECT_THROW(t.set_rolling_friction(1.5), ConfigError);
+  EXPECT_THROW(t.set_rolling_friction(-0.01), ConfigError);
+}
+
 TEST(Materials, UnknownNameIsRefusedNamingIt) {
   const MaterialTable t = load_materials(kMaterials);
   try {

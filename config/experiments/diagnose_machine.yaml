@@ -6,6 +6,9 @@
 experiment: machine
 materials: ../materials.yaml
 dem: ../dem.yaml                      # f_k = 1e-3: the stiffness the contacts are replayed at
+# rolling_friction: 0.0               # -, [0, 1], optional (any experiment; default: each pair's of the
+                                      #   materials file): one mu_r for every pair. vf_diagnose sets it for
+                                      #   its rolling-resistance candidate, as it sets dem_overrides.fluid for fluid drag
 dem_overrides:
   max_overlap_fraction: 0.9           # -, default 0.5: see machine_sensor.yaml
 output_period: 0.02                   # s, between frames

@@ -27,6 +27,12 @@ bool MaterialTable::any_rolling_friction() const {
   return false;
 }
 
+void MaterialTable::set_rolling_friction(double mu_r) {
+  if (!(mu_r >= 0.0 && mu_r <= 1.0)) throw ConfigError("rolling_friction must be in [0, 1]");
+  for (std::size_t k = 0; k < pairs_.size(); ++k)
+    if (pair_set_[k]) pairs_[k].rolling_friction = mu_r;
+}
+
 void MaterialTable::set_pair(int a, int b, PairParams p) {
   if (p.friction < 0.0) throw ConfigError("friction must be >= 0");
   if (!(p.restitution > 0.0 && p.restitution <= 1.0)) throw ConfigError("restitution must be in (0, 1]");

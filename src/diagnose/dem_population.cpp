@@ -100,6 +100,7 @@ std::string cache_name(const PopulationRequest& r, double fk_run) {
   std::stringstream text;
   text << "population 4|" << baseline_text(r.baseline_experiment) << '|' << r.media << '|' << r.disc_speed_rpm << '|'
        << fk_run << '|' << r.seed;
+  for (const std::string& o : r.overrides) text << '|' << o;
   std::string safe = r.setting;
   for (char& c : safe)
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
@@ -125,8 +126,11 @@ ContactPopulation dem_population(const PopulationRequest& r, const std::function
                                         "dem_overrides.stiffness_factor=" + fk.str(),
                                         "machine.seed=" + std::to_string(r.seed)};
   if (r.engine_threads > 0) overrides.push_back("dem_overrides.threads=" + std::to_string(r.engine_threads));
+  overrides.insert(overrides.end(), r.overrides.begin(), r.overrides.end());
+  std::string changed;
+  for (const std::string& o : r.overrides) changed += ", " + o;
   Collector collector;
-  if (log) log("DEM run of " + r.setting + " (seed " + std::to_string(r.seed) + ")");
+  if (log) log("DEM run of " + r.setting + " (seed " + std::to_string(r.seed) + changed + ")");
   experiments::run_experiment(r.baseline_experiment, "", &collector, log, overrides);
   ContactPopulation p;
   p.setting = r.setting;
@@ -222,11 +226,13 @@ std::vector<ContactPopulation> dem_populations(const std::vector<PopulationReque
 std::vector<std::vector<ContactPopulation>> setting_runs(const DiagnoseConfig& c,
                                                          const std::vector<RecordedSetting>& settings,
                                                          unsigned long first_seed, int runs,
-                                                         const std::function<void(const std::string&)>& log) {
+                                                         const std::function<void(const std::string&)>& log,
+                                                         const std::vector<std::string>& overrides) {
   std::vector<PopulationRequest> requests;
   for (const RecordedSetting& s : settings)
     for (int k = 0; k < runs; ++k)
-      requests.push_back({c.baseline, s.name, s.media, s.disc_speed_rpm, c.run_stiffness_factor, first_seed + k, c.cache_dir});
+      requests.push_back({c.baseline, s.name, s.media, s.disc_speed_rpm, c.run_stiffness_factor, first_seed + k, c.cache_dir,
+                          0, overrides});
   std::vector<ContactPopulation> flat = dem_populations(requests, c.population_parallel, log);
   std::vector<std::vector<ContactPopulation>> out(settings.size());
   for (std::size_t i = 0; i < flat.size(); ++i) out[i / runs].push_back(std::move(flat[i]));

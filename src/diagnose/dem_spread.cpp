@@ -11,6 +11,12 @@ void add_dem_spread(Fit& fit, const ForwardModel& model, const std::vector<Obser
   std::size_t runs = SIZE_MAX;
   for (const SettingRuns& r : model.runs()) runs = std::min(runs, r.size());
   if (runs < 3 || runs == SIZE_MAX) return;
+  // A flow candidate's values would need its DEM runs at every value refitted without each run.
+  for (const Mechanism* m : fit.mechanisms)
+    if (m->acts_in == ActsIn::Flow) {
+      if (log) log("DEM spread of " + fit.label + ": not estimated (a flow candidate)");
+      return;
+    }
   const int kept = static_cast<int>(runs) - 1;
   // The same number of replicates per DEM run as the fit on all runs.
   RankSettings fewer = settings;

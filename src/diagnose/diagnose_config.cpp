@@ -37,11 +37,12 @@ DiagnoseConfig load_diagnose_config(const std::string& path, const std::vector<s
   c.process_length_min = range(d, "process_length_min", 1e-3, 1e5);
 
   const dem::YamlReader pop = d.child("population");
-  pop.only_keys({"stiffness_factor", "seed", "runs", "parallel_runs", "cache"});
+  pop.only_keys({"stiffness_factor", "seed", "runs", "parallel_runs", "cache", "fluid_density"});
   c.run_stiffness_factor = pop.positive("stiffness_factor");
   c.population_seed = whole(pop, "seed", 0, 1 << 30);
   c.population_runs = whole(pop, "runs", 1, 1000);
   c.population_parallel = whole(pop, "parallel_runs", 0, 256);
+  c.fluid_density = range(pop, "fluid_density", 1e-3, 5000);
   c.cache_dir = pop.text("cache").empty() ? "" : dem::resolve_path(path, pop.text("cache"));
 
   const dem::YamlReader rp = d.child("replay");
@@ -65,7 +66,7 @@ DiagnoseConfig load_diagnose_config(const std::string& path, const std::vector<s
 
   const dem::YamlReader rk = d.child("rank");
   rk.only_keys({"grid_points", "refine_steps", "nuisance_steps", "stiffness_scale", "coefficient_scale", "fit_replicates",
-                "uncertainty_replicates", "evidence_bic", "tie_bic", "pair_top", "dem_spread"});
+                "uncertainty_replicates", "evidence_bic", "tie_bic", "pair_top", "dem_spread", "flow_values"});
   c.rank.grid_points = whole(rk, "grid_points", 3, 100);
   c.rank.refine_steps = whole(rk, "refine_steps", 0, 100);
   c.rank.nuisance_steps = whole(rk, "nuisance_steps", 3, 100);
@@ -81,6 +82,7 @@ DiagnoseConfig load_diagnose_config(const std::string& path, const std::vector<s
   c.rank.evidence_bic = range(rk, "evidence_bic", 0, 1e6);
   c.rank.tie_bic = range(rk, "tie_bic", 0, 1e6);
   c.rank.pair_top = whole(rk, "pair_top", 0, 100);
+  c.flow_values = whole(rk, "flow_values", 0, 20);
   if (!rk.has("dem_spread")) rk.fail("dem_spread", "is required (true or false)");
   c.dem_spread = rk.flag("dem_spread", true);
   // Replicate r comes from DEM run r mod runs: every run must weigh the same.
@@ -109,11 +111,12 @@ DiagnoseConfig load_diagnose_config(const std::string& path, const std::vector<s
   c.generator.population_seed = whole(g, "population_seed", 0, 1 << 30);
   c.generator.population_runs = whole(g, "population_runs", 1, 1000);
   c.generator.conceal_tolerance = range(g, "conceal_tolerance", 1e-6, 0.5);
-  const unsigned long tool_end = c.population_seed + c.population_runs;
+  // The tool's seeds: its runs, and as many sets again per flow value (the baseline's other realisations).
+  const unsigned long tool_end = c.population_seed + c.population_runs * (1 + c.flow_values);
   const unsigned long truth_end = c.generator.population_seed + c.generator.population_runs;
   if (c.generator.population_seed < tool_end && c.population_seed < truth_end)
     g.fail("population_seed", "its seeds (population_seed .. + population_runs - 1) must not overlap the tool's "
-                               "(population.seed .. + runs - 1): the truth's DEM runs are not the tool's");
+                               "(population.seed .. + runs x (1 + rank.flow_values) - 1): the truth's DEM runs are not the tool's");
   return c;
 }
 

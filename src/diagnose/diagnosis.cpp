@@ -104,13 +104,13 @@ std::string values_of(const Fit& f) {
 }  // namespace
 
 DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingData>& real, const DiagnoseConfig& config,
-                         std::uint64_t seed, std::function<void(const std::string&)> log, bool explain) {
+                         std::uint64_t seed, std::function<void(const std::string&)> log, bool explain, FlowModels* flow) {
   DiagnosisResult r;
   for (const SettingData& d : real) {
     auto o = observables(d, model.settings().analysis);
     r.real.insert(r.real.end(), o.begin(), o.end());
   }
-  Diagnoser diagnoser(model, r.real, config.rank, seed, log);
+  Diagnoser diagnoser(model, r.real, config.rank, seed, log, flow);
   r.before = compare(r.real, diagnoser.simulated(model.baseline()), diagnoser.variance(), config.alpha);
   r.findings = located_findings(r.before, config.alpha);
   for (const std::string& f : uncompared_findings(r.real, r.before, model.settings().analysis.min_face_contacts))
@@ -126,16 +126,47 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
   if (!r.untested.empty())
     r.findings.push_back("Not ranked: " + joined(r.untested) + ". They act only on a part of the data (forces or the dRa profile) "
                          "with no observable compared, so these data can neither show nor rule them out.");
+  for (const Mechanism* m : diagnoser.not_run()) r.not_run.push_back(m->name);
+  if (!r.not_run.empty())
+    r.findings.push_back("Not fitted: " + joined(r.not_run) + ". They change the bulk flow, so every value needs DEM runs "
+                         "of its own, and none could be made here.");
+  // Parsimony: a candidate with more mechanisms must beat the best one with fewer by the same
+  // evidence that naming a mechanism at all needs (the ranking is sorted by BIC). A flow candidate
+  // that would be chosen is first scored on the DEM at its fitted value (Diagnoser::confirm), and
+  // the choice made again: its surrogate score may have been a lucky interpolation.
+  // A confirmed flow candidate that does not beat the baseline's other DEM realisations by the
+  // evidence level is out of the choice.
+  const auto out = [&](const Fit& f) { return f.surrogate_chi2 >= 0 && f.delta_bic < config.rank.evidence_bic; };
+  auto choose = [&] {
+    const Fit* top = &*std::find_if(r.ranking.begin(), r.ranking.end(), [&](const Fit& f) { return !out(f); });
+    for (const Fit& f : r.ranking)
+      if (!out(f) && f.mechanisms.size() < top->mechanisms.size() && f.bic < top->bic + config.rank.evidence_bic) top = &f;
+    return top;
+  };
+  const Fit* top = choose();
+  for (int confirmed = 0; flow && confirmed < 3 && top->surrogate_chi2 < 0 &&
+                          std::any_of(top->mechanisms.begin(), top->mechanisms.end(),
+                                      [](const Mechanism* m) { return m->acts_in == ActsIn::Flow; });
+       ++confirmed) {
+    diagnoser.confirm(r.ranking[top - r.ranking.data()]);
+    std::sort(r.ranking.begin(), r.ranking.end(), [](const Fit& a, const Fit& b) { return a.bic < b.bic; });
+    top = choose();
+  }
   const Fit* baseline = nullptr;
   for (const Fit& f : r.ranking) {
     if (f.label == "baseline") baseline = &f;
     r.evaluations += f.evaluations;
   }
-  // Parsimony: a candidate with more mechanisms must beat the best one with fewer by the same
-  // evidence that naming a mechanism at all needs (the ranking is sorted by BIC).
-  const Fit* top = &r.ranking.front();
   for (const Fit& f : r.ranking)
-    if (f.mechanisms.size() < top->mechanisms.size() && f.bic < top->bic + config.rank.evidence_bic) top = &f;
+    if (out(f)) {
+      std::ostringstream t;
+      t.precision(4);
+      t << f.label << ": on DEM runs at its fitted value chi^2 " << f.chi2 << " (" << f.surrogate_chi2
+        << " on the interpolation), which does not beat the best of the baseline's DEM realisations (chi^2 " << baseline->chi2;
+      for (double x : f.other_baseline_chi2) t << ", " << x;
+      t << ") by the evidence level: not named; what it fitted was within what another DEM realisation changes.";
+      r.findings.push_back(t.str());
+    }
   const bool evidence = top->label != "baseline" && top->delta_bic >= config.rank.evidence_bic;
   Fit& chosen = r.ranking[(evidence ? top : baseline) - r.ranking.data()];
   if (config.dem_spread) add_dem_spread(chosen, model, r.real, config.rank, seed, log);
@@ -150,6 +181,16 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
     r.findings.push_back(s.str());
     for (const Mechanism* m : chosen.mechanisms)
       r.findings.push_back("  " + m->name + " (" + to_string(m->acts_in) + "): " + m->physics);
+    if (chosen.surrogate_chi2 >= 0) {
+      std::ostringstream c;
+      c.precision(4);
+      c << "  fitted on the DEM runs made at that value (chi^2 " << chosen.chi2 << "; " << chosen.surrogate_chi2
+        << " interpolated between the values run before), against the baseline on its own and on "
+        << chosen.other_baseline_chi2.size() << " other sets of DEM seeds (chi^2 " << baseline->chi2;
+      for (double x : chosen.other_baseline_chi2) c << ", " << x;
+      c << "; the best counts)";
+      r.findings.push_back(c.str());
+    }
   } else {
     s << "No mechanism of the library is needed: the best candidate (" << r.ranking.front().label << ") gains only "
       << r.ranking.front().delta_bic << " in BIC over the baseline with its ordinary parameters refitted ("
@@ -193,7 +234,7 @@ void write_report(const DiagnosisResult& r, const std::string& dir) {
   json << "{\n  \"best\": " << quote(r.best) << ",\n  \"evaluations\": " << r.evaluations
        << ",\n  \"chi2_before\": " << r.before.chi2 << ",\n  \"chi2_after\": " << r.after.chi2
        << ",\n  \"equally_good\": [" << quoted(r.equally_good) << "],\n  \"untested\": [" << quoted(r.untested)
-       << "],\n  \"findings\": [";
+       << "],\n  \"not_run\": [" << quoted(r.not_run) << "],\n  \"findings\": [";
   for (std::size_t i = 0; i < r.findings.size(); ++i) json << (i ? ",\n    " : "\n    ") << quote(r.findings[i]);
   json << "],\n  \"observables\": [";
   for (std::size_t i = 0; i < r.before.differences.size(); ++i) {

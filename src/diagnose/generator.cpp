@@ -51,7 +51,8 @@ std::vector<SettingPlan> generator_plans(const std::vector<RecordedSetting>& set
 
 GeneratedTruth generate_recordings(const ForwardModel& model, const DiagnoseConfig& config,
                                    const std::vector<RecordedSetting>& settings, const TruthSpec& truth,
-                                   const sensor::SensorConfig& sensor, const std::string& dir, std::uint64_t seed) {
+                                   const sensor::SensorConfig& sensor, const std::string& dir, std::uint64_t seed,
+                                   const ForwardModel* baseline_machine) {
   namespace fs = std::filesystem;
   fs::create_directories(dir);
   GeneratedTruth g;
@@ -64,7 +65,8 @@ GeneratedTruth generate_recordings(const ForwardModel& model, const DiagnoseConf
     roughness = roughness || m.changes_roughness;
   }
   const int reps = config.rank.uncertainty_replicates;
-  const auto base = model.observe(model.baseline(), reps, true, true, seed + 11);
+  const ForwardModel& baseline = baseline_machine ? *baseline_machine : model;
+  const auto base = baseline.observe(baseline.baseline(), reps, true, true, seed + 11);
   g.headline_force_baseline = headline(base, "peak_force_mean");
   g.headline_dra_baseline = headline(base, "dra");
   const double tol = config.generator.conceal_tolerance;

@@ -1,5 +1,6 @@
 #include "virtual_finishing/diagnose/mechanisms.hpp"
 
+#include <sstream>
 
 #include "virtual_finishing/dem/config_error.hpp"
 #include "virtual_finishing/dem/yaml_reader.hpp"
@@ -9,6 +10,7 @@ namespace vf::diagnose {
 const char* to_string(ActsIn a) {
   switch (a) {
     case ActsIn::Dem: return "DEM contact law";
+    case ActsIn::Flow: return "DEM bulk flow";
     case ActsIn::Instrument: return "instrument model";
     case ActsIn::Roughness: return "roughness model";
   }
@@ -57,6 +59,14 @@ const std::vector<Definition>& definitions() {
        "Preston-like machining: media sliding over the surface remove material in proportion to the friction "
        "force times the slip speed, which the contact work of pressing in (I_c) leaves out.",
        ActsIn::Roughness, {{"sliding_weight", "-"}}, {&ModelParameters::sliding_weight}, false, true, {{0.0, 100.0}}},
+      {"rolling_resistance",
+       "Rolling resistance of the media: a torque mu_r R* F_n opposes the rolling of touching media and walls, so "
+       "the bulk circulates and tumbles differently and media strike the sensor and the faces at other speeds and rates.",
+       ActsIn::Flow, {{"rolling_friction", "-"}}, {&ModelParameters::rolling_friction}, true, true, {{0.0, 1.0}}},
+      {"fluid_drag",
+       "Viscous drag of the process fluid: media below its level are buoyed and slowed by its drag, so the bulk "
+       "there moves slower and presses less, and its contacts strike more gently.",
+       ActsIn::Flow, {{"fluid_level_m", "m"}}, {&ModelParameters::fluid_level_m}, true, true, {{0.0, 1.0}}},
   };
   return d;
 }
@@ -79,11 +89,28 @@ std::vector<Mechanism> mechanism_library(const dem::YamlReader& section) {
       if (!(lo >= limits.first && hi <= limits.second))
         m.fail(key, range + ": must lie within [" + std::to_string(limits.first) + ", " + std::to_string(limits.second) +
                         "] (what the model can take)");
+      // The baseline's own machine is the flow candidate at 0: the search's values start there.
+      if (d.acts_in == ActsIn::Flow && lo != 0)
+        m.fail(key, range + ": must start at 0 (the baseline's machine, which has no " + d.name + ")");
       mech.parameters.push_back({key, d.parameters[i].second, lo, hi, d.fields[i]});
     }
     out.push_back(std::move(mech));
   }
   return out;
+}
+
+std::vector<std::string> flow_overrides(const Mechanism& m, double value, double fluid_density) {
+  std::ostringstream v;
+  v.precision(17);
+  v << value;
+  if (m.name == "rolling_resistance") return {"rolling_friction=" + v.str()};
+  if (m.name == "fluid_drag") {
+    std::ostringstream rho;
+    rho.precision(17);
+    rho << fluid_density;
+    return {"dem_overrides.fluid={density: " + rho.str() + ", level: " + v.str() + "}"};
+  }
+  throw dem::ConfigError("mechanism '" + m.name + "' does not act on the bulk flow");
 }
 
 const Mechanism& find_mechanism(const std::vector<Mechanism>& library, const std::string& name) {

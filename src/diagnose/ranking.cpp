@@ -80,8 +80,8 @@ std::string end_of_range(double x, double lo, double hi, double tolerance) {
 }  // namespace
 
 Diagnoser::Diagnoser(const ForwardModel& model, std::vector<Observable> real, RankSettings settings, std::uint64_t seed,
-                     std::function<void(const std::string&)> log)
-    : model_(model), real_(std::move(real)), settings_(settings), seed_(seed), log_(std::move(log)) {
+                     std::function<void(const std::string&)> log, FlowModels* flow)
+    : model_(model), real_(std::move(real)), settings_(settings), seed_(seed), log_(std::move(log)), flow_(flow) {
   const bool force = std::any_of(real_.begin(), real_.end(), [](const Observable& o) { return o.part == "force"; });
   const bool roughness = std::any_of(real_.begin(), real_.end(), [](const Observable& o) { return o.part == "roughness"; });
   variance_ = simulation_variance(model_.observe(model_.baseline(), settings_.uncertainty_replicates, force, roughness, seed_ + 1),
@@ -95,13 +95,22 @@ Diagnoser::Diagnoser(const ForwardModel& model, std::vector<Observable> real, Ra
       }
 }
 
+std::vector<Observable> Diagnoser::observe(const ModelParameters& p, int replicates, bool force, bool roughness,
+                                           std::uint64_t seed, bool keep_noise) const {
+  if (realisation_) return realisation_->observe(p, replicates, force, roughness, seed, keep_noise);
+  if (flow_)
+    if (const Mechanism* m = flow_->active(flow_mechanisms_, p))
+      return flow_->observe(*m, p, replicates, force, roughness, seed, keep_noise);
+  return model_.observe(p, replicates, force, roughness, seed, keep_noise);
+}
+
 std::vector<Observable> Diagnoser::simulated(const ModelParameters& p) const {
-  return model_.observe(p, settings_.uncertainty_replicates, true, true, seed_ + 1);
+  return observe(p, settings_.uncertainty_replicates, true, true, seed_ + 1);
 }
 
 Diagnoser::Score Diagnoser::evaluate(const ModelParameters& p, bool force, bool roughness) {
   ++evaluations_;
-  const auto sim = model_.observe(p, settings_.fit_replicates, force, roughness, seed_, true);
+  const auto sim = observe(p, settings_.fit_replicates, force, roughness, seed_, true);
   Score s;
   if (force) s.force = chi_square(real_, sim, variance_, "force");
   if (roughness) s.roughness = chi_square(real_, sim, variance_, "roughness");
@@ -186,6 +195,8 @@ Fit Diagnoser::fit(const std::vector<const Mechanism*>& mechanisms) {
     force = force || m->changes_forces;
     roughness = roughness || m->changes_roughness;
     for (const MechanismParameter& q : m->parameters) params.push_back(&q);
+    if (m->acts_in == ActsIn::Flow && std::find(flow_mechanisms_.begin(), flow_mechanisms_.end(), m) == flow_mechanisms_.end())
+      flow_mechanisms_.push_back(m);
   }
   // The part a candidate leaves alone keeps the baseline's fit.
   ModelParameters p = base.params;
@@ -221,12 +232,9 @@ Fit Diagnoser::fit(const std::vector<const Mechanism*>& mechanisms) {
           a, b, settings_.refine_steps, refined);
       p.*(q->field) = refined < best_here ? x : best_x;
     }
-  Score s;
-  fit_ordinary(p, force, roughness, s);
   f.params = p;
-  f.chi2_force = force ? s.force : base.chi2_force;
-  f.chi2_roughness = roughness ? s.roughness : base.chi2_roughness;
-  f.chi2 = f.chi2_force + f.chi2_roughness;
+  score(f, base, force, roughness, 0);
+  p = f.params;
   // Uncertainty from the curvature of the profile chi^2 at the optimum (delta chi^2 = 1).
   for (const MechanismParameter* q : params) {
     const double h = 0.05 * (q->hi - q->lo);
@@ -253,11 +261,70 @@ Fit Diagnoser::fit(const std::vector<const Mechanism*>& mechanisms) {
   return f;
 }
 
+// Fits the ordinary parameters of f.params (the mechanisms' values kept) and sets f's chi^2; with
+// `parameters` > 0 also its BIC against `base`.
+void Diagnoser::score(Fit& f, const Fit& base, bool force, bool roughness, int parameters) {
+  Score s;
+  fit_ordinary(f.params, force, roughness, s);
+  f.chi2_force = force && force_compared_ ? s.force : base.chi2_force;
+  f.chi2_roughness = roughness && roughness_compared_ ? s.roughness : base.chi2_roughness;
+  f.chi2 = f.chi2_force + f.chi2_roughness;
+  if (parameters > 0) {
+    f.bic = f.chi2 + parameters * std::log(std::max(1, n_));
+    f.delta_bic = base.bic - f.bic;
+  }
+}
+
+double Diagnoser::baseline_chi2_on(const ForwardModel& realisation) {
+  const Fit base = fit_baseline();
+  realisation_ = &realisation;
+  Fit f = base;
+  score(f, base, true, true, 0);
+  realisation_ = nullptr;
+  return f.chi2;
+}
+
+void Diagnoser::confirm(Fit& f) {
+  if (!flow_ || f.surrogate_chi2 >= 0) return;
+  const Mechanism* m = flow_->active(flow_mechanisms_, f.params);
+  if (!m) return;
+  const Fit base = fit_baseline();
+  const int before = evaluations_;
+  const double x = f.params.*(m->parameters.front().field);
+  flow_->add_value(*m, x);  // the DEM runs at x: from now on the surrogate at x is that simulation
+  f.surrogate_chi2 = f.chi2;
+  bool force = false, roughness = false;
+  for (const Mechanism* q : f.mechanisms) force = force || q->changes_forces, roughness = roughness || q->changes_roughness;
+  score(f, base, force, roughness, f.parameters);
+  for (FittedValue& v : f.values)
+    if (v.name == "stiffness_scale") v.value = f.params.stiffness_scale;
+    else if (v.name == "coefficient_scale") v.value = f.params.coefficient_scale;
+  double best_baseline = base.chi2;
+  for (const auto& other : flow_->other_baselines()) {
+    f.other_baseline_chi2.push_back(baseline_chi2_on(*other));
+    best_baseline = std::min(best_baseline, f.other_baseline_chi2.back());
+  }
+  f.delta_bic = best_baseline + base.parameters * std::log(std::max(1, n_)) - f.bic;
+  f.evaluations += evaluations_ - before;
+  if (log_) {
+    std::string others;
+    for (double c : f.other_baseline_chi2) others += (others.empty() ? "" : ", ") + std::to_string(c);
+    log_(f.label + ": DEM runs at " + m->parameters.front().name + " = " + std::to_string(x) + ": chi^2 " +
+         std::to_string(f.chi2) + " (interpolated " + std::to_string(f.surrogate_chi2) + "); the baseline " +
+         std::to_string(base.chi2) + ", on other DEM seeds " + others + "; delta BIC " + std::to_string(f.delta_bic));
+  }
+}
+
 std::vector<Fit> Diagnoser::rank(const std::vector<Mechanism>& library) {
   std::vector<Fit> fits{fit_baseline()};
   std::vector<Fit> singles;
   untested_.clear();
+  not_run_.clear();
   for (const Mechanism& m : library) {
+    if (m.acts_in == ActsIn::Flow && !flow_) {
+      not_run_.push_back(&m);
+      continue;
+    }
     // Fitted where nothing compared can change, it would only pay ln n per parameter.
     const bool acts = (m.changes_forces && force_compared_) || (m.changes_roughness && roughness_compared_);
     if (acts) singles.push_back(fit({&m}));
@@ -269,7 +336,9 @@ std::vector<Fit> Diagnoser::rank(const std::vector<Mechanism>& library) {
   const int top = residual ? std::min<int>(settings_.pair_top, singles.size()) : 0;
   for (int i = 0; i < top; ++i)
     for (int j = i + 1; j < top; ++j)
-      if (singles[i].delta_bic > 0 && singles[j].delta_bic > 0)
+      // Two flow candidates together would need DEM runs over a grid of both.
+      if (singles[i].delta_bic > 0 && singles[j].delta_bic > 0 &&
+          !(singles[i].mechanisms[0]->acts_in == ActsIn::Flow && singles[j].mechanisms[0]->acts_in == ActsIn::Flow))
         fits.push_back(fit({singles[i].mechanisms[0], singles[j].mechanisms[0]}));
   fits.insert(fits.end(), singles.begin(), singles.end());
   std::sort(fits.begin(), fits.end(), [](const Fit& a, const Fit& b) { return a.bic < b.bic; });

@@ -16,11 +16,14 @@ ExperimentResult run_experiment(const std::string& config_path, const std::strin
                                 const std::vector<std::string>& overrides) {
   const YamlReader root = YamlReader::open(config_path, overrides);
   root.only_keys({"experiment", "materials", "dem", "dem_overrides", "output_period", "drop_test", "incline",
-                  "pendulum", "bowl_fill", "machine"});
+                  "pendulum", "bowl_fill", "machine", "rolling_friction"});
   const std::string type = root.text("experiment");
   ExperimentInput in{root.has(type) ? root.child(type) : YamlReader(YAML::Node(YAML::NodeType::Map), config_path, type),
                      dem::load_materials(dem::resolve_path(config_path, root.text("materials"))),
                      dem::Settings(), output_dir, sink, root.positive("output_period", 0.02), std::move(log)};
+  // One rolling friction for every pair, replacing the materials file's (issue 5's rolling
+  // resistance, which the diagnosis runs the machine with at several values).
+  if (root.has("rolling_friction")) in.materials.set_rolling_friction(root.in_range("rolling_friction", 0.0, 1.0, 0.0));
   if (root.has("dem")) in.settings = dem::load_settings(dem::resolve_path(config_path, root.text("dem")));
   if (root.has("dem_overrides")) in.settings = dem::parse_settings(root.child("dem_overrides"), in.settings);
   if (!output_dir.empty()) std::filesystem::create_directories(output_dir);

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 
 #include "diagnose_common.hpp"
 #include "virtual_finishing/dem/config_error.hpp"
@@ -54,7 +55,23 @@ int main(int argc, char** argv) {
     const auto real = d::load_recordings(rec, sensor);
     d::ForwardModel model(vf::tools::runs_of(c, rec.settings, c.population_seed, c.population_runs), d::plans_of(rec), sensor, predictor,
                           c.forward);
-    const d::DiagnosisResult r = d::diagnose(model, real, c, seed, [](const std::string& l) { std::cerr << l << '\n'; }, explain);
+    // The flow candidates' machines: the same settings and seeds with the mechanism in the DEM; and
+    // the baseline's on the next sets of seeds, against which they must win.
+    d::FlowModels flow(
+        model,
+        [&](const d::Mechanism& m, double value) {
+          return std::make_unique<d::ForwardModel>(
+              vf::tools::runs_of(c, rec.settings, c.population_seed, c.population_runs, d::flow_overrides(m, value, c.fluid_density)),
+              d::plans_of(rec), sensor, predictor, c.forward);
+        },
+        [&](int k) {
+          return std::make_unique<d::ForwardModel>(
+              vf::tools::runs_of(c, rec.settings, c.population_seed + k * c.population_runs, c.population_runs),
+              d::plans_of(rec), sensor, predictor, c.forward);
+        },
+        c.flow_values);
+    const d::DiagnosisResult r = d::diagnose(model, real, c, seed, [](const std::string& l) { std::cerr << l << '\n'; }, explain,
+                                             c.flow_values > 0 ? &flow : nullptr);
     std::filesystem::create_directories(out);
     d::write_report(r, out);
     const double face = model.runs().front().front().face_width;

@@ -15,13 +15,18 @@
 namespace vf::tools {
 
 // `runs` DEM runs per setting with machine seeds first_seed, first_seed + 1, ..., telling which
-// run starts and which population comes from the cache.
+// run starts and which population comes from the cache; `overrides` change the machine (a flow
+// mechanism's, diagnose::flow_overrides).
 inline std::vector<diagnose::SettingRuns> runs_of(const diagnose::DiagnoseConfig& c,
                                                  const std::vector<diagnose::RecordedSetting>& settings,
-                                                 unsigned long first_seed, int runs) {
-  return diagnose::setting_runs(c, settings, first_seed, runs, [](const std::string& line) {
-    if (line.rfind("DEM run", 0) == 0 || line.rfind("population", 0) == 0) std::cerr << line << '\n';
-  });
+                                                 unsigned long first_seed, int runs,
+                                                 const std::vector<std::string>& overrides = {}) {
+  return diagnose::setting_runs(
+      c, settings, first_seed, runs,
+      [](const std::string& line) {
+        if (line.rfind("DEM run", 0) == 0 || line.rfind("population", 0) == 0) std::cerr << line << '\n';
+      },
+      overrides);
 }
 
 }  // namespace vf::tools

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "diagnose_common.hpp"
@@ -61,12 +62,27 @@ int main(int argc, char** argv) {
     if (settings.empty()) throw std::invalid_argument("--settings: no setting");
     const auto sensor = vf::sensor::load_sensor_config(c.sensor_config);
     const auto predictor = vf::predict::load_predictor_config(c.predictor_config);
-    auto runs = vf::tools::runs_of(c, settings, c.generator.population_seed, c.generator.population_runs);
-    for (auto& setting : runs) setting = {d::merge_runs(setting)};
-    const double face = runs.front().front().face_width;
-    d::ForwardModel model(std::move(runs), d::generator_plans(settings, c, sensor, face), sensor, predictor, c.forward);
-    const d::GeneratedTruth g =
-        d::generate_recordings(model, c, settings, truth, sensor, (std::filesystem::path(out) / "recordings").string(), seed);
+    // A truth that changes the bulk flow is a machine of its own: its DEM runs have the mechanism in
+    // them, and the baseline's machine at the same seeds gives the headline figures to conceal against.
+    std::vector<std::string> flow;
+    for (const auto& [name, value] : truth.mechanisms) {
+      const d::Mechanism& m = d::find_mechanism(c.mechanisms, name);
+      if (m.acts_in != d::ActsIn::Flow || value == 0) continue;
+      if (!flow.empty()) throw std::invalid_argument("--truth: at most one mechanism of the bulk flow at a time");
+      flow = d::flow_overrides(m, value, c.fluid_density);
+    }
+    auto truth_model = [&](const std::vector<std::string>& overrides) {
+      auto runs = vf::tools::runs_of(c, settings, c.generator.population_seed, c.generator.population_runs, overrides);
+      for (auto& setting : runs) setting = {d::merge_runs(setting)};
+      const double face = runs.front().front().face_width;
+      return std::make_unique<d::ForwardModel>(std::move(runs), d::generator_plans(settings, c, sensor, face), sensor, predictor,
+                                               c.forward);
+    };
+    const auto model = truth_model(flow);
+    const auto baseline_machine = flow.empty() ? nullptr : truth_model({});
+    const d::GeneratedTruth g = d::generate_recordings(*model, c, settings, truth, sensor,
+                                                       (std::filesystem::path(out) / "recordings").string(), seed,
+                                                       baseline_machine.get());
     std::ofstream t(std::filesystem::path(out) / "truth.yaml");
     t.precision(10);
     t << "# The hidden truth of " << out << "/recordings (not for the tool).\ntruth:\n  mechanisms:";

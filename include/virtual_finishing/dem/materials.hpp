@@ -36,6 +36,9 @@ class MaterialTable {
   const Material& material(int id) const { return materials_[id]; }
   const PairParams& pair(int a, int b) const { return pairs_[a * kMaxMaterials + b]; }
   int size() const { return static_cast<int>(materials_.size()); }
+  // Gives every pair set so far the rolling friction mu_r (an experiment's `rolling_friction`:
+  // the diagnosis's rolling-resistance candidate); refuses mu_r outside [0, 1].
+  void set_rolling_friction(double mu_r);
   // Some pair resists rolling (the force loops then apply RollingResistance).
   bool any_rolling_friction() const;
   // Throws ConfigError naming the first pair of materials that has no parameters.

@@ -23,6 +23,8 @@ struct PopulationRequest {
   unsigned long seed = 1;            // machine.seed of the run (a different seed pours a different fill)
   std::string cache_dir;             // where populations are kept ("" = never cached)
   int engine_threads = 0;            // the engine's threads for the run (0: as dem.yaml says)
+  std::vector<std::string> overrides;  // further experiment overrides ("key.path=value"): a flow
+                                       //   candidate's machine (flow_overrides); part of the cache key
 };
 
 // Runs (or reads from the cache) the population of one setting. The stiffness of every contact
@@ -41,10 +43,12 @@ std::vector<ContactPopulation> dem_populations(const std::vector<PopulationReque
                                                const std::function<void(const std::string&)>& log);
 
 // `runs` DEM runs of each setting of the baseline in `c` (machine seeds first_seed, first_seed + 1,
-// ...), by setting in the order given, `c.population_parallel` at a time.
+// ...), by setting in the order given, `c.population_parallel` at a time; `overrides` change the
+// machine (PopulationRequest::overrides).
 std::vector<std::vector<ContactPopulation>> setting_runs(const DiagnoseConfig& c,
                                                          const std::vector<RecordedSetting>& settings,
                                                          unsigned long first_seed, int runs,
-                                                         const std::function<void(const std::string&)>& log);
+                                                         const std::function<void(const std::string&)>& log,
+                                                         const std::vector<std::string>& overrides = {});
 
 }  // namespace vf::diagnose

@@ -30,6 +30,8 @@ struct DiagnoseConfig {
   int population_runs = 2;         // DEM runs per setting (seeds population_seed, +1, ...)
   std::string cache_dir;           // absolute ("" = no cache)
   int population_parallel = 0;     // DEM runs at once when populations are made (0: one per core)
+  double fluid_density = 1000;     // kg/m^3, the fluid of the fluid_drag candidate
+  int flow_values = 2;             // values of a flow candidate's parameter with DEM runs (flow_models.hpp)
   double process_length_min = 120; // min, process length of generated recordings
   ForwardSettings forward;
   RankSettings rank;

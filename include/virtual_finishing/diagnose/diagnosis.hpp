@@ -22,13 +22,16 @@ struct DiagnosisResult {
   std::string best;                // label of the chosen candidate ("baseline": nothing is missing)
   std::vector<std::string> equally_good;  // other candidates within tie_bic of the best
   std::vector<std::string> untested;      // mechanisms acting only where nothing could be compared
+  std::vector<std::string> not_run;       // flow mechanisms not fitted: no DEM runs could be made for them
   std::vector<std::string> findings;      // sentences for the person reading the report
   int evaluations = 0;             // forward-model runs
 };
 
 // `explain` false: compare and locate only (no candidates are fitted; `after` is `before`).
+// `flow` makes the DEM runs of the flow candidates (flow_models.hpp); without it they are not fitted.
 DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingData>& real, const DiagnoseConfig& config,
-                         std::uint64_t seed, std::function<void(const std::string&)> log = nullptr, bool explain = true);
+                         std::uint64_t seed, std::function<void(const std::string&)> log = nullptr, bool explain = true,
+                         FlowModels* flow = nullptr);
 
 // report.json and report.md in `dir`.
 void write_report(const DiagnosisResult& r, const std::string& dir);

@@ -37,9 +37,12 @@ struct GeneratedTruth {
 
 // Writes recordings.yaml, the SD-card logs and roughness.csv into `dir` (the settings' names,
 // media and speeds from `settings`); returns the truth (the caller keeps it away from the tool).
+// When the truth changes the bulk flow, `truth_model` is the machine with it and `baseline_machine`
+// the baseline's at the same DEM seeds: the headline figures are concealed against that one.
 GeneratedTruth generate_recordings(const ForwardModel& truth_model, const DiagnoseConfig& config,
                                    const std::vector<RecordedSetting>& settings, const TruthSpec& truth,
-                                   const sensor::SensorConfig& sensor, const std::string& dir, std::uint64_t seed);
+                                   const sensor::SensorConfig& sensor, const std::string& dir, std::uint64_t seed,
+                                   const ForwardModel* baseline_machine = nullptr);
 
 // The plans the generator records: repetitions x measurement_duration_s of force, spread evenly
 // over the process, and Ra every roughness_step across the face.

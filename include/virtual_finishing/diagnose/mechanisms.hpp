@@ -27,10 +27,15 @@ struct ModelParameters {
   double ringing_damping = 0.3;   // -, damping ratio of the contact body on its load cell
   double fluid_removal = 0;       // -, fraction of Ra removed by fine particles in the fluid over the process
   double sliding_weight = 0;      // -, weight of a contact's friction work added to its W_c (Preston-like)
+  // Flow mechanisms (ActsIn::Flow): 0 is the baseline; any other value is another DEM (flow_models.hpp).
+  double rolling_friction = 0;    // -, mu_r of every contact (a constant directional torque mu_r R* F_n)
+  double fluid_level_m = 0;       // m, world z of the process fluid's free surface (0: no fluid)
 };
 
-enum class ActsIn { Dem, Instrument, Roughness };
-const char* to_string(ActsIn a);  // "DEM contact law", "instrument model", "roughness model"
+// Dem: the contact law, replayed from the baseline's contacts; Flow: the bulk flow, which needs DEM
+// runs of its own for every value (flow_models.hpp).
+enum class ActsIn { Dem, Flow, Instrument, Roughness };
+const char* to_string(ActsIn a);  // "DEM contact law", "DEM bulk flow", "instrument model", "roughness model"
 
 struct MechanismParameter {
   std::string name;               // e.g. "force_exponent"
@@ -51,6 +56,10 @@ struct Mechanism {
 // The library with the ranges of `mechanisms:` in a diagnose config section (every mechanism must
 // be listed there with its parameters' ranges; unknown or missing keys are refused).
 std::vector<Mechanism> mechanism_library(const dem::YamlReader& section);
+
+// The experiment overrides that run the baseline's machine with flow mechanism `m` at `value`
+// (`fluid_density`, kg/m^3: the fluid the fluid_drag candidate fills in).
+std::vector<std::string> flow_overrides(const Mechanism& m, double value, double fluid_density);
 
 // The mechanism named `name` (throws ConfigError listing the known names).
 const Mechanism& find_mechanism(const std::vector<Mechanism>& library, const std::string& name);

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "virtual_finishing/diagnose/comparison.hpp"
+#include "virtual_finishing/diagnose/flow_models.hpp"
 #include "virtual_finishing/diagnose/forward_model.hpp"
 #include "virtual_finishing/diagnose/mechanisms.hpp"
 
@@ -54,13 +55,19 @@ struct Fit {
   double bic = 0;
   double delta_bic = 0;            // BIC(baseline) - BIC: > 0 is better than the baseline
   int evaluations = 0;             // forward-model runs spent on this fit
+  // A flow candidate: the chi^2 of the surrogate at the fitted value before confirm() ran the DEM
+  // there (< 0: not confirmed, or not a flow candidate), and the baseline's chi^2 on its other DEM
+  // realisations, the best of which (with its own) delta_bic is then taken against.
+  double surrogate_chi2 = -1;
+  std::vector<double> other_baseline_chi2;
 };
 
 class Diagnoser {
  public:
-  // `log` (optional) hears of every candidate fitted.
+  // `log` (optional) hears of every candidate fitted. `flow` (optional) makes the DEM runs of flow
+  // candidates; without it they are not fitted (see not_run()).
   Diagnoser(const ForwardModel& model, std::vector<Observable> real, RankSettings settings, std::uint64_t seed,
-            std::function<void(const std::string&)> log = nullptr);
+            std::function<void(const std::string&)> log = nullptr, FlowModels* flow = nullptr);
 
   const SimulationVariance& variance() const { return variance_; }
   const std::vector<Observable>& real() const { return real_; }
@@ -73,6 +80,12 @@ class Diagnoser {
   std::vector<Fit> rank(const std::vector<Mechanism>& library);
   // The mechanisms rank() left out: the data can neither show nor rule them out.
   const std::vector<const Mechanism*>& untested() const { return untested_; }
+  // The flow mechanisms rank() did not fit: no DEM runs could be made for them (no FlowModels).
+  const std::vector<const Mechanism*>& not_run() const { return not_run_; }
+  // For a fit with a flow mechanism: runs the DEM at its fitted value and scores the fit there
+  // (the ordinary parameters refitted), so that its chi^2 is one simulation's, not the surrogate's;
+  // and takes its delta BIC against the best of the baseline's DEM realisations (FlowModels).
+  void confirm(Fit& f);
 
   // The simulated observables of a fit (with the uncertainty replicates).
   std::vector<Observable> simulated(const ModelParameters& p) const;
@@ -82,6 +95,12 @@ class Diagnoser {
     double force = 0, roughness = 0;
   };
   Score evaluate(const ModelParameters& p, bool force, bool roughness);
+  // The forward model's observables at p, through the flow models where p sets a flow mechanism.
+  std::vector<Observable> observe(const ModelParameters& p, int replicates, bool force, bool roughness, std::uint64_t seed,
+                                  bool keep_noise = false) const;
+  void score(Fit& f, const Fit& base, bool force, bool roughness, int parameters);
+  // chi^2 of the baseline refitted on another DEM realisation of its machine.
+  double baseline_chi2_on(const ForwardModel& realisation);
   double fit_ordinary(ModelParameters& p, bool force, bool roughness, Score& s);
   // Appends the fitted ordinary parameters of the compared parts to `values`; returns their count.
   int ordinary_values(const ModelParameters& p, std::vector<FittedValue>& values) const;
@@ -97,7 +116,10 @@ class Diagnoser {
   // part without any has no ordinary parameter to fit (its value would be wherever the search
   // stopped) and none to count in the BIC.
   bool force_compared_ = false, roughness_compared_ = false;
-  std::vector<const Mechanism*> untested_;
+  std::vector<const Mechanism*> untested_, not_run_;
+  FlowModels* flow_ = nullptr;
+  const ForwardModel* realisation_ = nullptr;  // while set, observe() uses it (baseline_chi2_on)
+  std::vector<const Mechanism*> flow_mechanisms_;  // those of the candidates fitted so far
   int evaluations_ = 0;
   bool have_baseline_ = false;
   Fit baseline_;
