@@ -59,33 +59,31 @@ std::vector<Observable> FlowModels::observe(const Mechanism& m, const ModelParam
   // The replay's mechanisms are p's; the flow parameter itself only chose the machines.
   std::vector<Observable> out;
   if (w < 1) out = model_at(i).observe(p, replicates, force, roughness, seed, keep_noise);
-  if (w > 0) {
+  if (w == 1) out = model_at(i + 1).observe(p, replicates, force, roughness, seed, keep_noise);
+  std::set<std::string> have;
+  for (const Observable& o : out) have.insert(o.key());
+  // Appends the observables of `more` that `out` lacks.
+  auto add_missing = [&](const std::vector<Observable>& more) {
+    for (const Observable& o : more)
+      if (have.insert(o.key()).second) out.push_back(o);
+  };
+  if (w > 0 && w < 1) {
     const std::vector<Observable> b = model_at(i + 1).observe(p, replicates, force, roughness, seed, keep_noise);
-    if (w == 1) out = b;
-    else {
-      const auto by = by_key(b);
-      std::set<std::string> have;
-      for (Observable& o : out) {
-        have.insert(o.key());
-        if (const auto it = by.find(o.key()); it != by.end()) {
-          o.value = (1 - w) * o.value + w * it->second->value;
-          o.se = (1 - w) * o.se + w * it->second->se;
-          o.spread = (1 - w) * o.spread + w * it->second->spread;
-        }
+    const auto by = by_key(b);
+    for (Observable& o : out)
+      if (const auto it = by.find(o.key()); it != by.end()) {
+        o.value = (1 - w) * o.value + w * it->second->value;
+        o.se = (1 - w) * o.se + w * it->second->se;
+        o.spread = (1 - w) * o.spread + w * it->second->spread;
       }
-      for (const Observable& o : b)
-        if (!have.count(o.key())) out.push_back(o);
-    }
+    add_missing(b);
   }
   // Which observables the baseline compares does not depend on p: learnt once per part.
   std::vector<std::string>& keys = baseline_keys_[(force ? 2 : 0) + (roughness ? 1 : 0)];
   if (keys.empty())
     for (const Observable& o : baseline_.observe(p, 1, force, roughness, seed)) keys.push_back(o.key());
-  std::set<std::string> have;
-  for (const Observable& o : out) have.insert(o.key());
-  if (std::all_of(keys.begin(), keys.end(), [&](const std::string& k) { return have.count(k) > 0; })) return out;
-  for (const Observable& o : baseline_.observe(p, replicates, force, roughness, seed, keep_noise))
-    if (!have.count(o.key())) out.push_back(o);
+  if (!std::all_of(keys.begin(), keys.end(), [&](const std::string& k) { return have.count(k) > 0; }))
+    add_missing(baseline_.observe(p, replicates, force, roughness, seed, keep_noise));
   return out;
 }
 

@@ -100,16 +100,15 @@ std::vector<Mechanism> mechanism_library(const dem::YamlReader& section) {
 }
 
 std::vector<std::string> flow_overrides(const Mechanism& m, double value, double fluid_density) {
-  std::ostringstream v;
-  v.precision(17);
-  v << value;
-  if (m.name == "rolling_resistance") return {"rolling_friction=" + v.str()};
-  if (m.name == "fluid_drag") {
-    std::ostringstream rho;
-    rho.precision(17);
-    rho << fluid_density;
-    return {"dem_overrides.fluid={density: " + rho.str() + ", level: " + v.str() + "}"};
-  }
+  // Every digit: the value the DEM runs with is the one fitted, and it keys their cache.
+  auto exact = [](double x) {
+    std::ostringstream t;
+    t.precision(17);
+    t << x;
+    return t.str();
+  };
+  if (m.name == "rolling_resistance") return {"rolling_friction=" + exact(value)};
+  if (m.name == "fluid_drag") return {"dem_overrides.fluid={density: " + exact(fluid_density) + ", level: " + exact(value) + "}"};
   throw dem::ConfigError("mechanism '" + m.name + "' does not act on the bulk flow");
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <utility>
 
 namespace vf::diagnose {
 
@@ -68,6 +69,13 @@ double parabolic(const std::function<double(double)>& f, double x0, double step,
   const int i = static_cast<int>(std::min_element(fs, fs + 3) - fs);
   best = fs[i];
   return xs[i];
+}
+
+// Whether any of the mechanisms changes the force observables (first) and the dRa profile (second).
+std::pair<bool, bool> parts_changed(const std::vector<const Mechanism*>& mechanisms) {
+  bool force = false, roughness = false;
+  for (const Mechanism* m : mechanisms) force = force || m->changes_forces, roughness = roughness || m->changes_roughness;
+  return {force, roughness};
 }
 
 // Which end of [lo, hi] x lies within `tolerance` of, if any.
@@ -188,12 +196,10 @@ Fit Diagnoser::fit(const std::vector<const Mechanism*>& mechanisms) {
   const int before = evaluations_;
   Fit f;
   f.mechanisms = mechanisms;
-  bool force = false, roughness = false;
+  const auto [force, roughness] = parts_changed(mechanisms);
   std::vector<const MechanismParameter*> params;
   for (const Mechanism* m : mechanisms) {
     f.label += (f.label.empty() ? "" : " + ") + m->name;
-    force = force || m->changes_forces;
-    roughness = roughness || m->changes_roughness;
     for (const MechanismParameter& q : m->parameters) params.push_back(&q);
     if (m->acts_in == ActsIn::Flow && std::find(flow_mechanisms_.begin(), flow_mechanisms_.end(), m) == flow_mechanisms_.end())
       flow_mechanisms_.push_back(m);
@@ -293,8 +299,7 @@ void Diagnoser::confirm(Fit& f) {
   const double x = f.params.*(m->parameters.front().field);
   flow_->add_value(*m, x);  // the DEM runs at x: from now on the surrogate at x is that simulation
   f.surrogate_chi2 = f.chi2;
-  bool force = false, roughness = false;
-  for (const Mechanism* q : f.mechanisms) force = force || q->changes_forces, roughness = roughness || q->changes_roughness;
+  const auto [force, roughness] = parts_changed(f.mechanisms);
   score(f, base, force, roughness, f.parameters);
   for (FittedValue& v : f.values)
     if (v.name == "stiffness_scale") v.value = f.params.stiffness_scale;
