@@ -14,6 +14,7 @@ FlowModels::FlowModels(const ForwardModel& baseline, Maker make, Realiser realis
 const std::vector<std::unique_ptr<ForwardModel>>& FlowModels::other_baselines() {
   while (static_cast<int>(other_baselines_.size()) < grid_values_) {
     other_baselines_.push_back(realise_(static_cast<int>(other_baselines_.size()) + 1));
+    other_baselines_.back()->share_noise(baseline_);  // the same windows and seeds
     ++dem_sets_;
   }
   return other_baselines_;
@@ -30,6 +31,7 @@ void FlowModels::add_value(const Mechanism& m, double value) {
   auto& by_value = models_[m.name];
   if (by_value.count(value)) return;
   by_value[value] = make_(m, value);
+  by_value[value]->share_noise(baseline_);
   ++dem_sets_;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <exception>
 #include <stdexcept>
+#include <utility>
 
 namespace vf::diagnose {
 
@@ -46,7 +47,7 @@ double median_approach_speed(const std::vector<SettingRuns>& runs) {
 ForwardModel::ForwardModel(std::vector<SettingRuns> runs, std::vector<SettingPlan> plans, sensor::SensorConfig sensor,
                            predict::PredictorConfig predictor, ForwardSettings settings)
     : runs_(std::move(runs)), plans_(std::move(plans)), sensor_(std::move(sensor)), predictor_(std::move(predictor)),
-      settings_(settings) {
+      settings_(settings), noise_(std::make_shared<NoiseTapes>(sensor_)) {
   if (runs_.size() != plans_.size()) throw std::invalid_argument("ForwardModel: one set of DEM runs per setting");
   for (const SettingRuns& r : runs_)
     if (r.empty()) throw std::invalid_argument("ForwardModel: a setting without a DEM run");
@@ -94,31 +95,16 @@ ModelParameters ForwardModel::baseline() const {
 std::vector<std::uint16_t> ForwardModel::window_counts(int setting, int run, const ModelParameters& p, double duration,
                                                        double process_time_h, std::uint64_t seed,
                                                        std::uint64_t pool_seed, bool keep_noise) const {
-  const std::vector<double> load = replay_load(runs_[setting][run % runs_[setting].size()], p, settings_.replay, {duration, process_time_h},
-                                               sensor_.sample_rate_hz, mix(seed, 1, 0, 0), pool_seed);
+  std::vector<double> load = replay_load(runs_[setting][run % runs_[setting].size()], p, settings_.replay, {duration, process_time_h},
+                                         sensor_.sample_rate_hz, mix(seed, 1, 0, 0), pool_seed);
   const std::uint64_t noise_seed = mix(seed, 2, 0, 0);
-  const auto t = tape(noise_seed, load.size(), keep_noise);
-  return instrument_counts(load, sensor_, p, noise_seed, t.get());
+  const auto t = noise_->get(noise_seed, load.size(), keep_noise);
+  return instrument_counts(std::move(load), sensor_, p, noise_seed, t.get());
 }
 
-std::shared_ptr<const sensor::NoiseTape> ForwardModel::tape(std::uint64_t seed, std::size_t samples, bool keep) const {
-  constexpr std::size_t kMaxBytes = std::size_t(256) << 20;
-  {
-    std::lock_guard<std::mutex> lock(tapes_mutex_);
-    const auto it = tapes_.find(seed);
-    const bool long_enough = it != tapes_.end() && (sensor_.noise_rms_n == 0 || it->second->electrical.size() >= samples) &&
-                             (sensor_.oscillation_rms_n == 0 || it->second->oscillation.size() >= samples);
-    if (long_enough) return it->second;
-    if (!keep) return nullptr;
-    if (tape_bytes_ + 16 * samples > kMaxBytes) return nullptr;  // full: draw the noise as it goes
-  }
-  sensor::SensorConfig c = sensor_;
-  c.seed = seed;
-  auto t = std::make_shared<const sensor::NoiseTape>(sensor::draw_noise(c, samples));
-  std::lock_guard<std::mutex> lock(tapes_mutex_);
-  tape_bytes_ += 16 * samples;
-  tapes_[seed] = t;
-  return t;
+void ForwardModel::share_noise(const ForwardModel& other) {
+  if (!other.noise_->fits(sensor_)) throw std::invalid_argument("ForwardModel::share_noise: the instruments' noise differs");
+  noise_ = other.noise_;
 }
 
 std::vector<double> ForwardModel::profile(int setting, int run, const ModelParameters& p, std::uint64_t pool_seed) const {

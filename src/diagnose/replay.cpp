@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 #include "virtual_finishing/dem/materials.hpp"
 #include "virtual_finishing/dem/random.hpp"
@@ -67,7 +68,8 @@ int impact_pulse(const SensorContact& c, const ModelParameters& p, const ReplayS
   const double t_max = 50.0 * linear_duration(m, k, zeta);
   while (t < t_max) {
     const double x_mid = x + 0.5 * dt * xd;   // leapfrog (drift, kick, drift): the spring part keeps its energy
-    const double spring = big_k * std::pow(std::max(0.0, x_mid), n);
+    // pow(x, 1) is x exactly; the call cost a twentieth of a diagnosis on the linear law.
+    const double spring = n == 1.0 ? big_k * std::max(0.0, x_mid) : big_k * std::pow(std::max(0.0, x_mid), n);
     const double local_k = n == 1.0 ? k : n * big_k * std::pow(std::max(1e-15, x_mid), n - 1.0);
     const double force = std::max(0.0, spring + 2.0 * zeta * std::sqrt(m * local_k) * xd);
     deposit(out, first, phase, t, force, dt, rate);
@@ -102,6 +104,7 @@ std::vector<double> replay_load(const ContactPopulation& population, const Model
   ModelParameters scaled = p;
   scaled.stiffness_scale *= population.stiffness_rescale;
   dem::Random r(seed);
+  std::unordered_map<std::size_t, std::vector<double>> half_sines;  // by length in samples
   for (double t = 0.0;;) {
     t += -std::log(std::max(1e-300, r.uniform())) / population.contact_body_rate;
     if (t >= w.duration) break;
@@ -117,23 +120,23 @@ std::vector<double> replay_load(const ContactPopulation& population, const Model
     // A lasting contact (the bed pressing a medium onto the body): its load follows the media's
     // weight, not the contact law; replayed as a half sine of the recorded peak and duration.
     const std::size_t n = std::max<std::size_t>(1, static_cast<std::size_t>(c.duration * rate));
-    for (std::size_t j = 0; j < n && first + j < out.size(); ++j)
-      out[first + j] += c.peak_force * mass_factor * std::sin(M_PI * (j + 0.5) / n);
+    std::vector<double>& shape = half_sines[n];  // the same few contacts recur: their sines once
+    if (shape.empty())
+      for (std::size_t j = 0; j < n; ++j) shape.push_back(std::sin(M_PI * (j + 0.5) / n));
+    for (std::size_t j = 0; j < n && first + j < out.size(); ++j) out[first + j] += c.peak_force * mass_factor * shape[j];
   }
   return out;
 }
 
-std::vector<std::uint16_t> instrument_counts(const std::vector<double>& load, const sensor::SensorConfig& base,
+std::vector<std::uint16_t> instrument_counts(std::vector<double> load, const sensor::SensorConfig& base,
                                              const ModelParameters& p, std::uint64_t seed, const sensor::NoiseTape* tape) {
   sensor::SensorConfig c = base;
   c.oscillation_damping_ratio = p.ringing_damping;
   c.seed = seed;
   sensor::FrontEnd front = tape ? sensor::FrontEnd(c, *tape) : sensor::FrontEnd(c);
-  std::vector<double> reading(load);
-  for (double& f : reading) f += p.zero_offset_n;
+  for (double& f : load) f += p.zero_offset_n;
   std::vector<std::uint16_t> counts;
-  counts.reserve(reading.size());
-  front.convert(reading.data(), reading.size(), counts);
+  front.convert(load.data(), load.size(), counts);
   return counts;
 }
 

@@ -24,17 +24,26 @@ void EventDetector::process(double t_first_sample, const std::uint16_t* counts, 
     t0_ = t_first_sample;
     next_ = 0;
   }
-  for (std::size_t i = 0; i < n; ++i, ++next_) {
+  // The open run in locals, written back where a run closes and at the end: through `this` the
+  // loop stored and reloaded it at every sample, and called close() at every quiet one.
+  std::uint64_t first = run_first_, samples = run_samples_;
+  double peak = run_peak_, sum = run_sum_;
+  for (std::size_t i = 0; i < n; ++i) {
     const double f = counts[i] * newton_per_count_;
     if (f >= threshold_) {
-      if (run_samples_ == 0) run_first_ = next_;
-      ++run_samples_;
-      run_peak_ = std::max(run_peak_, f);
-      run_sum_ += f;  // summed in sample order, the same whatever the pieces
-    } else {
+      if (samples == 0) first = next_ + i;
+      ++samples;
+      peak = std::max(peak, f);
+      sum += f;  // summed in sample order, the same whatever the pieces
+    } else if (samples > 0) {
+      run_first_ = first, run_samples_ = samples, run_peak_ = peak, run_sum_ = sum;
       close(out);
+      samples = 0;
+      peak = sum = 0.0;
     }
   }
+  run_first_ = first, run_samples_ = samples, run_peak_ = peak, run_sum_ = sum;
+  next_ += n;
 }
 
 void EventDetector::finish(std::vector<SensorEvent>& out) { close(out); }

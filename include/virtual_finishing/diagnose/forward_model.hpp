@@ -4,15 +4,14 @@
 #pragma once
 
 #include <cstdint>
-#include <map>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "virtual_finishing/diagnose/contact_population.hpp"
 #include "virtual_finishing/diagnose/mechanisms.hpp"
+#include "virtual_finishing/diagnose/noise_tapes.hpp"
 #include "virtual_finishing/diagnose/observables.hpp"
 #include "virtual_finishing/diagnose/replay.hpp"
 #include "virtual_finishing/predict/predictor_config.hpp"
@@ -55,7 +54,7 @@ class ForwardModel {
   // each with its own resampled population (so their spread shows the finite DEM runs), and one
   // window per planned measurement.
   // `keep_noise`: keep the instrument noise of these seeds for the next call (a fit's common
-  // random numbers; see tape()).
+  // random numbers; see noise_tapes.hpp).
   std::vector<SettingData> simulate(const ModelParameters& p, int replicates, bool force, bool roughness,
                                     std::uint64_t seed, bool keep_noise = false) const;
   std::vector<Observable> observe(const ModelParameters& p, int replicates, bool force, bool roughness,
@@ -75,6 +74,11 @@ class ForwardModel {
   const ForwardSettings& settings() const { return settings_; }
   const sensor::SensorConfig& sensor() const { return sensor_; }
   const predict::PredictorConfig& predictor() const { return predictor_; }
+  // Takes its instrument noise from `other`'s tapes (the same windows and seeds: the flow
+  // candidates' models replay the baseline's windows). Throws std::invalid_argument if the two
+  // instruments' noise differs.
+  void share_noise(const ForwardModel& other);
+
   const std::vector<SettingRuns>& runs() const { return runs_; }  // face contacts: those in the trace band
   // m, the span of x_w the media reach: from the setting's DEM runs' face contacts together, their
   // nearest approach to either end of the face, mirrored; {NaN, NaN} when they put fewer than
@@ -91,12 +95,7 @@ class ForwardModel {
   predict::PredictorConfig predictor_;
   ForwardSettings settings_;
   std::vector<double> unreached(int setting) const;  // Profile::unreached of the setting's positions
-  // Noise tapes by instrument seed: a fit evaluates the same windows hundreds of times with the
-  // same seeds, and drawing the noise is most of the instrument's cost. Bounded in size.
-  std::shared_ptr<const sensor::NoiseTape> tape(std::uint64_t seed, std::size_t samples, bool keep) const;
-  mutable std::map<std::uint64_t, std::shared_ptr<const sensor::NoiseTape>> tapes_;
-  mutable std::size_t tape_bytes_ = 0;
-  mutable std::mutex tapes_mutex_;
+  std::shared_ptr<NoiseTapes> noise_;  // the instrument noise by seed, perhaps shared (share_noise)
 };
 
 // Median approach speed of the contacts on the sensors of all populations (m/s): where the

@@ -52,7 +52,7 @@ int impact_pulse(const SensorContact& c, const ModelParameters& p, const ReplayS
 
 // The instrument: load -> counts (FrontEnd with the mechanism's offset and ringing), with its
 // noise drawn from `seed`, or taken from `tape` (drawn with that seed) when given.
-std::vector<std::uint16_t> instrument_counts(const std::vector<double>& load, const sensor::SensorConfig& base,
+std::vector<std::uint16_t> instrument_counts(std::vector<double> load, const sensor::SensorConfig& base,
                                              const ModelParameters& p, std::uint64_t seed,
                                              const sensor::NoiseTape* tape = nullptr);
 // Contacts in counts, detected as in a real log (nominal config, `t0` the first sample's time).

@@ -1,0 +1,28 @@
+#include "virtual_finishing/diagnose/noise_tapes.hpp"
+
+namespace vf::diagnose {
+
+std::shared_ptr<const sensor::NoiseTape> NoiseTapes::get(std::uint64_t seed, std::size_t samples, bool keep) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = tapes_.find(seed);
+    const bool long_enough = it != tapes_.end() && (sensor_.noise_rms_n == 0 || it->second->electrical.size() >= samples) &&
+                             (sensor_.oscillation_rms_n == 0 || it->second->oscillation.size() >= samples);
+    if (long_enough) return it->second;
+    if (!keep) return nullptr;
+    if (bytes_ + 16 * samples > kMaxBytes) return nullptr;
+  }
+  sensor::SensorConfig c = sensor_;
+  c.seed = seed;
+  auto t = std::make_shared<const sensor::NoiseTape>(sensor::draw_noise(c, samples));
+  std::lock_guard<std::mutex> lock(mutex_);
+  bytes_ += 16 * samples;
+  tapes_[seed] = t;
+  return t;
+}
+
+bool NoiseTapes::fits(const sensor::SensorConfig& c) const {
+  return c.noise_rms_n == sensor_.noise_rms_n && c.oscillation_rms_n == sensor_.oscillation_rms_n;
+}
+
+}  // namespace vf::diagnose
