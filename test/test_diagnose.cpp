@@ -348,49 +348,34 @@ TEST(Locate, HolmCorrectionAndAgreement) {
   EXPECT_EQ(compare(real, sim, {}, 0.05).significant, 0);
 }
 
+namespace {
+
+// Loading `config` with `override` must fail with a ConfigError that names `key`.
+void expect_refused(const std::string& config, const std::string& override, const std::string& key,
+                    const std::string& what) {
+  try {
+    load_diagnose_config(config, {override});
+    ADD_FAILURE() << what << " was accepted: " << override;
+  } catch (const vf::dem::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+
 TEST(DiagnoseConfig, BadValuesAreRefusedByName) {
   const fs::path dir = fs::temp_directory_path() / ("vf_diag_cfg_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  std::string text = file_text(kRoot + "/config/diagnose.yaml");
   const std::string good = (dir / "good.yaml").string();
-  std::ofstream(good) << text;
+  std::ofstream(good) << file_text(kRoot + "/config/diagnose.yaml");
   EXPECT_NO_THROW(load_diagnose_config(good));
-  try {
-    load_diagnose_config(good, {"diagnose.mechanisms.hertz.force_exponent=[1.6, 1.0]"});
-    FAIL() << "a reversed range was accepted";
-  } catch (const vf::dem::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("force_exponent"), std::string::npos) << e.what();
-  }
-  try {
-    load_diagnose_config(good, {"diagnose.generator.population_seed=1"});
-    FAIL() << "the truth's DEM seed equal to the tool's was accepted";
-  } catch (const vf::dem::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("population_seed"), std::string::npos) << e.what();
-  }
-  try {
-    load_diagnose_config(good, {"diagnose.replay.min_face_contacts=-1"});
-    FAIL() << "a negative face contact minimum was accepted";
-  } catch (const vf::dem::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("min_face_contacts"), std::string::npos) << e.what();
-  }
-  try {
-    load_diagnose_config(good, {"diagnose.mechanisms.rolling_resistance.rolling_friction=[0.01, 0.1]"});
-    FAIL() << "a flow candidate's range that leaves out the baseline's 0 was accepted";
-  } catch (const vf::dem::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("rolling_friction"), std::string::npos) << e.what();
-  }
-  try {
-    load_diagnose_config(good, {"diagnose.rank.flow_values=-1"});
-    FAIL() << "a negative number of flow values was accepted";
-  } catch (const vf::dem::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("flow_values"), std::string::npos) << e.what();
-  }
-  try {
-    load_diagnose_config(good, {"diagnose.replay.peak_bands_n=[4, 1.5, 10]"});
-    FAIL() << "peak bands out of order were accepted";
-  } catch (const vf::dem::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("peak_bands_n"), std::string::npos) << e.what();
-  }
+  expect_refused(good, "diagnose.mechanisms.hertz.force_exponent=[1.6, 1.0]", "force_exponent", "a reversed range");
+  expect_refused(good, "diagnose.generator.population_seed=1", "population_seed", "the truth's DEM seed equal to the tool's");
+  expect_refused(good, "diagnose.replay.min_face_contacts=-1", "min_face_contacts", "a negative face contact minimum");
+  expect_refused(good, "diagnose.mechanisms.rolling_resistance.rolling_friction=[0.01, 0.1]", "rolling_friction",
+                 "a flow candidate's range that leaves out the baseline's 0");
+  expect_refused(good, "diagnose.rank.flow_values=-1", "flow_values", "a negative number of flow values");
+  expect_refused(good, "diagnose.replay.peak_bands_n=[4, 1.5, 10]", "peak_bands_n", "peak bands out of order");
   fs::remove_all(dir);
 }
 
