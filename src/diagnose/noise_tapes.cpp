@@ -2,6 +2,12 @@
 
 namespace vf::diagnose {
 
+namespace {
+
+std::size_t bytes_of(std::size_t samples) { return 2 * sizeof(double) * samples; }  // two normals a sample
+
+}  // namespace
+
 std::shared_ptr<const sensor::NoiseTape> NoiseTapes::get(std::uint64_t seed, std::size_t samples, bool keep) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -10,13 +16,13 @@ std::shared_ptr<const sensor::NoiseTape> NoiseTapes::get(std::uint64_t seed, std
                              (sensor_.oscillation_rms_n == 0 || it->second->oscillation.size() >= samples);
     if (long_enough) return it->second;
     if (!keep) return nullptr;
-    if (bytes_ + 16 * samples > kMaxBytes) return nullptr;
+    if (bytes_ + bytes_of(samples) > kMaxBytes) return nullptr;
   }
   sensor::SensorConfig c = sensor_;
   c.seed = seed;
   auto t = std::make_shared<const sensor::NoiseTape>(sensor::draw_noise(c, samples));
   std::lock_guard<std::mutex> lock(mutex_);
-  bytes_ += 16 * samples;
+  bytes_ += bytes_of(samples);
   tapes_[seed] = t;
   return t;
 }
