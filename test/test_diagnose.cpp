@@ -302,6 +302,21 @@ TEST(Observables, ProfileIntervalsTheSimulationHardlyTouchedAreNotCompared) {
   EXPECT_EQ(intervals(sim), std::vector<double>({0.0}));
 }
 
+// Readings at 0..4 mm in 2 mm intervals: the last interval holds x_w = 4 mm alone and says so
+// (it was labelled 4..6 mm, beyond the face).
+TEST(Observables, TheLastProfileIntervalEndsWithTheFace) {
+  SettingData real;
+  real.setting = "s";
+  real.profile.x_w = {0.0, 0.001, 0.002, 0.003, 0.004};
+  real.profile.dra = {{10, 11, 12, 13, 14}, {11, 12, 13, 14, 15}};
+  Analysis a;
+  a.interval = 0.002;
+  std::vector<std::string> labels;
+  for (const Observable& o : observables(real, a))
+    if (o.name == "dra") labels.push_back(o.interval_text());
+  EXPECT_EQ(labels, std::vector<std::string>({"0..2 mm", "2..4 mm", "4 mm"}));
+}
+
 // Where no medium reaches, the simulation's dRa is certain: its variance is not pooled with that of
 // the intervals the media reach. A recorded profile's scatter is pooled over its intervals: three
 // workpieces can agree by chance in one of them, which would then look certain. A reading scatters

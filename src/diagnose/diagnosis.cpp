@@ -18,7 +18,7 @@ std::string describe(const Difference& d) {
   std::ostringstream s;
   s.precision(3);
   s << d.real.setting << ": " << d.real.name;
-  if (d.real.part == "roughness") s << " at x_w = " << d.real.x_lo * 1e3 << ".." << d.real.x_hi * 1e3 << " mm";
+  if (d.real.part == "roughness") s << " at x_w = " << d.real.interval_text();
   s << " recorded " << d.real.value << " " << d.real.unit << ", simulated " << d.sim.value << " (z = " << d.z
     << ", effect " << d.effect_size << " scatter, p adjusted " << d.p_adjusted << ")";
   return s.str();
@@ -281,7 +281,7 @@ void write_report(const DiagnosisResult& r, const std::string& dir) {
     for (const Difference& d : r.after.differences)
       if (d.real.key() == b.real.key()) a = &d;
     md << "| " << b.real.setting << " | " << b.real.name;
-    if (b.real.part == "roughness") md << " " << b.real.x_lo * 1e3 << ".." << b.real.x_hi * 1e3 << " mm";
+    if (b.real.part == "roughness") md << " " << b.real.interval_text();
     md << " (" << b.real.unit << ") | " << b.real.value << " | " << b.sim.value << " | " << b.z << (b.significant ? " **" : "")
        << " | " << (a ? a->sim.value : NAN) << " | " << (a ? a->z : NAN) << (a && a->significant ? " **" : "") << " |\n";
   }

@@ -12,12 +12,15 @@ FlowModels::FlowModels(const ForwardModel& baseline, Maker make, Realiser realis
     : baseline_(baseline), make_(std::move(make)), realise_(std::move(realise)), grid_values_(grid_values) {}
 
 const std::vector<std::unique_ptr<ForwardModel>>& FlowModels::other_baselines() {
-  while (static_cast<int>(other_baselines_.size()) < grid_values_) {
-    other_baselines_.push_back(realise_(static_cast<int>(other_baselines_.size()) + 1));
-    other_baselines_.back()->share_noise(baseline_);  // the same windows and seeds
-    ++dem_sets_;
-  }
+  while (static_cast<int>(other_baselines_.size()) < grid_values_)
+    other_baselines_.push_back(adopt(realise_(static_cast<int>(other_baselines_.size()) + 1)));
   return other_baselines_;
+}
+
+std::unique_ptr<ForwardModel> FlowModels::adopt(std::unique_ptr<ForwardModel> model) {
+  model->share_noise(baseline_);
+  ++dem_sets_;
+  return model;
 }
 
 const Mechanism* FlowModels::active(const std::vector<const Mechanism*>& flow, const ModelParameters& p) const {
@@ -30,9 +33,7 @@ void FlowModels::add_value(const Mechanism& m, double value) {
   if (value == 0) return;  // the baseline's machine
   auto& by_value = models_[m.name];
   if (by_value.count(value)) return;
-  by_value[value] = make_(m, value);
-  by_value[value]->share_noise(baseline_);
-  ++dem_sets_;
+  by_value[value] = adopt(make_(m, value));
 }
 
 void FlowModels::make_grid(const Mechanism& m) {

@@ -12,6 +12,14 @@ std::string Observable::key() const {
   return setting + "|" + name + (part == "roughness" ? "|" + std::to_string(std::lround(x_lo * 1e4)) : "");
 }
 
+std::string Observable::interval_text() const {
+  std::ostringstream s;
+  s << x_lo * 1e3;
+  if (x_hi > x_lo) s << ".." << x_hi * 1e3;
+  s << " mm";
+  return s.str();
+}
+
 namespace {
 
 double quantile(std::vector<double> v, double q) {
@@ -259,7 +267,9 @@ std::vector<Observable> observables(const SettingData& d, const Analysis& analys
           mean(in_interval(p.contacts_near)) < analysis.min_face_contacts)
         continue;
       const double value = p.expected.empty() ? mean(rows) : mean(in_interval(p.expected));
-      Observable o{d.setting, "dra", "%", "roughness", lo, lo + interval, value, 0, sd(rows), static_cast<int>(rows.size())};
+      // The last interval may hold the face's end alone (x_w = 20 mm): it ends where its positions do.
+      Observable o{d.setting, "dra", "%", "roughness", lo, std::min(lo + interval, x_max), value, 0, sd(rows),
+                   static_cast<int>(rows.size())};
       o.se = p.replicates ? simulation_se(rows, d.dem_runs) : o.spread / std::sqrt(std::max(1, o.n));
       o.beyond_reach = p.replicates && out_of_reach;
       out.push_back(o);

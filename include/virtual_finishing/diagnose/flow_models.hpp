@@ -57,6 +57,8 @@ class FlowModels {
 
  private:
   void make_grid(const Mechanism& m);
+  // A model of another DEM set: it replays the same windows with the same noise as the baseline.
+  std::unique_ptr<ForwardModel> adopt(std::unique_ptr<ForwardModel> model);
   const ForwardModel& baseline_;
   Maker make_;
   Realiser realise_;

@@ -65,13 +65,15 @@ struct Analysis {
 struct Observable {
   std::string setting, name, unit;
   std::string part;              // "force" or "roughness"
-  double x_lo = 0, x_hi = 0;     // m, the x_w interval (roughness observables)
+  double x_lo = 0, x_hi = 0;     // m, the x_w interval (roughness observables), [x_lo, x_hi); x_lo = x_hi
+                                 //   holds the one position x_lo (the face's end)
   double value = 0;              // mean over windows / repetitions / replicates
   double se = 0;                 // standard error of value (replicates: their spread, see below)
   double spread = 0;             // scatter of one window / repetition (standard deviation)
   int n = 0;                     // windows, repetitions or replicates
   bool beyond_reach = false;     // simulated dRa where no medium reaches (Profile::unreached): certain
   std::string key() const;       // setting|name|interval: what a comparison matches on
+  std::string interval_text() const;  // "18..20 mm", or "20 mm" for one position
 };
 
 // Observables of one setting. Real data: se = spread / sqrt(n). Simulation replicates each

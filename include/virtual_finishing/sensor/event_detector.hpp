@@ -30,23 +30,28 @@ class EventDetector {
   // Closes a contact still open at the end of the stream.
   void finish(std::vector<SensorEvent>& out);
 
-  bool in_contact() const { return run_samples_ > 0; }
+  bool in_contact() const { return run_.samples > 0; }
   // Time up to which every contact that starts before it has been reported: the start of the
   // contact still open, else the time of the next sample expected. Pass it to
   // MeasurementSeries::advance() so a contact that spans a window end is counted in its window.
   double settled_until() const;
 
  private:
+  // A run of samples at or above the threshold: one contact while it lasts.
+  struct OpenRun {
+    std::uint64_t first = 0, samples = 0;  // index of its first sample, samples so far
+    double peak = 0.0, sum = 0.0;          // N, largest sample and sum of the samples
+  };
+
   double time_of(std::uint64_t index) const { return t0_ + static_cast<double>(index) / rate_; }
-  void close(std::vector<SensorEvent>& out);
+  // Appends the contact of `run` if it has samples, and empties it.
+  void close(OpenRun& run, std::vector<SensorEvent>& out) const;
 
   double rate_, newton_per_count_, threshold_;
   bool started_ = false;
   double t0_ = 0.0;           // s, time of sample 0 of the clock
   std::uint64_t next_ = 0;    // index of the next sample expected
-  // The open run.
-  std::uint64_t run_first_ = 0, run_samples_ = 0;
-  double run_peak_ = 0.0, run_sum_ = 0.0;
+  OpenRun run_;               // the run still open at the last sample processed
 };
 
 }  // namespace vf::sensor
