@@ -175,11 +175,9 @@ visualization_msgs::MarkerArray diagnosis_markers(const diagnose::LocatedRegions
     }
     // Body frame of the workpiece: the measured face at z = +w/2, x_w = x + w/2 (config/workpieces.yaml).
     Marker m = base(workpiece_frame, ros::Time(0), "diagnosis/face", id++, Marker::CUBE);
-    // An interval of one position (the face's end, x_lo = x_hi) is drawn as a strip a fortieth of
-    // the face wide, inside the face.
-    const double strip = 0.025 * w;
-    const double lo = g.x_hi > g.x_lo ? g.x_lo : std::max(0.0, g.x_lo - strip);
-    const double hi = g.x_hi > g.x_lo ? g.x_hi : lo + strip;
+    // At least a fortieth of the face wide, ending at x_hi: an interval of one position (the
+    // face's end, x_lo = x_hi) is a strip inside the face.
+    const double hi = g.x_hi, lo = std::min(g.x_lo, hi - 0.025 * w);
     m.pose.position.x = 0.5 * (lo + hi) - 0.5 * w;
     m.pose.position.z = 0.5 * w + 0.0005;
     m.scale.x = 0.95 * (hi - lo);
