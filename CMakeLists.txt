@@ -53,6 +53,7 @@ add_library(vf_dem
   src/dem/mesh_body.cpp
   src/dem/mesh_grid.cpp
   src/dem/neighbor_list.cpp
+  src/dem/number_text.cpp
   src/dem/scene.cpp
   src/dem/settings.cpp
   src/dem/space_filling_order.cpp

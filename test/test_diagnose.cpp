@@ -458,6 +458,19 @@ std::vector<SettingRuns> runs(const ReducedCase& c, unsigned long first_seed, in
 // The DEM stage's runs side by side, each on one engine thread, give what they give one at a time
 // on all cores: the runs share no state, a run depends neither on the thread count nor on whether
 // it poured its fill itself (seed 1 at 120 min^-1) or read the one another run poured (seed 1 at 160).
+TEST(FlowCandidates, TheirMachineGetsTheValueExactlyInItsShortestText) {
+  const DiagnoseConfig c = load_diagnose_config(kRoot + "/config/diagnose.yaml");
+  const Mechanism& rolling = find_mechanism(c.mechanisms, "rolling_resistance");
+  EXPECT_EQ(flow_overrides(rolling, 0.05, 1000.0), (std::vector<std::string>{"rolling_friction=0.05"}));
+  EXPECT_EQ(flow_overrides(find_mechanism(c.mechanisms, "fluid_drag"), 0.02, 1000.0),
+            (std::vector<std::string>{"dem_overrides.fluid={density: 1000, level: 0.02}"}));
+  // A fitted value keeps every digit it needs: the DEM runs at the value that was fitted.
+  const double fitted = 0.05 + 0.0180339887498948;
+  const std::string text = flow_overrides(rolling, fitted, 1000.0).front();
+  EXPECT_EQ(std::stod(text.substr(text.find('=') + 1)), fitted) << text;
+  EXPECT_THROW(flow_overrides(find_mechanism(c.mechanisms, "hertz"), 1.5, 1000.0), vf::dem::ConfigError);
+}
+
 TEST(DemStage, RunsSideBySideGiveWhatTheyGiveOneAtATime) {
   const ReducedCase& c = reduced();
   const std::string base = file_text(c.config.baseline);

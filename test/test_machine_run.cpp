@@ -1,7 +1,7 @@
-// A machine run end to end on a reduced fill: the fill has the right mass and no deep
-// media-media overlaps, it is saved and reused (the run that pours it and the runs that reuse it
-// give the same result), and a workpiece dropped into the running machine reaches the bulk and
-// is hit by media.
+// A machine run end to end on a reduced fill: the fill has the right mass, no deep media-media
+// overlaps and is at rest; it is saved and reused (the run that pours it and the runs that reuse
+// it give the same result), and a workpiece dropped into the running machine reaches the bulk
+// and is hit by media.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -62,6 +62,9 @@ TEST(MachineRun, FillIsSavedReusedAndTheWorkpieceIsHitInTheBulk) {
   EXPECT_NEAR(first.at("fill_mass_kg"), 2.0, 0.5 * body_mass);  // every body inside the bowl
   EXPECT_EQ(first.at("media_bodies"), std::round(2.0 / body_mass));
   EXPECT_LT(first.at("largest_media_overlap_fraction"), 0.01);  // no overlap above 1 % of the size
+  // At rest when the disc starts: the media fell into the bowl at about 1 m/s, and 0.3 s of settling
+  // leaves them moving at a mean of under 1 cm/s.
+  EXPECT_LT(first.at("settled_mean_media_speed_m_s"), 0.01);
   ASSERT_EQ(std::distance(fs::directory_iterator(dir / "fills"), fs::directory_iterator()), 1);
 
   const int wp = static_cast<int>(first.at("media_bodies"));  // the workpiece comes after the media

@@ -15,6 +15,7 @@
 #include <omp.h>
 
 #include "virtual_finishing/dem/config_error.hpp"
+#include "virtual_finishing/dem/number_text.hpp"
 #include "virtual_finishing/dem/settings.hpp"
 #include "virtual_finishing/dem/yaml_reader.hpp"
 #include "virtual_finishing/experiments/contact_stream.hpp"
@@ -98,8 +99,8 @@ std::string baseline_text(const std::string& experiment) {
 
 std::string cache_name(const PopulationRequest& r, double fk_run) {
   std::stringstream text;
-  text << "population 4|" << baseline_text(r.baseline_experiment) << '|' << r.media << '|' << r.disc_speed_rpm << '|'
-       << fk_run << '|' << r.seed;
+  text << "population 4|" << baseline_text(r.baseline_experiment) << '|' << r.media << '|'
+       << dem::number_text(r.disc_speed_rpm) << '|' << dem::number_text(fk_run) << '|' << r.seed;
   for (const std::string& o : r.overrides) text << '|' << o;
   std::string safe = r.setting;
   for (char& c : safe)
@@ -117,13 +118,9 @@ ContactPopulation dem_population(const PopulationRequest& r, const std::function
     if (log) log("population of " + r.setting + " (seed " + std::to_string(r.seed) + ") from " + cached);
     return read_population(cached);
   }
-  std::ostringstream speed, fk;
-  speed.precision(17);
-  fk.precision(17);
-  speed << r.disc_speed_rpm;
-  fk << fk_run;
-  std::vector<std::string> overrides = {"machine.media=" + r.media, "machine.disc_speed_rpm=" + speed.str(),
-                                        "dem_overrides.stiffness_factor=" + fk.str(),
+  std::vector<std::string> overrides = {"machine.media=" + r.media,
+                                        "machine.disc_speed_rpm=" + dem::number_text(r.disc_speed_rpm),
+                                        "dem_overrides.stiffness_factor=" + dem::number_text(fk_run),
                                         "machine.seed=" + std::to_string(r.seed)};
   if (r.engine_threads > 0) overrides.push_back("dem_overrides.threads=" + std::to_string(r.engine_threads));
   overrides.insert(overrides.end(), r.overrides.begin(), r.overrides.end());

@@ -1,8 +1,7 @@
 #include "virtual_finishing/diagnose/mechanisms.hpp"
 
-#include <sstream>
-
 #include "virtual_finishing/dem/config_error.hpp"
+#include "virtual_finishing/dem/number_text.hpp"
 #include "virtual_finishing/dem/yaml_reader.hpp"
 
 namespace vf::diagnose {
@@ -100,15 +99,10 @@ std::vector<Mechanism> mechanism_library(const dem::YamlReader& section) {
 }
 
 std::vector<std::string> flow_overrides(const Mechanism& m, double value, double fluid_density) {
-  // Every digit: the value the DEM runs with is the one fitted, and it keys their cache.
-  auto exact = [](double x) {
-    std::ostringstream t;
-    t.precision(17);
-    t << x;
-    return t.str();
-  };
-  if (m.name == "rolling_resistance") return {"rolling_friction=" + exact(value)};
-  if (m.name == "fluid_drag") return {"dem_overrides.fluid={density: " + exact(fluid_density) + ", level: " + exact(value) + "}"};
+  // Exact text: the value the DEM runs with is the one fitted, and it keys their cache.
+  using dem::number_text;
+  if (m.name == "rolling_resistance") return {"rolling_friction=" + number_text(value)};
+  if (m.name == "fluid_drag") return {"dem_overrides.fluid={density: " + number_text(fluid_density) + ", level: " + number_text(value) + "}"};
   throw dem::ConfigError("mechanism '" + m.name + "' does not act on the bulk flow");
 }
 

@@ -14,6 +14,7 @@
 #include "virtual_finishing/dem/config_error.hpp"
 #include "virtual_finishing/dem/media_config.hpp"
 #include "virtual_finishing/dem/mesh_body.hpp"
+#include "virtual_finishing/dem/number_text.hpp"
 #include "virtual_finishing/dem/scene.hpp"
 #include "virtual_finishing/dem/space_filling_order.hpp"
 #include "virtual_finishing/dem/state_file.hpp"
@@ -102,7 +103,7 @@ std::vector<BodyState> pour_and_settle(const ExperimentInput& in, const MachineS
   const auto pour_start = std::chrono::steady_clock::now();
   pour_fill(pour, media.shape, media_mat, density, static_cast<int>(count), setup, in.sink, in.sink_period, in.log);
   r.figures.push_back({"pour_simulated_seconds", pour.time()});
-  if (in.log) in.log("settling for " + std::to_string(setup.settle_time) + " s");
+  if (in.log) in.log("settling for " + number_text(setup.settle_time) + " s");
   pour.run_until(pour.time() + setup.settle_time);
   r.figures.push_back({"fill_compute_seconds",
                        std::chrono::duration<double>(std::chrono::steady_clock::now() - pour_start).count()});
@@ -177,6 +178,14 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   r.figures.push_back({"fill_mass_kg", mass_in_bowl});
   r.figures.push_back({"largest_media_overlap_fraction", sim.largest_sphere_overlap()});
   r.figures.push_back({"settled_mean_media_height_m", height_sum / count});
+  // How still the bed was when the disc started: the settling is a fixed time, so say what it left.
+  double speed_sum = 0.0, speed_max = 0.0;
+  for (const BodyState& s : settled) {
+    speed_sum += s.velocity.norm();
+    speed_max = std::max(speed_max, s.velocity.norm());
+  }
+  r.figures.push_back({"settled_mean_media_speed_m_s", speed_sum / count});
+  r.figures.push_back({"settled_largest_media_speed_m_s", speed_max});
   r.figures.push_back({"fill_reused", reused ? 1.0 : 0.0});
 
   // Start the disc, let the flow develop, drop the workpieces in.
@@ -186,7 +195,7 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   spin.speed_rpm = setup.disc_speed_rpm;
   sim.set_wall_motion(disc, spin);
   if (in.log)
-    in.log("disc at " + std::to_string(setup.disc_speed_rpm) + " min^-1 from t = " + std::to_string(sim.time()) +
+    in.log("disc at " + number_text(setup.disc_speed_rpm) + " min^-1 from t = " + std::to_string(sim.time()) +
            " s; workpieces drop at t = " + std::to_string(sim.time() + setup.spin_up_time) + " s");
   const double t_drop = sim.time() + setup.spin_up_time;
   std::vector<int> pieces;
@@ -245,7 +254,9 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   if (in.sink) in.sink->on_end(sim);
   const double wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   // Speed of the machine phase (disc turning, fill done): wall-clock, so it varies between runs.
-  r.figures.push_back({"compute_seconds_per_simulated_second", wall_seconds / std::max(1e-12, sim.time() - sim_start)});
+  // A run that only makes its fill has no machine phase to time.
+  if (sim.time() > sim_start)
+    r.figures.push_back({"compute_seconds_per_simulated_second", wall_seconds / (sim.time() - sim_start)});
   r.figures.push_back({"spheres", static_cast<double>(sim.spheres().size())});
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);   // ru_maxrss: KiB on Linux

@@ -1,30 +1,16 @@
 #include "virtual_finishing/sensor/sd_log_format.hpp"
 
 #include <cmath>
-#include <iomanip>
 #include <locale>
 #include <sstream>
 
 #include "virtual_finishing/dem/config_error.hpp"
+#include "virtual_finishing/dem/number_text.hpp"
 
 namespace vf::sensor::sd_log_format {
 
 using vf::dem::ConfigError;
-
-// Shortest of %.15g, %.16g, %.17g that reads back as the same double (exact round trip).
-std::string number_text(double v) {
-  for (int p = 15; p <= 17; ++p) {
-    std::ostringstream s;
-    s.imbue(std::locale::classic());
-    s << std::setprecision(p) << v;
-    std::istringstream back(s.str());
-    back.imbue(std::locale::classic());
-    double r = 0.0;
-    back >> r;
-    if (r == v || p == 17) return s.str();
-  }
-  return "";
-}
+using vf::dem::number_text;
 
 bool parse_number(const std::string& text, double& v) {
   std::istringstream s(text);

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "virtual_finishing/dem/config_error.hpp"
+#include "virtual_finishing/dem/number_text.hpp"
 #include "virtual_finishing/sensor/sd_log.hpp"
 #include "virtual_finishing/sensor/sd_log_format.hpp"
 
@@ -11,6 +12,7 @@ namespace vf::sensor {
 
 using namespace sd_log_format;
 using vf::dem::ConfigError;
+using vf::dem::number_text;
 
 SdLogWriter::SdLogWriter(const std::string& path, const SdLogHeader& h) : path_(path) {
   check_header(path, h);

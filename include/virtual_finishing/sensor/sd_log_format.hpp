@@ -15,8 +15,6 @@ constexpr std::size_t kMaxHeaderBytes = 65536;  // the "data:" line must end wit
 constexpr int kCountFieldWidth = 20;            // `samples:` value, right-aligned, rewritten on close
 constexpr const char* kOpenCount = "open";      // `samples:` value of a file that was never closed
 
-// Shortest decimal text that reads back as the same double (exact round trip), C locale.
-std::string number_text(double v);
 // A finite decimal number, nothing else on the text (C locale).
 bool parse_number(const std::string& text, double& v);
 // Decimal digits only, at most 19.
