@@ -599,6 +599,8 @@ void expect_found(const DiagnosisResult& r, const GeneratedTruth& hidden, const 
   EXPECT_NEAR(fitted(r, parameter).value - null_value, truth - null_value, tolerance * std::abs(truth - null_value));
   EXPECT_LT(r.after.significant, r.before.significant);
   EXPECT_LT(r.after.chi2, r.before.chi2);
+  // What a perfect simulation would see of it is above what naming it takes.
+  EXPECT_GT(hidden.signal_chi2, r.before.chi2 > 0 ? 10.0 + std::log(r.before.differences.size()) : 0.0);
 }
 
 // The tolerances are what the DEM realisation leaves on the reduced machine. Over five sets of DEM
@@ -635,10 +637,41 @@ TEST(BlindDiagnosis, ConcealedZeroOffsetOfTheInstrumentIsFound) {
   EXPECT_LT(std::abs(offset.value + 0.15), 3.0 * std::hypot(offset.error, offset.dem_error));
 }
 
+// The signal is what the effect leaves once f_k and the roughness coefficient are refitted, as the
+// tool refits them, so the concealment's retuning of them is not counted as signal. Media wear at
+// 5 %/h makes the concealment raise f_k by about half, which shortens every impact by a fifth;
+// left unconcealed (a tolerance that takes the first guess, f_k as it is) the wear must show
+// about the same signal.
+TEST(Generator, TheSignalDoesNotCountTheConcealment) {
+  ReducedCase& c = reduced();
+  auto truth_runs = runs(c, c.config.generator.population_seed, c.config.generator.population_runs);
+  for (auto& setting : truth_runs) setting = {merge_runs(setting)};
+  const double face = truth_runs.front().front().face_width;
+  const ForwardModel truth_model(std::move(truth_runs), generator_plans(c.settings, c.config, c.sensor, face), c.sensor,
+                                 c.predictor, c.config.forward);
+  const TruthSpec wear = {{{"media_wear", 0.05}}};
+  const GeneratedTruth concealed =
+      generate_recordings(truth_model, c.config, c.settings, wear, c.sensor, (c.dir / "wear_concealed").string(), 7);
+  DiagnoseConfig open_config = c.config;
+  open_config.generator.conceal_tolerance = 1.0;
+  const GeneratedTruth open =
+      generate_recordings(truth_model, open_config, c.settings, wear, c.sensor, (c.dir / "wear_open").string(), 7);
+  std::cout << "media wear 0.05/h: signal " << concealed.signal_chi2 << " concealed (stiffness scale "
+            << concealed.params.stiffness_scale << "), " << open.signal_chi2 << " not (" << open.params.stiffness_scale
+            << ")\n";
+  ASSERT_GT(std::abs(std::log(concealed.params.stiffness_scale)), std::log(1.2)) << "no retuning to count";
+  EXPECT_EQ(open.params.stiffness_scale, 1.0);
+  // Not the same truth (one has f_k half as high again), so not the same signal: within a factor
+  // of 1.5 (measured 36 and 28). Counting the retuning, the concealed one showed thousands.
+  EXPECT_LT(concealed.signal_chi2, 1.5 * open.signal_chi2);
+  EXPECT_GT(concealed.signal_chi2, open.signal_chi2 / 1.5);
+}
+
 TEST(BlindDiagnosis, NullCaseNamesNoMechanism) {
   GeneratedTruth hidden;
   const DiagnosisResult r = blind_case("null", {}, hidden);
   EXPECT_EQ(r.best, "baseline");
+  EXPECT_EQ(hidden.signal_chi2, 0.0) << "no effect, yet a signal";
   // Three 0.4 s runs leave few face contacts: where no dRa interval is compared, the roughness-only
   // mechanisms are listed as untested, not ranked behind the baseline as if the data had spoken
   // against them; where one is, they are ranked.

@@ -1,16 +1,23 @@
 #include "virtual_finishing/diagnose/generator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
 
 #include "virtual_finishing/dem/random.hpp"
 #include "virtual_finishing/diagnose/comparison.hpp"
+#include "virtual_finishing/diagnose/ranking.hpp"
 #include "virtual_finishing/sensor/sd_log.hpp"
 
 namespace vf::diagnose {
 
 namespace {
+
+// Evaluations per ordinary parameter in the signal's refit. To the optimum, however far: the tool
+// starts near it (the recordings are concealed), this fit may not (an unconcealed truth's f_k or
+// coefficient can be far from the baseline's; six steps of the parabolic search stopped short).
+constexpr int kSignalFitSteps = 24;
 
 double headline(const std::vector<Observable>& obs, const std::string& name) {
   double sum = 0;
@@ -134,13 +141,26 @@ GeneratedTruth generate_recordings(const ForwardModel& model, const DiagnoseConf
   write_roughness_csv((fs::path(dir) / rec.roughness_csv).string(), rows);
   write_recordings(rec);
 
-  const auto expected_base = by_key(base), expected_truth = by_key(concealed);
+  // The signal: the truth's expected observables, each with the recordings' uncertainty, against
+  // the baseline's machine with f_k and the roughness coefficient refitted to them, as the tool
+  // refits them; against the baseline as it stands, the concealment's own retuning would count
+  // as signal (f_k 10 % up for a wear that lowers the forces by 1 % shortens every impact).
+  // No simulation noise: no variance for it, and the same replicates and instrument noise as the
+  // truth's expectation (the seed of `concealed`).
+  const auto expected_truth = by_key(concealed);
+  std::vector<Observable> expected;
   for (const SettingData& d : load_recordings(read_recordings(rec.index), sensor))
     for (const Observable& real : observables(d, model.settings().analysis)) {
-      const auto b = expected_base.find(real.key()), t = expected_truth.find(real.key());
-      if (b == expected_base.end() || t == expected_truth.end() || !(real.se > 0)) continue;
-      g.signal_chi2 += std::pow((t->second->value - b->second->value) / real.se, 2);
+      const auto t = expected_truth.find(real.key());
+      if (t == expected_truth.end() || !(real.se > 0)) continue;
+      expected.push_back(*t->second);
+      expected.back().se = real.se;
     }
+  RankSettings exact = config.rank;
+  exact.fit_replicates = reps;
+  exact.simulation_variance_factor = 0.0;
+  exact.nuisance_steps = std::max(exact.nuisance_steps, kSignalFitSteps);
+  g.signal_chi2 = Diagnoser(baseline, expected, exact, seed + 11).fit_baseline().chi2;
   return g;
 }
 

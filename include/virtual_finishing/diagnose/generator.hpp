@@ -29,9 +29,10 @@ struct GeneratedTruth {
   bool concealed = true;           // both headlines matched within generator.conceal_tolerance (else the
                                    //   ordinary parameter ran into its range: the effect shows in them)
   // What the hidden effect leaves in the recordings at best: chi^2 of the truth's expected
-  // observables against its own baseline's (the same DEM runs, so no simulation noise), over the
-  // recordings' own uncertainty. A tool with a perfect simulation could not name an effect whose
-  // signal is below its evidence level plus the parameter's BIC cost.
+  // observables against its own baseline's with the ordinary parameters refitted to them (the
+  // same DEM runs, so no simulation noise), over the recordings' own uncertainty. A tool with a
+  // perfect simulation could not name an effect whose signal is below its evidence level plus
+  // the parameter's BIC cost.
   double signal_chi2 = 0;
 };
 
