@@ -540,17 +540,22 @@ TEST(DemStage, AFlowCandidatesRunsAreAnotherMachine) {
 
 namespace {
 
+// The generator's machine: the truth's DEM runs of each setting merged, as real data come from one long process.
+ForwardModel truth_machine(const ReducedCase& c) {
+  auto truth_runs = runs(c, c.config.generator.population_seed, c.config.generator.population_runs);
+  for (auto& setting : truth_runs) setting = {merge_runs(setting)};
+  const double face = truth_runs.front().front().face_width;
+  return ForwardModel(std::move(truth_runs), generator_plans(c.settings, c.config, c.sensor, face), c.sensor, c.predictor,
+                      c.config.forward);
+}
+
 // Generates recordings from `truth` and diagnoses them blind; returns the diagnosis.
 // `tool_min_face_contacts` >= 0 replaces the tool's replay.min_face_contacts, and its
 // min_reach_contacts (at least 1), so that no interval counts as beyond the media's reach either.
 DiagnosisResult blind_case(const std::string& name, const TruthSpec& truth, GeneratedTruth& hidden,
                            double tool_min_face_contacts = -1) {
   ReducedCase& c = reduced();
-  auto truth_runs = runs(c, c.config.generator.population_seed, c.config.generator.population_runs);
-  for (auto& setting : truth_runs) setting = {merge_runs(setting)};
-  const double face = truth_runs.front().front().face_width;
-  const ForwardModel truth_model(std::move(truth_runs), generator_plans(c.settings, c.config, c.sensor, face), c.sensor,
-                                 c.predictor, c.config.forward);
+  const ForwardModel truth_model = truth_machine(c);
   const fs::path dir = c.dir / name;
   hidden = generate_recordings(truth_model, c.config, c.settings, truth, c.sensor, dir.string(), 7);
   // The tool sees the recordings and the baseline, nothing else.
@@ -644,11 +649,7 @@ TEST(BlindDiagnosis, ConcealedZeroOffsetOfTheInstrumentIsFound) {
 // about the same signal.
 TEST(Generator, TheSignalDoesNotCountTheConcealment) {
   ReducedCase& c = reduced();
-  auto truth_runs = runs(c, c.config.generator.population_seed, c.config.generator.population_runs);
-  for (auto& setting : truth_runs) setting = {merge_runs(setting)};
-  const double face = truth_runs.front().front().face_width;
-  const ForwardModel truth_model(std::move(truth_runs), generator_plans(c.settings, c.config, c.sensor, face), c.sensor,
-                                 c.predictor, c.config.forward);
+  const ForwardModel truth_model = truth_machine(c);
   const TruthSpec wear = {{{"media_wear", 0.05}}};
   const GeneratedTruth concealed =
       generate_recordings(truth_model, c.config, c.settings, wear, c.sensor, (c.dir / "wear_concealed").string(), 7);
