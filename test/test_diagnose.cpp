@@ -455,9 +455,6 @@ std::vector<SettingRuns> runs(const ReducedCase& c, unsigned long first_seed, in
 
 }  // namespace
 
-// The DEM stage's runs side by side, each on one engine thread, give what they give one at a time
-// on all cores: the runs share no state, a run depends neither on the thread count nor on whether
-// it poured its fill itself (seed 1 at 120 min^-1) or read the one another run poured (seed 1 at 160).
 TEST(FlowCandidates, TheirMachineGetsTheValueExactlyInItsShortestText) {
   const DiagnoseConfig c = load_diagnose_config(kRoot + "/config/diagnose.yaml");
   const Mechanism& rolling = find_mechanism(c.mechanisms, "rolling_resistance");
@@ -471,6 +468,9 @@ TEST(FlowCandidates, TheirMachineGetsTheValueExactlyInItsShortestText) {
   EXPECT_THROW(flow_overrides(find_mechanism(c.mechanisms, "hertz"), 1.5, 1000.0), vf::dem::ConfigError);
 }
 
+// The DEM stage's runs side by side, each on one engine thread, give what they give one at a time
+// on all cores: the runs share no state, a run depends neither on the thread count nor on whether
+// it poured its fill itself (seed 1 at 120 min^-1) or read the one another run poured (seed 1 at 160).
 TEST(DemStage, RunsSideBySideGiveWhatTheyGiveOneAtATime) {
   const ReducedCase& c = reduced();
   const std::string base = file_text(c.config.baseline);
@@ -555,9 +555,9 @@ ForwardModel truth_machine(const ReducedCase& c) {
 DiagnosisResult blind_case(const std::string& name, const TruthSpec& truth, GeneratedTruth& hidden,
                            double tool_min_face_contacts = -1) {
   ReducedCase& c = reduced();
-  const ForwardModel truth_model = truth_machine(c);
   const fs::path dir = c.dir / name;
-  hidden = generate_recordings(truth_model, c.config, c.settings, truth, c.sensor, dir.string(), 7);
+  // The truth's machine goes before the tool's comes (the fits keep instrument noise in memory).
+  hidden = generate_recordings(truth_machine(c), c.config, c.settings, truth, c.sensor, dir.string(), 7);
   // The tool sees the recordings and the baseline, nothing else.
   const Recordings rec = read_recordings((dir / "recordings.yaml").string());
   DiagnoseConfig tool_config = c.config;
@@ -605,7 +605,7 @@ void expect_found(const DiagnosisResult& r, const GeneratedTruth& hidden, const 
   EXPECT_LT(r.after.significant, r.before.significant);
   EXPECT_LT(r.after.chi2, r.before.chi2);
   // What a perfect simulation would see of it is above what naming it takes.
-  EXPECT_GT(hidden.signal_chi2, r.before.chi2 > 0 ? 10.0 + std::log(r.before.differences.size()) : 0.0);
+  EXPECT_GT(hidden.signal_chi2, reduced().config.rank.evidence_bic + std::log(r.before.differences.size()));
 }
 
 // The tolerances are what the DEM realisation leaves on the reduced machine. Over five sets of DEM
@@ -645,8 +645,9 @@ TEST(BlindDiagnosis, ConcealedZeroOffsetOfTheInstrumentIsFound) {
 // The signal is what the effect leaves once f_k and the roughness coefficient are refitted, as the
 // tool refits them, so the concealment's retuning of them is not counted as signal. Media wear at
 // 5 %/h makes the concealment raise f_k by about half, which shortens every impact by a fifth;
-// left unconcealed (a tolerance that takes the first guess, f_k as it is) the wear must show
-// about the same signal.
+// left unconcealed (a tolerance that takes the bisections' first guesses: f_k as it is, the
+// roughness coefficient at 1.25, which the refit takes back as well) the wear must show about the
+// same signal.
 TEST(Generator, TheSignalDoesNotCountTheConcealment) {
   ReducedCase& c = reduced();
   const ForwardModel truth_model = truth_machine(c);
@@ -666,6 +667,9 @@ TEST(Generator, TheSignalDoesNotCountTheConcealment) {
   // of 1.5 (measured 36 and 28). Counting the retuning, the concealed one showed thousands.
   EXPECT_LT(concealed.signal_chi2, 1.5 * open.signal_chi2);
   EXPECT_GT(concealed.signal_chi2, open.signal_chi2 / 1.5);
+  // And small: what the wear leaves (measured 36), not what the retuning of f_k would add (the
+  // bench's wear of 1 %/h, with f_k retuned by 10 %, read 234 when the retuning counted).
+  EXPECT_LT(concealed.signal_chi2, 100.0);
 }
 
 TEST(BlindDiagnosis, NullCaseNamesNoMechanism) {

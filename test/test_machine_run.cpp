@@ -83,7 +83,8 @@ TEST(MachineRun, FillIsSavedReusedAndTheWorkpieceIsHitInTheBulk) {
   // The run that poured the fill and the run that reused it start from the same states and give
   // the same result to the bit (the first used to go on from its pour, with the pour's contact
   // springs, body order and clock, and went elsewhere).
-  for (const char* key : {"fill_mass_kg", "settled_mean_media_height_m", "largest_media_overlap_fraction"})
+  for (const char* key : {"fill_mass_kg", "settled_mean_media_height_m", "settled_mean_media_speed_m_s",
+                          "largest_media_overlap_fraction"})
     EXPECT_EQ(second.at(key), first.at(key)) << key;
   for (const auto& [key, value] : first)
     if (key.rfind(hits, 0) == 0) EXPECT_EQ(second.at(key), value) << key;
@@ -169,6 +170,8 @@ TEST(MachineRun, PouringLayersTogetherSettlesTheSameBedFaster) {
               0.03 * one.at("settled_mean_media_height_m"));
   EXPECT_LT(one.at("largest_media_overlap_fraction"), 0.01);
   EXPECT_LT(batch.at("largest_media_overlap_fraction"), 0.01);
+  // Nothing ran after the fill, so there is no speed of the machine phase to report.
+  EXPECT_EQ(one.count("compute_seconds_per_simulated_second"), 0u);
   fs::remove_all(dir);
 }
 

@@ -99,7 +99,7 @@ std::string baseline_text(const std::string& experiment) {
 
 std::string cache_name(const PopulationRequest& r, double fk_run) {
   std::stringstream text;
-  text << "population 4|" << baseline_text(r.baseline_experiment) << '|' << r.media << '|'
+  text << "population 5|" << baseline_text(r.baseline_experiment) << '|' << r.media << '|'
        << dem::number_text(r.disc_speed_rpm) << '|' << dem::number_text(fk_run) << '|' << r.seed;
   for (const std::string& o : r.overrides) text << '|' << o;
   std::string safe = r.setting;
