@@ -167,23 +167,21 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   add_settled_media(sim, settled, media, media_mat, density);
   r.figures.push_back({"media_bodies", static_cast<double>(count)});
   // The fill is weighed, not counted: a body that tunnelled through the disc or the wall is not in
-  // it. The mean height says how densely the bed has settled.
-  double mass_in_bowl = 0.0, height_sum = 0.0;
+  // it. The mean height says how densely the bed has settled, the speeds how still it was when the
+  // disc started (the settling is a fixed time, so say what it left).
+  double mass_in_bowl = 0.0, height_sum = 0.0, speed_sum = 0.0, speed_max = 0.0;
   const double below_disc = setup.disc.transform.translation.z() - 0.5 * media.shape.mass.equivalent_diameter;
   for (int b = 0; b < count; ++b) {
     const Vec3& p = sim.bodies().position[b];
     if (std::hypot(p.x(), p.y()) <= setup.bowl_radius && p.z() >= below_disc) mass_in_bowl += sim.bodies().mass[b];
     height_sum += p.z();
+    const double speed = sim.bodies().velocity[b].norm();
+    speed_sum += speed;
+    speed_max = std::max(speed_max, speed);
   }
   r.figures.push_back({"fill_mass_kg", mass_in_bowl});
   r.figures.push_back({"largest_media_overlap_fraction", sim.largest_sphere_overlap()});
   r.figures.push_back({"settled_mean_media_height_m", height_sum / count});
-  // How still the bed was when the disc started: the settling is a fixed time, so say what it left.
-  double speed_sum = 0.0, speed_max = 0.0;
-  for (const BodyState& s : settled) {
-    speed_sum += s.velocity.norm();
-    speed_max = std::max(speed_max, s.velocity.norm());
-  }
   r.figures.push_back({"settled_mean_media_speed_m_s", speed_sum / count});
   r.figures.push_back({"settled_largest_media_speed_m_s", speed_max});
   r.figures.push_back({"fill_reused", reused ? 1.0 : 0.0});
