@@ -1,7 +1,7 @@
 // A machine run end to end on a reduced fill: the fill has the right mass, no deep media-media
 // overlaps and is at rest; it is saved and reused (the run that pours it and the runs that reuse
 // it give the same result), and a workpiece dropped into the running machine reaches the bulk
-// and is hit by media.
+// and is hit by media; a run stopped by its user reports what it ran.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -175,11 +175,54 @@ TEST(MachineRun, PouringLayersTogetherSettlesTheSameBedFaster) {
   fs::remove_all(dir);
 }
 
+// Stops the run at its tenth frame of the turning phase, as Ctrl-C does in vf_run.
+class StopAtTenthFrame : public vf::experiments::FrameSink {
+ public:
+  void on_layout(vf::dem::Simulation&, const vf::experiments::RunLayout&) override { frames = 0; }
+  void write(const vf::dem::Simulation&) override { ++frames; }
+  bool stop_requested() const override { return frames >= 10; }
+  int frames = 0;   // since the last layout: with no workpiece, those of the turning phase
+};
+
+// A long run can be followed and stopped: it logs its simulated time and the cost of each period,
+// and a run stopped by its user ends at the next frame, writing its summary of the time it ran.
+TEST(MachineRun, AStoppedRunReportsWhatItRanAndLoggedEachPeriod) {
+  const fs::path dir = fs::temp_directory_path() / ("vf_machine_stop_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string cfg = write_config(dir, "stop.yaml", "  media: RS 11 G\n  media_mass: 1.0\n",
+                                       "  settle_time: 0.1\n  spin_up_time: 0.1\n  duration: 0.4\n"
+                                       "  progress_period: 0.05\n");
+  StopAtTenthFrame sink;
+  std::vector<std::string> progress;
+  const ExperimentResult r = vf::experiments::run_experiment(
+      cfg, (dir / "out").string(), &sink, [&](const std::string& line) {
+        if (line.find("per simulated second") != std::string::npos) progress.push_back(line);
+      }, {"output_period=0.02"});
+  EXPECT_EQ(sink.frames, 10);  // nothing put out after the stop
+  const auto f = figures(r);
+  EXPECT_NEAR(f.at("simulated_seconds_since_disc_start"), 0.2, 1e-4);  // ten frames of 0.02 s
+  EXPECT_GT(f.at("compute_seconds_per_simulated_second"), 0.0);
+  bool noted = false;
+  for (const std::string& n : r.notes) noted = noted || n.find("stopped on request") != std::string::npos;
+  EXPECT_TRUE(noted);
+  EXPECT_NE(file_text(dir / "out" / "summary.txt").find("stopped on request"), std::string::npos);
+  // One line per 0.05 s of the 0.2 s run, each with the period's cost and the engine's pairs.
+  ASSERT_EQ(progress.size(), 4u);
+  EXPECT_NE(progress.back().find("0.200 of 0.500 s since the disc started"), std::string::npos) << progress.back();
+  const std::size_t pairs = progress.back().find(" pairs");
+  ASSERT_NE(pairs, std::string::npos);
+  // The bodies of a bed one or two layers deep each touch or nearly touch a few others.
+  EXPECT_GT(std::stol(progress.back().substr(progress.back().rfind(' ', pairs - 1))), f.at("media_bodies"))
+      << progress.back();
+  fs::remove_all(dir);
+}
+
 TEST(MachineRun, BadPourSettingsAreRefusedByName) {
   const fs::path dir = fs::temp_directory_path() / ("vf_pour_bad_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const std::string fill = "  media: RS 11 G\n  media_mass: 2.0\n";
-  for (const std::string bad : {"  pour_layers: 2.5\n", "  pour_layers: 0\n", "  profile_bins: 7.5\n"}) {
+  for (const std::string bad : {"  pour_layers: 2.5\n", "  pour_layers: 0\n", "  profile_bins: 7.5\n",
+                                "  progress_period: 0\n"}) {
     const std::string cfg = write_config(dir, "bad.yaml", fill + bad);
     try {
       vf::experiments::run_experiment(cfg, (dir / "out").string());

@@ -210,6 +210,9 @@ class Sessions(unittest.TestCase):
                 self.assertIn(t, info)
             end = b.get_end_time()
         self.assertLess(end, 0.2 + 0.5 + 2 * 5.0, "the session ran to its end: Ctrl-C came too late")
+        # The simulator ended its run at the next frame and wrote the summary of the time it ran.
+        with open(os.path.join(out, "summary.txt")) as f:
+            self.assertIn("stopped on request", f.read())
 
 
 if __name__ == "__main__":

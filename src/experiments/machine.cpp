@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <random>
 
@@ -133,6 +134,39 @@ void add_settled_media(Simulation& sim, const std::vector<BodyState>& states, co
   sim.initialize();
 }
 
+// A line every `period` of simulated time: how far the run is, and what the last period cost, so
+// that a long run shows whether it slows down as the bed mixes (more pairs, more rebuilds).
+class ProgressLog {
+ public:
+  ProgressLog(const Simulation& sim, double period, double t_end, std::function<void(const std::string&)> log)
+      : period_(period), t_start_(sim.time()), t_end_(t_end), next_(sim.time() + period), log_(std::move(log)),
+        rebuilds_(sim.neighbors().rebuild_count()), t_last_(sim.time()), wall_last_(std::chrono::steady_clock::now()) {}
+
+  void tick(const Simulation& sim) {
+    if (!log_ || sim.time() + 0.5 * sim.timestep() < next_) return;
+    next_ += period_;
+    const auto now = std::chrono::steady_clock::now();
+    const double wall = std::chrono::duration<double>(now - wall_last_).count();
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "t = %.3f s, %.3f of %.3f s since the disc started: %.1f s of computation per simulated "
+                  "second over the last %.3f s, %d neighbour-list rebuilds, %d pairs",
+                  sim.time(), sim.time() - t_start_, t_end_ - t_start_, wall / (sim.time() - t_last_),
+                  sim.time() - t_last_, sim.neighbors().rebuild_count() - rebuilds_, sim.neighbors().pairs());
+    log_(line);
+    rebuilds_ = sim.neighbors().rebuild_count();
+    t_last_ = sim.time();
+    wall_last_ = now;
+  }
+
+ private:
+  double period_, t_start_, t_end_, next_;
+  std::function<void(const std::string&)> log_;
+  int rebuilds_;
+  double t_last_;
+  std::chrono::steady_clock::time_point wall_last_;
+};
+
 }  // namespace
 
 ExperimentResult run_machine(const ExperimentInput& in) {
@@ -212,6 +246,8 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   double next_frame = sim.time();
   const auto wall_start = std::chrono::steady_clock::now();
   const double sim_start = sim.time();
+  ProgressLog progress(sim, setup.progress_period, t_end, in.log);
+  bool stopped = false;
   while (sim.time() + 0.5 * sim.timestep() < t_end) {
     if (pieces.size() < setup.workpieces.size() && sim.time() >= t_drop) {
       for (const WorkpieceDrop& w : setup.workpieces) {
@@ -230,8 +266,13 @@ ExperimentResult run_machine(const ExperimentInput& in) {
       if (in.sink) in.sink->on_layout(sim, layout);
     }
     sim.step();
+    progress.tick(sim);
     if (sim.time() + 0.5 * sim.timestep() < next_frame) continue;
     next_frame += in.sink_period;
+    if (in.sink && in.sink->stop_requested()) {
+      stopped = true;
+      break;
+    }
     if (in.sink) in.sink->write(sim);
     if (sim.time() >= t_profile) accumulate_flow(sim, static_cast<int>(count), setup.bowl_radius, flow);
     for (std::size_t k = 0; k < pieces.size() && path.is_open(); ++k) {
@@ -255,6 +296,14 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   // A run that only makes its fill has no machine phase to time.
   if (sim.time() > sim_start)
     r.figures.push_back({"compute_seconds_per_simulated_second", wall_seconds / (sim.time() - sim_start)});
+  r.figures.push_back({"simulated_seconds_since_disc_start", sim.time() - sim_start});
+  if (stopped) {
+    char note[200];
+    std::snprintf(note, sizeof note,
+                  "stopped on request at t = %.3f s, %.3f s after the drop (of %g s configured): every figure "
+                  "covers the time run", sim.time(), std::max(0.0, sim.time() - t_drop), setup.duration);
+    r.notes.push_back(note);
+  }
   r.figures.push_back({"spheres", static_cast<double>(sim.spheres().size())});
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);   // ru_maxrss: KiB on Linux

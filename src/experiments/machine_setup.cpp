@@ -45,7 +45,7 @@ double bounding_radius(const MediaShape& shape) {
 MachineSetup parse_machine_setup(const YamlReader& p) {
   p.only_keys({"machine", "meshes_dir", "media_file", "media", "media_mass", "disc_speed_rpm", "workpieces_file",
                "workpieces", "settle_time", "spin_up_time", "duration", "fill_cache", "seed", "layer_clearance",
-               "pour_layers", "profile_bins", "profile_window"});
+               "pour_layers", "profile_bins", "profile_window", "progress_period"});
   MachineSetup s;
   const std::string machine_file = resolve_path(p.file(), p.text("machine"));
   const std::string meshes_dir = resolve_path(p.file(), p.text("meshes_dir"));
@@ -77,6 +77,7 @@ MachineSetup parse_machine_setup(const YamlReader& p) {
   s.pour_layers = p.whole("pour_layers", 1, 50, 1);
   s.profile_bins = p.whole("profile_bins", 1, 200, 10);
   s.profile_window = p.in_range("profile_window", 0.0, 1000.0, 0.5);
+  s.progress_period = p.in_range("progress_period", 1e-3, 1000.0, 1.0);
   return s;
 }
 

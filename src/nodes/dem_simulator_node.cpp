@@ -26,6 +26,8 @@ class ControlledRecorder : public vf::nodes::SimRecorder<LiveOut> {
   std::atomic<bool> paused{false}, stop{false};
   std::atomic<int> steps{0};
 
+  bool stop_requested() const override { return stop || !ros::ok(); }
+
   void write(const vf::dem::Simulation& sim) override {
     SimRecorder::write(sim);
     const double t = session_time(sim);

@@ -24,11 +24,13 @@ volatile std::sig_atomic_t g_interrupted = 0;
 
 struct Interrupted {};
 
-// Stops the run (through an exception) after Ctrl-C, having put out the last slice, so that
-// everything recorded so far is closed cleanly.
+// Stops the run after Ctrl-C, having put out the last slice, so that everything recorded so far
+// is closed cleanly: a machine run ends at its next frame and reports what it ran, any other
+// run (and a pour) through an exception.
 class StoppableRecorder : public vf::nodes::SimRecorder<vf::runner::SessionOut> {
  public:
   using SimRecorder::SimRecorder;
+  bool stop_requested() const override { return g_interrupted; }
   void write(const vf::dem::Simulation& sim) override {
     SimRecorder::write(sim);
     if (g_interrupted) {
@@ -131,6 +133,10 @@ int main(int argc, char** argv) {
     for (const std::string& f : predictor_chain.profile_files()) r.files.push_back(f);
     std::cout << "results in " << out << ":\n";
     for (const std::string& f : r.files) std::cout << "  " << f << '\n';
+    if (g_interrupted) {
+      std::cerr << "interrupted: the results above cover the time run\n";
+      return 130;
+    }
     return 0;
   } catch (const vf::dem::ConfigError& e) {
     std::cerr << "error: " << e.what() << '\n';

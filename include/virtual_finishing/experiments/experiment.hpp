@@ -45,6 +45,10 @@ class FrameSink {
   virtual void write(const dem::Simulation& sim) = 0;
   // After the last step, while the simulation still exists.
   virtual void on_end(const dem::Simulation& /*sim*/) {}
+  // Asked before each frame of a machine run's turning phase: true ends the run there as if its
+  // duration were over, so that a long run stopped by its user still reports what it ran. (The
+  // calibration runs are short, and every run while it pours, stop by a throw from write.)
+  virtual bool stop_requested() const { return false; }
 };
 
 // Calls a sink every `period` of simulated time, from the first tick on.

@@ -39,6 +39,7 @@ struct MachineSetup {
   int pour_layers = 1;            // layers released together while pouring (fewer near the wall top)
   int profile_bins = 0;           // radial bins of the flow profile
   double profile_window = 0.0;    // s, averaging time at the end
+  double progress_period = 0.0;   // s of simulated time between progress lines, after the disc starts
 };
 
 MachineSetup parse_machine_setup(const dem::YamlReader& params);
