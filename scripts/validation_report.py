@@ -246,7 +246,7 @@ def main():
         for speed in args.speeds:
             folder = out / f"{slug(media)}-{speed:g}"
             if args.report_only:
-                if not (folder / "summary.txt").exists():
+                if not (folder / "summary.txt").exists() or read_summary(folder).get("stopped_on_request"):
                     print(f"no finished run in {folder}: left out of the report", flush=True)
                     continue
                 print(f"using the earlier run in {folder}", flush=True)

@@ -172,16 +172,26 @@ TEST(MachineRun, PouringLayersTogetherSettlesTheSameBedFaster) {
   EXPECT_LT(batch.at("largest_media_overlap_fraction"), 0.01);
   // Nothing ran after the fill, so there is no speed of the machine phase to report.
   EXPECT_EQ(one.count("compute_seconds_per_simulated_second"), 0u);
+  EXPECT_EQ(one.at("stopped_on_request"), 0.0);
   fs::remove_all(dir);
 }
 
-// Stops the run at its tenth frame of the turning phase, as Ctrl-C does in vf_run.
-class StopAtTenthFrame : public vf::experiments::FrameSink {
+// Asks the run to stop while it puts out frame `stop_at` of the turning phase (Ctrl-C in vf_run
+// comes during a frame as often as between them), or from the start when `stop_at` is 0.
+class StopAtFrame : public vf::experiments::FrameSink {
  public:
-  void on_layout(vf::dem::Simulation&, const vf::experiments::RunLayout&) override { frames = 0; }
-  void write(const vf::dem::Simulation&) override { ++frames; }
-  bool stop_requested() const override { return frames >= 10; }
+  explicit StopAtFrame(int stop_at) : stop_at_(stop_at), stop_(stop_at == 0) {}
+  void on_layout(vf::dem::Simulation&, const vf::experiments::RunLayout&) override {
+    frames = 0;   // the pour's frames do not count
+    stop_ = stop_at_ == 0;
+  }
+  void write(const vf::dem::Simulation&) override { stop_ = stop_ || ++frames == stop_at_; }
+  bool stop_requested() const override { return stop_; }
   int frames = 0;   // since the last layout: with no workpiece, those of the turning phase
+
+ private:
+  int stop_at_;
+  bool stop_;
 };
 
 // A long run can be followed and stopped: it logs its simulated time and the cost of each period,
@@ -192,16 +202,16 @@ TEST(MachineRun, AStoppedRunReportsWhatItRanAndLoggedEachPeriod) {
   const std::string cfg = write_config(dir, "stop.yaml", "  media: RS 11 G\n  media_mass: 1.0\n",
                                        "  settle_time: 0.1\n  spin_up_time: 0.1\n  duration: 0.4\n"
                                        "  progress_period: 0.05\n");
-  StopAtTenthFrame sink;
+  StopAtFrame sink(11);   // the first at the disc's first step, the 11th at 0.2 s
   std::vector<std::string> progress;
   const ExperimentResult r = vf::experiments::run_experiment(
       cfg, (dir / "out").string(), &sink, [&](const std::string& line) {
         if (line.find("per simulated second") != std::string::npos) progress.push_back(line);
       }, {"output_period=0.02"});
-  EXPECT_EQ(sink.frames, 10);  // nothing put out after the stop
+  EXPECT_EQ(sink.frames, 11);  // nothing put out after the stop
   const auto f = figures(r);
-  EXPECT_NEAR(f.at("simulated_seconds_since_disc_start"), 0.2, 1e-4);  // ten frames of 0.02 s
-  EXPECT_GT(f.at("compute_seconds_per_simulated_second"), 0.0);
+  EXPECT_NEAR(f.at("simulated_seconds_since_disc_start"), 0.2, 1e-4);  // ten frames of 0.02 s on
+  EXPECT_EQ(f.at("stopped_on_request"), 1.0);
   bool noted = false;
   for (const std::string& n : r.notes) noted = noted || n.find("stopped on request") != std::string::npos;
   EXPECT_TRUE(noted);
@@ -214,6 +224,17 @@ TEST(MachineRun, AStoppedRunReportsWhatItRanAndLoggedEachPeriod) {
   // The bodies of a bed one or two layers deep each touch or nearly touch a few others.
   EXPECT_GT(std::stol(progress.back().substr(progress.back().rfind(' ', pairs - 1))), f.at("media_bodies"))
       << progress.back();
+
+  // Asked to stop before the disc started (while the fill settled): the fill, reused here, is all
+  // there is to report.
+  StopAtFrame at_once(0);
+  const ExperimentResult early = vf::experiments::run_experiment(cfg, (dir / "early").string(), &at_once);
+  const auto g = figures(early);
+  EXPECT_EQ(g.at("fill_reused"), 1.0);
+  EXPECT_EQ(g.at("stopped_on_request"), 1.0);
+  EXPECT_EQ(g.count("simulated_seconds_since_disc_start"), 0u);
+  EXPECT_EQ(at_once.frames, 0);
+  EXPECT_NE(file_text(dir / "early" / "summary.txt").find("before the disc started"), std::string::npos);
   fs::remove_all(dir);
 }
 

@@ -1,6 +1,6 @@
 // The offline runner as a user meets it: a short bowl experiment writes a real bag that rosbag
 // reads back, bad inputs are refused with messages that name the file and key, and the
-// committed meshes are what scripts/make_meshes.py generates.
+// committed meshes are what scripts/make_meshes.py generates; Ctrl-C keeps what a machine run recorded.
 #include <gtest/gtest.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
@@ -8,10 +8,15 @@
 #include "virtual_finishing/MediaState.h"
 
 #include <array>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -33,6 +38,42 @@ RunResult run(const std::string& args) {
 }
 
 std::string source(const std::string& rel) { return std::string(VF_SOURCE_DIR) + "/" + rel; }
+
+// Runs vf_run with `args` and presses Ctrl-C (SIGINT) once its output holds `cue`.
+struct InterruptedRun {
+  int status;           // exit status, -1 when it did not exit
+  std::string output;
+  bool interrupted;     // the cue came and SIGINT was sent
+};
+InterruptedRun run_and_interrupt(std::vector<std::string> args, const std::string& cue) {
+  int out[2];
+  if (pipe(out) != 0) return {-1, "pipe failed", false};
+  const pid_t pid = fork();
+  if (pid == 0) {
+    dup2(out[1], 1);
+    dup2(out[1], 2);
+    close(out[0]);
+    close(out[1]);
+    args.insert(args.begin(), VF_RUN);
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(VF_RUN, argv.data());
+    _exit(127);
+  }
+  close(out[1]);
+  InterruptedRun r{-1, "", false};
+  std::array<char, 4096> buf{};
+  for (ssize_t n; (n = read(out[0], buf.data(), buf.size())) > 0;) {
+    r.output.append(buf.data(), n);
+    if (!r.interrupted && r.output.find(cue) != std::string::npos) r.interrupted = kill(pid, SIGINT) == 0;
+  }
+  close(out[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (WIFEXITED(status)) r.status = WEXITSTATUS(status);
+  return r;
+}
 
 // A bowl experiment of `count` spheres over `duration` s, written next to the real configs so
 // that its relative paths resolve the same way.
@@ -137,6 +178,31 @@ TEST_F(RunnerCli, UnknownExperimentTypeIsRefused) {
   const RunResult r = run(cfg.string() + " --no-bag --out " + (dir_ / "o").string());
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.output.find("'tumble' is not an experiment"), std::string::npos) << r.output;
+}
+
+// Ctrl-C on a long machine run: the run ends at its next frame, and the bag it recorded, the
+// summary of the time it ran and the exit status 130 say so (it used to end with the bag alone).
+TEST_F(RunnerCli, CtrlCOnAMachineRunKeepsTheBagAndWritesTheSummary) {
+  const fs::path cfg = dir_ / "machine.yaml";
+  std::ofstream(cfg) << "experiment: machine\n"
+                     << "materials: " << source("config/materials.yaml") << "\n"
+                     << "dem: " << source("config/dem.yaml") << "\n"
+                     << "machine:\n"
+                     << "  machine: " << source("config/machine.yaml") << "\n"
+                     << "  meshes_dir: " << source("meshes") << "\n"
+                     << "  media_file: " << source("config/media.yaml") << "\n"
+                     << "  media: RS 11 G\n  media_mass: 1.0\n  disc_speed_rpm: 140\n"
+                     << "  settle_time: 0.1\n  spin_up_time: 0.1\n  duration: 100\n  progress_period: 0.05\n";
+  const InterruptedRun r = run_and_interrupt({cfg.string(), "--out", (dir_ / "out").string()}, "per simulated second");
+  ASSERT_TRUE(r.interrupted) << r.output;
+  EXPECT_EQ(r.status, 130) << r.output;
+  std::ifstream in(dir_ / "out" / "summary.txt");
+  const std::string summary((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(summary.find("stopped on request"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("simulated_seconds_since_disc_start"), std::string::npos) << summary;
+  rosbag::Bag bag((dir_ / "out" / "session.bag").string(), rosbag::bagmode::Read);
+  rosbag::View view(bag, rosbag::TopicQuery("/dem/media"));
+  EXPECT_GT(view.size(), 5u);  // the pour's frames and the turning phase's first
 }
 
 TEST(CommittedMeshes, AreWhatTheGeneratorMakesAndFaceTheMedia) {

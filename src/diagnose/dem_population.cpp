@@ -128,7 +128,11 @@ ContactPopulation dem_population(const PopulationRequest& r, const std::function
   for (const std::string& o : r.overrides) changed += ", " + o;
   Collector collector;
   if (log) log("DEM run of " + r.setting + " (seed " + std::to_string(r.seed) + changed + ")");
-  experiments::run_experiment(r.baseline_experiment, "", &collector, log, overrides);
+  // Several runs log at once (dem_populations): each line says which run it is from.
+  const std::string tag = r.setting + ", seed " + std::to_string(r.seed) + ": ";
+  experiments::run_experiment(r.baseline_experiment, "", &collector,
+                              log ? [&](const std::string& line) { log(tag + line); }
+                                  : std::function<void(const std::string&)>(), overrides);
   ContactPopulation p;
   p.setting = r.setting;
   p.stiffness_rescale = fk_base / fk_run;

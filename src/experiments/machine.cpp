@@ -144,7 +144,7 @@ class ProgressLog {
 
   void tick(const Simulation& sim) {
     if (!log_ || sim.time() + 0.5 * sim.timestep() < next_) return;
-    next_ += period_;
+    while (next_ <= sim.time() + 0.5 * sim.timestep()) next_ += period_;
     const auto now = std::chrono::steady_clock::now();
     const double wall = std::chrono::duration<double>(now - wall_last_).count();
     char line[200];
@@ -166,6 +166,26 @@ class ProgressLog {
   double t_last_;
   std::chrono::steady_clock::time_point wall_last_;
 };
+
+// Where a run stopped by its user ended, and what its results then cover.
+std::string stop_note(double t, double t_disc, double t_drop, const MachineSetup& setup, const FlowProfile& flow) {
+  char line[300];
+  if (t <= t_disc)
+    return "stopped on request before the disc started: the fill is made, nothing ran after it";
+  if (t < t_drop)
+    std::snprintf(line, sizeof line, "stopped on request at t = %.3f s, %.3f s into the spin-up, before the workpieces "
+                  "dropped", t, t - t_disc);
+  else
+    std::snprintf(line, sizeof line, "stopped on request at t = %.3f s, %.3f s after the drop (of %g s configured)", t,
+                  t - t_drop, setup.duration);
+  std::string note = line;
+  long samples = 0;
+  for (long c : flow.count) samples += c;
+  if (samples == 0)
+    note += "; flow_profile.csv has no samples, the run stopped before its last " + number_text(setup.profile_window) +
+            " s (profile_window)";
+  return note + "; every other figure covers the time run";
+}
 
 }  // namespace
 
@@ -227,8 +247,9 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   spin.speed_rpm = setup.disc_speed_rpm;
   sim.set_wall_motion(disc, spin);
   if (in.log)
-    in.log("disc at " + number_text(setup.disc_speed_rpm) + " min^-1 from t = " + std::to_string(sim.time()) +
-           " s; workpieces drop at t = " + std::to_string(sim.time() + setup.spin_up_time) + " s");
+    in.log("disc at " + number_text(setup.disc_speed_rpm) + " min^-1 from t = " + std::to_string(sim.time()) + " s; " +
+           (setup.workpieces.empty() ? "no workpieces"
+                                     : "workpieces drop at t = " + std::to_string(sim.time() + setup.spin_up_time) + " s"));
   const double t_drop = sim.time() + setup.spin_up_time;
   std::vector<int> pieces;
   RegionTally tally(sim);
@@ -247,8 +268,9 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   const auto wall_start = std::chrono::steady_clock::now();
   const double sim_start = sim.time();
   ProgressLog progress(sim, setup.progress_period, t_end, in.log);
-  bool stopped = false;
-  while (sim.time() + 0.5 * sim.timestep() < t_end) {
+  // A stop asked for while the fill settled (no frames there) ends the run with its fill.
+  bool stopped = in.sink && in.sink->stop_requested();
+  while (!stopped && sim.time() + 0.5 * sim.timestep() < t_end) {
     if (pieces.size() < setup.workpieces.size() && sim.time() >= t_drop) {
       for (const WorkpieceDrop& w : setup.workpieces) {
         const int material = in.materials.id(w.material);
@@ -269,10 +291,6 @@ ExperimentResult run_machine(const ExperimentInput& in) {
     progress.tick(sim);
     if (sim.time() + 0.5 * sim.timestep() < next_frame) continue;
     next_frame += in.sink_period;
-    if (in.sink && in.sink->stop_requested()) {
-      stopped = true;
-      break;
-    }
     if (in.sink) in.sink->write(sim);
     if (sim.time() >= t_profile) accumulate_flow(sim, static_cast<int>(count), setup.bowl_radius, flow);
     for (std::size_t k = 0; k < pieces.size() && path.is_open(); ++k) {
@@ -288,22 +306,20 @@ ExperimentResult run_machine(const ExperimentInput& in) {
     }
     // Frame by frame, so that a running job's progress can be read and a stopped one keeps its path.
     if (path.is_open() && !pieces.empty()) path.flush();
+    // After the frame is out, so that the bag, the path and the summary end at the same time.
+    stopped = in.sink && in.sink->stop_requested();
   }
 
   if (in.sink) in.sink->on_end(sim);
   const double wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   // Speed of the machine phase (disc turning, fill done): wall-clock, so it varies between runs.
   // A run that only makes its fill has no machine phase to time.
-  if (sim.time() > sim_start)
+  if (sim.time() > sim_start) {
     r.figures.push_back({"compute_seconds_per_simulated_second", wall_seconds / (sim.time() - sim_start)});
-  r.figures.push_back({"simulated_seconds_since_disc_start", sim.time() - sim_start});
-  if (stopped) {
-    char note[200];
-    std::snprintf(note, sizeof note,
-                  "stopped on request at t = %.3f s, %.3f s after the drop (of %g s configured): every figure "
-                  "covers the time run", sim.time(), std::max(0.0, sim.time() - t_drop), setup.duration);
-    r.notes.push_back(note);
+    r.figures.push_back({"simulated_seconds_since_disc_start", sim.time() - sim_start});
   }
+  r.figures.push_back({"stopped_on_request", stopped ? 1.0 : 0.0});
+  if (stopped) r.notes.push_back(stop_note(sim.time(), sim_start, t_drop, setup, flow));
   r.figures.push_back({"spheres", static_cast<double>(sim.spheres().size())});
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);   // ru_maxrss: KiB on Linux

@@ -26,7 +26,14 @@ class ControlledRecorder : public vf::nodes::SimRecorder<LiveOut> {
   std::atomic<bool> paused{false}, stop{false};
   std::atomic<int> steps{0};
 
-  bool stop_requested() const override { return stop || !ros::ok(); }
+  // A run that asks (a machine run once its fill is made) ends itself after the frame and writes
+  // its summary; any other (a pour, a calibration run) is stopped by the throw from write.
+  bool stop_requested() const override {
+    asked_ = true;
+    stopped_ = stopped_ || stop || !ros::ok();
+    return stopped_;
+  }
+  bool stopped() const { return stopped_; }
 
   void write(const vf::dem::Simulation& sim) override {
     SimRecorder::write(sim);
@@ -39,7 +46,7 @@ class ControlledRecorder : public vf::nodes::SimRecorder<LiveOut> {
         step_until_ = t + periods().media;
       }
     }
-    if (stop || !ros::ok()) {
+    if ((stop || !ros::ok()) && !asked_) {
       finish(sim);
       throw StopRequested{};
     }
@@ -47,6 +54,7 @@ class ControlledRecorder : public vf::nodes::SimRecorder<LiveOut> {
 
  private:
   double step_until_ = 0.0;   // s, session time up to which a step request runs
+  mutable bool asked_ = false, stopped_ = false;
 };
 
 }  // namespace
@@ -116,7 +124,11 @@ int main(int argc, char** argv) {
       r = vf::experiments::run_experiment(config, out_dir, &recorder, [](const std::string& line) {
         ROS_INFO_STREAM("dem: " << line);
       }, overrides);
-      ROS_INFO_STREAM("experiment " << r.experiment << " done\n" << vf::experiments::format_result(r));
+      if (recorder.stopped())
+        ROS_WARN_STREAM("experiment " << r.experiment << " stopped on request; its results cover the time run\n"
+                                      << vf::experiments::format_result(r));
+      else
+        ROS_INFO_STREAM("experiment " << r.experiment << " done\n" << vf::experiments::format_result(r));
       for (const std::string& f : r.files) ROS_INFO_STREAM("  wrote " << f);
     } catch (const StopRequested&) {
       ROS_WARN("dem_simulator: stopped before the end of the experiment");

@@ -25,19 +25,28 @@ volatile std::sig_atomic_t g_interrupted = 0;
 struct Interrupted {};
 
 // Stops the run after Ctrl-C, having put out the last slice, so that everything recorded so far
-// is closed cleanly: a machine run ends at its next frame and reports what it ran, any other
-// run (and a pour) through an exception.
+// is closed cleanly. A run that asks stop_requested (a machine run once its fill is made) ends
+// itself after the frame and reports what it ran; any other (a pour, a calibration run) is
+// stopped by an exception from write.
 class StoppableRecorder : public vf::nodes::SimRecorder<vf::runner::SessionOut> {
  public:
   using SimRecorder::SimRecorder;
-  bool stop_requested() const override { return g_interrupted; }
+  bool stop_requested() const override {
+    asked_ = true;
+    stopped_ = stopped_ || g_interrupted;
+    return stopped_;
+  }
   void write(const vf::dem::Simulation& sim) override {
     SimRecorder::write(sim);
-    if (g_interrupted) {
+    if (g_interrupted && !asked_) {
       finish(sim);
       throw Interrupted{};
     }
   }
+  bool stopped() const { return stopped_; }   // the run ended itself on the request
+
+ private:
+  mutable bool asked_ = false, stopped_ = false;
 };
 
 std::string default_out_dir(const std::string& config) {
@@ -133,7 +142,7 @@ int main(int argc, char** argv) {
     for (const std::string& f : predictor_chain.profile_files()) r.files.push_back(f);
     std::cout << "results in " << out << ":\n";
     for (const std::string& f : r.files) std::cout << "  " << f << '\n';
-    if (g_interrupted) {
+    if (recorder.stopped()) {
       std::cerr << "interrupted: the results above cover the time run\n";
       return 130;
     }

@@ -45,9 +45,10 @@ class FrameSink {
   virtual void write(const dem::Simulation& sim) = 0;
   // After the last step, while the simulation still exists.
   virtual void on_end(const dem::Simulation& /*sim*/) {}
-  // Asked before each frame of a machine run's turning phase: true ends the run there as if its
-  // duration were over, so that a long run stopped by its user still reports what it ran. (The
-  // calibration runs are short, and every run while it pours, stop by a throw from write.)
+  // Asked by a machine run once its fill is made and after each frame while the disc turns: true
+  // ends the run there as if its duration were over, so that a long run stopped by its user still
+  // reports what it ran. (The calibration runs are short and stop, as every run while it pours,
+  // by a throw from write; a sink should throw only while it has not been asked.)
   virtual bool stop_requested() const { return false; }
 };
 
