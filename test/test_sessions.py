@@ -2,7 +2,8 @@
 """Sessions as a user runs them: roslaunch a short force measurement and a finishing session,
 check their bags (every documented topic, sim-time stamps, tf of every frame), that the offline
 runner and the offline predictor give the same results, that a replay regenerates the markers,
-and that Ctrl-C during a session leaves a bag that opens."""
+that the simulator's pause, step and stop services hold, advance and end a running session, and
+that Ctrl-C during a session leaves a bag that opens."""
 import csv
 import glob
 import os
@@ -16,6 +17,8 @@ import unittest
 import rosbag
 import rospy
 import rostest
+from rosgraph_msgs.msg import Clock
+from std_srvs.srv import SetBool, Trigger
 from visualization_msgs.msg import MarkerArray
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -189,6 +192,45 @@ class Sessions(unittest.TestCase):
             f.write("diagnosis: {best: x}\n")
         r = roslaunch(["diagnosis.launch", "regions:=" + regions, "rviz:=false"], timeout=60)
         self.assertIn("face_width", r.stdout)
+
+    def test_pause_step_and_stop_control_the_simulator(self):
+        out = os.path.join(self.tmp, "controlled")
+        os.makedirs(out)
+        clock = []
+        sub = rospy.Subscriber("/clock", Clock, lambda m: clock.append(m.clock.to_sec()))
+        with open(os.path.join(self.tmp, "controlled.log"), "w") as log:
+            session = subprocess.Popen(["roslaunch", "virtual_finishing", "force_measurement.launch",
+                                        "measurement_duration:=5", "repetitions:=2", "record:=false",
+                                        "out:=" + out] + SHORT, stdout=log, stderr=subprocess.STDOUT)
+            try:
+                # Into the turning phase: the sensor is in and measuring.
+                deadline = time.time() + 300
+                while time.time() < deadline and not os.path.exists(os.path.join(out, "sensor.log")):
+                    time.sleep(0.5)
+                self.assertTrue(os.path.exists(os.path.join(out, "sensor.log")), "the sensor never started")
+                pause = rospy.ServiceProxy("/dem_simulator/pause", SetBool)
+                step = rospy.ServiceProxy("/dem_simulator/step", Trigger)
+                stop = rospy.ServiceProxy("/dem_simulator/stop", Trigger)
+                self.assertTrue(pause(True).success)
+                time.sleep(1.0)
+                held = clock[-1]
+                time.sleep(2.0)
+                self.assertEqual(clock[-1], held, "the clock ran on while paused")
+                self.assertTrue(step().success)
+                time.sleep(2.0)
+                self.assertGreater(clock[-1], held, "a step did not advance the simulation")
+                self.assertLess(clock[-1], held + 0.05, "a step ran further than one media frame (0.02 s)")
+                self.assertTrue(stop().success)  # while paused: the run ends at this frame
+                session.wait(timeout=120)
+            finally:
+                if session.poll() is None:
+                    session.send_signal(signal.SIGINT)
+                    session.wait(timeout=60)
+                sub.unregister()
+        with open(os.path.join(out, "summary.txt")) as f:
+            summary = f.read()
+        self.assertIn("stopped on request", summary)
+        self.assertLess(clock[-1], held + 0.05, "the run went on after the stop")
 
     def test_ctrl_c_leaves_a_readable_bag(self):
         out = os.path.join(self.tmp, "interrupted")
