@@ -6,8 +6,10 @@
 #include <rosbag/view.h>
 
 #include "virtual_finishing/MediaState.h"
+#include "../src/nodes/sim_recorder.hpp"
 
 #include <array>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include <poll.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -39,32 +43,45 @@ RunResult run(const std::string& args) {
 
 std::string source(const std::string& rel) { return std::string(VF_SOURCE_DIR) + "/" + rel; }
 
-// Runs vf_run with `args` and presses Ctrl-C (SIGINT) once its output holds `cue`.
+// Runs vf_run with `args` and presses Ctrl-C (SIGINT) once its output holds `cue`; kills it
+// after `deadline_s` (and if this test dies first).
 struct InterruptedRun {
   int status;           // exit status, -1 when it did not exit
   std::string output;
   bool interrupted;     // the cue came and SIGINT was sent
 };
-InterruptedRun run_and_interrupt(std::vector<std::string> args, const std::string& cue) {
+InterruptedRun run_and_interrupt(std::vector<std::string> args, const std::string& cue, double deadline_s) {
+  args.insert(args.begin(), VF_RUN);
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
   int out[2];
   if (pipe(out) != 0) return {-1, "pipe failed", false};
   const pid_t pid = fork();
+  if (pid < 0) return {-1, "fork failed", false};
   if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
     dup2(out[1], 1);
     dup2(out[1], 2);
     close(out[0]);
     close(out[1]);
-    args.insert(args.begin(), VF_RUN);
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
     execv(VF_RUN, argv.data());
     _exit(127);
   }
   close(out[1]);
   InterruptedRun r{-1, "", false};
   std::array<char, 4096> buf{};
-  for (ssize_t n; (n = read(out[0], buf.data(), buf.size())) > 0;) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(deadline_s);
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now());
+    pollfd p{out[0], POLLIN, 0};
+    if (left.count() <= 0 || poll(&p, 1, static_cast<int>(left.count())) <= 0) {
+      kill(pid, SIGKILL);
+      r.output += "\n[killed after " + std::to_string(deadline_s) + " s]";
+      break;
+    }
+    const ssize_t n = read(out[0], buf.data(), buf.size());
+    if (n <= 0) break;
     r.output.append(buf.data(), n);
     if (!r.interrupted && r.output.find(cue) != std::string::npos) r.interrupted = kill(pid, SIGINT) == 0;
   }
@@ -192,8 +209,9 @@ TEST_F(RunnerCli, CtrlCOnAMachineRunKeepsTheBagAndWritesTheSummary) {
                      << "  meshes_dir: " << source("meshes") << "\n"
                      << "  media_file: " << source("config/media.yaml") << "\n"
                      << "  media: RS 11 G\n  media_mass: 1.0\n  disc_speed_rpm: 140\n"
-                     << "  settle_time: 0.1\n  spin_up_time: 0.1\n  duration: 100\n  progress_period: 0.05\n";
-  const InterruptedRun r = run_and_interrupt({cfg.string(), "--out", (dir_ / "out").string()}, "per simulated second");
+                     << "  settle_time: 0.1\n  spin_up_time: 0.1\n  duration: 5\n  progress_period: 0.05\n";
+  const InterruptedRun r =
+      run_and_interrupt({cfg.string(), "--out", (dir_ / "out").string()}, "per simulated second", 120.0);
   ASSERT_TRUE(r.interrupted) << r.output;
   EXPECT_EQ(r.status, 130) << r.output;
   std::ifstream in(dir_ / "out" / "summary.txt");
@@ -203,6 +221,40 @@ TEST_F(RunnerCli, CtrlCOnAMachineRunKeepsTheBagAndWritesTheSummary) {
   rosbag::Bag bag((dir_ / "out" / "session.bag").string(), rosbag::bagmode::Read);
   rosbag::View view(bag, rosbag::TopicQuery("/dem/media"));
   EXPECT_GT(view.size(), 5u);  // the pour's frames and the turning phase's first
+}
+
+// The recorders' side of a stop (SimRecorder::stop_requested), which the Ctrl-C test above meets
+// only when the signal lands inside a frame: a run that has not asked (a pour) must be thrown out
+// by write, one that asks (a machine run once its fill is made) must not, and ends itself.
+struct NoOut {
+  template <class M>
+  void put(const std::string&, const M&, const ros::Time&, bool) {}
+};
+class WantsStop : public vf::nodes::SimRecorder<NoOut> {
+ public:
+  using SimRecorder::SimRecorder;
+  bool wanted = false;
+
+ protected:
+  bool stop_wanted() const override { return wanted; }
+};
+
+TEST(RecorderStop, ARunThatAsksEndsItselfAndIsNeverThrownOut) {
+  NoOut out;
+  WantsStop pour(out, vf::nodes::RecorderPeriods{});
+  EXPECT_FALSE(pour.must_throw());
+  pour.wanted = true;                    // Ctrl-C while pouring: nobody asks
+  EXPECT_TRUE(pour.must_throw());
+  EXPECT_FALSE(pour.stopped());
+
+  WantsStop machine(out, vf::nodes::RecorderPeriods{});
+  EXPECT_FALSE(machine.stop_requested()); // asked once the fill is made: nothing yet
+  machine.wanted = true;                  // Ctrl-C during a frame
+  EXPECT_FALSE(machine.must_throw());     // write returns, and the run ends itself after it
+  EXPECT_TRUE(machine.stop_requested());
+  EXPECT_TRUE(machine.stopped());
+  machine.wanted = false;
+  EXPECT_TRUE(machine.stop_requested());  // a stop once given stays given
 }
 
 TEST(CommittedMeshes, AreWhatTheGeneratorMakesAndFaceTheMedia) {

@@ -65,6 +65,34 @@ def check_bag(test, path, topics, frames):
         test.assertTrue(set(frames) <= seen, "tf frames %s, expected %s" % (sorted(seen), frames))
 
 
+def settled_clock(clock, quiet=0.5, timeout=30.0):
+    """The last /clock once no new one has come for `quiet` s (the messages queued before a pause
+    drain first)."""
+    deadline = time.time() + timeout
+    while time.time() < deadline and not clock:
+        time.sleep(0.05)
+    assert clock, "no /clock message"
+    count = len(clock)
+    while time.time() < deadline:
+        time.sleep(quiet)
+        if len(clock) == count:
+            break
+        count = len(clock)
+    return clock[-1]
+
+
+def end_session(session):
+    """Stops a roslaunch still running (a failed test), by Ctrl-C and then by force."""
+    if session.poll() is not None:
+        return
+    session.send_signal(signal.SIGINT)
+    try:
+        session.wait(timeout=60)
+    except subprocess.TimeoutExpired:
+        session.kill()
+        session.wait()
+
+
 class Sessions(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -212,39 +240,40 @@ class Sessions(unittest.TestCase):
                 step = rospy.ServiceProxy("/dem_simulator/step", Trigger)
                 stop = rospy.ServiceProxy("/dem_simulator/stop", Trigger)
                 self.assertTrue(pause(True).success)
-                time.sleep(1.0)
-                held = clock[-1]
+                held = settled_clock(clock)
                 time.sleep(2.0)
                 self.assertEqual(clock[-1], held, "the clock ran on while paused")
                 self.assertTrue(step().success)
-                time.sleep(2.0)
-                self.assertGreater(clock[-1], held, "a step did not advance the simulation")
-                self.assertLess(clock[-1], held + 0.05, "a step ran further than one media frame (0.02 s)")
+                stepped = settled_clock(clock)
+                self.assertGreater(stepped, held, "a step did not advance the simulation")
+                self.assertLess(stepped, held + 0.05, "a step ran further than one media frame (0.02 s)")
                 self.assertTrue(stop().success)  # while paused: the run ends at this frame
                 session.wait(timeout=120)
             finally:
-                if session.poll() is None:
-                    session.send_signal(signal.SIGINT)
-                    session.wait(timeout=60)
+                end_session(session)
                 sub.unregister()
         with open(os.path.join(out, "summary.txt")) as f:
             summary = f.read()
         self.assertIn("stopped on request", summary)
-        self.assertLess(clock[-1], held + 0.05, "the run went on after the stop")
+        self.assertIn("after the drop", summary)
 
     def test_ctrl_c_leaves_a_readable_bag(self):
         out = os.path.join(self.tmp, "interrupted")
-        session = subprocess.Popen(["roslaunch", "virtual_finishing", "force_measurement.launch",
-                                    "measurement_duration:=5", "repetitions:=2", "out:=" + out] + SHORT,
-                                   stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
-        # Wait until the sensor is in and its samples are being recorded, then press Ctrl-C.
-        deadline = time.time() + 300
-        while time.time() < deadline and not os.path.exists(os.path.join(out, "sensor.log")):
-            time.sleep(0.5)
-        self.assertTrue(os.path.exists(os.path.join(out, "sensor.log")), "the sensor never started measuring")
-        time.sleep(3.0)
-        session.send_signal(signal.SIGINT)
-        session.wait(timeout=120)
+        with open(os.path.join(self.tmp, "interrupted.log"), "w") as log:
+            session = subprocess.Popen(["roslaunch", "virtual_finishing", "force_measurement.launch",
+                                        "measurement_duration:=5", "repetitions:=2", "out:=" + out] + SHORT,
+                                       stdout=log, stderr=subprocess.STDOUT)
+            try:
+                # Wait until the sensor is in and its samples are being recorded, then press Ctrl-C.
+                deadline = time.time() + 300
+                while time.time() < deadline and not os.path.exists(os.path.join(out, "sensor.log")):
+                    time.sleep(0.5)
+                self.assertTrue(os.path.exists(os.path.join(out, "sensor.log")), "the sensor never started measuring")
+                time.sleep(3.0)
+                session.send_signal(signal.SIGINT)
+                session.wait(timeout=120)
+            finally:
+                end_session(session)
         bag = session_bag(out, "force_measurement")
         with rosbag.Bag(bag) as b:
             info = b.get_type_and_topic_info().topics

@@ -172,7 +172,10 @@ std::string stop_note(double t, double t_disc, double t_drop, const MachineSetup
   char line[300];
   if (t <= t_disc)
     return "stopped on request before the disc started: the fill is made, nothing ran after it";
-  if (t < t_drop)
+  if (setup.workpieces.empty())
+    std::snprintf(line, sizeof line, "stopped on request at t = %.3f s, %.3f s after the disc started (of %g s configured)",
+                  t, t - t_disc, setup.spin_up_time + setup.duration);
+  else if (t < t_drop)
     std::snprintf(line, sizeof line, "stopped on request at t = %.3f s, %.3f s into the spin-up, before the workpieces "
                   "dropped", t, t - t_disc);
   else
@@ -306,8 +309,9 @@ ExperimentResult run_machine(const ExperimentInput& in) {
     }
     // Frame by frame, so that a running job's progress can be read and a stopped one keeps its path.
     if (path.is_open() && !pieces.empty()) path.flush();
-    // After the frame is out, so that the bag, the path and the summary end at the same time.
-    stopped = in.sink && in.sink->stop_requested();
+    // After the frame is out, so that the bag, the path and the summary end at the same time (a
+    // stop in the last frame is too late to stop anything).
+    stopped = sim.time() + 0.5 * sim.timestep() < t_end && in.sink && in.sink->stop_requested();
   }
 
   if (in.sink) in.sink->on_end(sim);

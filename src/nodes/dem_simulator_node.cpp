@@ -26,14 +26,6 @@ class ControlledRecorder : public vf::nodes::SimRecorder<LiveOut> {
   std::atomic<bool> paused{false}, stop{false};
   std::atomic<int> steps{0};
 
-  // A run that asks (a machine run once its fill is made) ends itself after the frame and writes
-  // its summary; any other (a pour, a calibration run) is stopped by the throw from write.
-  bool stop_requested() const override {
-    asked_ = true;
-    stopped_ = stopped_ || stop || !ros::ok();
-    return stopped_;
-  }
-  bool stopped() const { return stopped_; }
 
   void write(const vf::dem::Simulation& sim) override {
     SimRecorder::write(sim);
@@ -46,7 +38,7 @@ class ControlledRecorder : public vf::nodes::SimRecorder<LiveOut> {
         step_until_ = t + periods().media;
       }
     }
-    if ((stop || !ros::ok()) && !asked_) {
+    if (must_throw()) {
       finish(sim);
       throw StopRequested{};
     }
@@ -54,7 +46,8 @@ class ControlledRecorder : public vf::nodes::SimRecorder<LiveOut> {
 
  private:
   double step_until_ = 0.0;   // s, session time up to which a step request runs
-  mutable bool asked_ = false, stopped_ = false;
+  // SimRecorder::stop_requested: a machine run ends itself, any other run is stopped by the throw above.
+  bool stop_wanted() const override { return stop || !ros::ok(); }
 };
 
 }  // namespace
@@ -107,7 +100,7 @@ int main(int argc, char** argv) {
         "stop", [&](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
           recorder.stop = true;
           res.success = true;
-          res.message = "stopping at the next frame";
+          res.message = "stopping at the next frame (a settling fill settles first)";
           return true;
         });
     ros::AsyncSpinner spinner(1);

@@ -70,6 +70,21 @@ class SimRecorder : public experiments::FrameSink {
   const RecorderPeriods& periods() const { return p_; }
   double session_time(const dem::Simulation& sim) const { return offset_ + sim.time(); }
 
+  // A stop asked for by the user (Ctrl-C, ~stop; stop_wanted says whether one is). A run that
+  // asks stop_requested (a machine run once its fill is made) ends itself after the frame and
+  // writes its summary, so write must not throw; before it has asked (a pour, a calibration
+  // run) a subclass's write stops it by a throw when must_throw says so. One run per recorder.
+  bool stop_requested() const override {
+    asked_ = true;
+    stopped_ = stopped_ || stop_wanted();
+    return stopped_;
+  }
+  bool must_throw() const { return !asked_ && stop_wanted(); }
+  bool stopped() const { return stopped_; }   // the run ended itself on the request
+
+ protected:
+  virtual bool stop_wanted() const { return false; }
+
  private:
   // Calibration experiments run one simulation per trial, each from t = 0; session time goes
   // on across them so that /clock never runs backwards.
@@ -100,6 +115,7 @@ class SimRecorder : public experiments::FrameSink {
   bool observing_ = false, finished_ = false;
   double offset_ = 0.0, last_time_ = 0.0;
   double next_media_ = 0.0, next_slice_ = -1.0, slice_start_ = 0.0;
+  mutable bool asked_ = false, stopped_ = false;
 };
 
 }  // namespace vf::nodes

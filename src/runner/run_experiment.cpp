@@ -25,28 +25,21 @@ volatile std::sig_atomic_t g_interrupted = 0;
 struct Interrupted {};
 
 // Stops the run after Ctrl-C, having put out the last slice, so that everything recorded so far
-// is closed cleanly. A run that asks stop_requested (a machine run once its fill is made) ends
-// itself after the frame and reports what it ran; any other (a pour, a calibration run) is
-// stopped by an exception from write.
+// is closed cleanly (SimRecorder::stop_requested: a machine run ends itself, any other run is
+// stopped here by an exception).
 class StoppableRecorder : public vf::nodes::SimRecorder<vf::runner::SessionOut> {
  public:
   using SimRecorder::SimRecorder;
-  bool stop_requested() const override {
-    asked_ = true;
-    stopped_ = stopped_ || g_interrupted;
-    return stopped_;
-  }
   void write(const vf::dem::Simulation& sim) override {
     SimRecorder::write(sim);
-    if (g_interrupted && !asked_) {
+    if (must_throw()) {
       finish(sim);
       throw Interrupted{};
     }
   }
-  bool stopped() const { return stopped_; }   // the run ended itself on the request
 
- private:
-  mutable bool asked_ = false, stopped_ = false;
+ protected:
+  bool stop_wanted() const override { return g_interrupted; }
 };
 
 std::string default_out_dir(const std::string& config) {
@@ -92,7 +85,12 @@ int main(int argc, char** argv) {
   }
   if (config.empty()) return usage();
   if (out.empty()) out = default_out_dir(config);
-  std::signal(SIGINT, [](int) { g_interrupted = 1; });
+  // The first Ctrl-C asks the run to stop cleanly (a settling fill finishes first); a second one
+  // ends the program at once.
+  std::signal(SIGINT, [](int) {
+    g_interrupted = 1;
+    std::signal(SIGINT, SIG_DFL);
+  });
   std::signal(SIGTERM, [](int) { g_interrupted = 1; });
 
   try {

@@ -48,7 +48,7 @@ class FrameSink {
   // Asked by a machine run once its fill is made and after each frame while the disc turns: true
   // ends the run there as if its duration were over, so that a long run stopped by its user still
   // reports what it ran. (The calibration runs are short and stop, as every run while it pours,
-  // by a throw from write; a sink should throw only while it has not been asked.)
+  // by a throw from write; a sink should throw only while it has not been asked, and serves one run.)
   virtual bool stop_requested() const { return false; }
 };
 
