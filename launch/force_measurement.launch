@@ -1,6 +1,9 @@
 <!-- Force measurement (SPEC 7): the wireless sensor in the running machine, `repetitions`
      measurements of `measurement_duration` each. Example (short, reduced fill):
-       roslaunch virtual_finishing force_measurement.launch media_mass:=3 measurement_duration:=0.5 repetitions:=2 -->
+       roslaunch virtual_finishing force_measurement.launch media_mass:=3 f_k:=0.01 measurement_duration:=0.5 repetitions:=2
+     A reduced fill needs the stiffer f_k: there the 562 g sensor rests on a few media on the disc,
+     and at the study's f_k = 0.001 it presses one of them 90 % of its size into the disc's soft
+     polyurethane within about a second, which stops the run as unstable (30 kg carries it). -->
 <launch>
   <arg name="media" default="RS 11 G"/>              <!-- media type of config/media.yaml -->
   <arg name="speed" default="140"/>                  <!-- disc speed, min^-1 (SPEC 1: 120, 140, 160) -->
