@@ -81,6 +81,21 @@ def settled_clock(clock, quiet=0.5, timeout=30.0):
     return clock[-1]
 
 
+def start_measuring_session(out, log, extra=()):
+    """roslaunches a short force measurement (two of 5 s) into `out` and returns it once the sensor
+    is in and measuring (its sensor.log exists), or stopped after 300 s if it never gets there."""
+    session = subprocess.Popen(["roslaunch", "virtual_finishing", "force_measurement.launch",
+                                "measurement_duration:=5", "repetitions:=2", "out:=" + out] + list(extra) + SHORT,
+                               stdout=log, stderr=subprocess.STDOUT)
+    deadline = time.time() + 300
+    while time.time() < deadline and not os.path.exists(os.path.join(out, "sensor.log")):
+        time.sleep(0.5)
+    if not os.path.exists(os.path.join(out, "sensor.log")):
+        end_session(session)
+        raise AssertionError("the sensor never started measuring")
+    return session
+
+
 def end_session(session):
     """Stops a roslaunch still running (a failed test), by Ctrl-C and then by force."""
     if session.poll() is not None:
@@ -227,15 +242,8 @@ class Sessions(unittest.TestCase):
         clock = []
         sub = rospy.Subscriber("/clock", Clock, lambda m: clock.append(m.clock.to_sec()))
         with open(os.path.join(self.tmp, "controlled.log"), "w") as log:
-            session = subprocess.Popen(["roslaunch", "virtual_finishing", "force_measurement.launch",
-                                        "measurement_duration:=5", "repetitions:=2", "record:=false",
-                                        "out:=" + out] + SHORT, stdout=log, stderr=subprocess.STDOUT)
+            session = start_measuring_session(out, log, ["record:=false"])  # in the turning phase
             try:
-                # Into the turning phase: the sensor is in and measuring.
-                deadline = time.time() + 300
-                while time.time() < deadline and not os.path.exists(os.path.join(out, "sensor.log")):
-                    time.sleep(0.5)
-                self.assertTrue(os.path.exists(os.path.join(out, "sensor.log")), "the sensor never started")
                 pause = rospy.ServiceProxy("/dem_simulator/pause", SetBool)
                 step = rospy.ServiceProxy("/dem_simulator/step", Trigger)
                 stop = rospy.ServiceProxy("/dem_simulator/stop", Trigger)
@@ -260,15 +268,9 @@ class Sessions(unittest.TestCase):
     def test_ctrl_c_leaves_a_readable_bag(self):
         out = os.path.join(self.tmp, "interrupted")
         with open(os.path.join(self.tmp, "interrupted.log"), "w") as log:
-            session = subprocess.Popen(["roslaunch", "virtual_finishing", "force_measurement.launch",
-                                        "measurement_duration:=5", "repetitions:=2", "out:=" + out] + SHORT,
-                                       stdout=log, stderr=subprocess.STDOUT)
+            # Once the sensor's samples are being recorded, press Ctrl-C.
+            session = start_measuring_session(out, log)
             try:
-                # Wait until the sensor is in and its samples are being recorded, then press Ctrl-C.
-                deadline = time.time() + 300
-                while time.time() < deadline and not os.path.exists(os.path.join(out, "sensor.log")):
-                    time.sleep(0.5)
-                self.assertTrue(os.path.exists(os.path.join(out, "sensor.log")), "the sensor never started measuring")
                 time.sleep(3.0)
                 session.send_signal(signal.SIGINT)
                 session.wait(timeout=120)

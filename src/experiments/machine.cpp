@@ -271,9 +271,10 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   const auto wall_start = std::chrono::steady_clock::now();
   const double sim_start = sim.time();
   ProgressLog progress(sim, setup.progress_period, t_end, in.log);
+  const auto running = [&] { return sim.time() + 0.5 * sim.timestep() < t_end; };
   // A stop asked for while the fill settled (no frames there) ends the run with its fill.
   bool stopped = in.sink && in.sink->stop_requested();
-  while (!stopped && sim.time() + 0.5 * sim.timestep() < t_end) {
+  while (!stopped && running()) {
     if (pieces.size() < setup.workpieces.size() && sim.time() >= t_drop) {
       for (const WorkpieceDrop& w : setup.workpieces) {
         const int material = in.materials.id(w.material);
@@ -311,7 +312,7 @@ ExperimentResult run_machine(const ExperimentInput& in) {
     if (path.is_open() && !pieces.empty()) path.flush();
     // After the frame is out, so that the bag, the path and the summary end at the same time (a
     // stop in the last frame is too late to stop anything).
-    stopped = sim.time() + 0.5 * sim.timestep() < t_end && in.sink && in.sink->stop_requested();
+    stopped = running() && in.sink && in.sink->stop_requested();
   }
 
   if (in.sink) in.sink->on_end(sim);

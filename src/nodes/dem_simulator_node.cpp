@@ -26,7 +26,6 @@ class ControlledRecorder : public vf::nodes::SimRecorder<LiveOut> {
   std::atomic<bool> paused{false}, stop{false};
   std::atomic<int> steps{0};
 
-
   void write(const vf::dem::Simulation& sim) override {
     SimRecorder::write(sim);
     const double t = session_time(sim);
