@@ -19,6 +19,8 @@ import subprocess
 import sys
 import time
 
+import yaml
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "build", "devel", "lib", "virtual_finishing")
 
@@ -64,6 +66,23 @@ def config_number(path, key):
     sys.exit("%s: no key %s" % (path, key))
 
 
+def reduced_machine(config):
+    """What the baseline's machine is, from the diagnosis config: its file, and a line naming the media,
+    the bowl, the bodies in it and the length of a DEM run."""
+    here = os.path.dirname(os.path.abspath(config))
+    path = os.path.normpath(os.path.join(here, yaml.safe_load(open(config))["diagnose"]["baseline"]))
+    run = yaml.safe_load(open(path))
+    m = run["machine"]
+    bowl = yaml.safe_load(open(os.path.join(os.path.dirname(path), m["machine"])))["bowl"]["inner_diameter"]
+    types = [w["type"] for w in m.get("workpieces", [])]
+    named = [("the sensor" if t == "sensor" else "%d %s workpiece%s" % (types.count(t), t, "s" * (types.count(t) > 1)))
+             for t in sorted(set(types), key=types.index)]
+    bodies = " and ".join([", ".join(named[:-1]), named[-1]] if len(named) > 1 else named)
+    line = "%g kg of %s in the %g mm bowl with %s, %g s DEM runs" % (m["media_mass"], m["media"], bowl * 1000,
+                                                                    bodies or "no workpiece", m["duration"])
+    return os.path.relpath(path, ROOT), line
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", default=os.path.join(ROOT, "results", "bench_diagnose"))
@@ -95,11 +114,12 @@ def main():
     runs, truth_runs = config_number(a.config, "runs"), config_number(a.config, "population_runs")
     evidence = config_number(a.config, "evidence_bic")
     first_truth_seed = int(config_number(a.config, "population_seed"))
-    print("reduced machine: %s (config/experiments/diagnose_machine.yaml); settings %s; %d cases"
-          % ("1.5 kg of RS 11 G in the 400 mm bowl with the sensor and three B workpieces, 1 s DEM runs "
-             "(%d per setting for the tool, %d others merged for each truth, from %d sets of runs); real windows "
-             "6 x 30 s, simulated windows %g s" % (runs, truth_runs, 1 if a.quick else a.truth_blocks,
-                                                 config_number(a.config, "window_s")), a.settings, len(cases)),
+    machine_file, machine = reduced_machine(a.config)
+    print("reduced machine: %s (%s); settings %s; %d cases"
+          % ("%s (%d per setting for the tool, %d others merged for each truth, from %d sets of runs); real windows "
+             "6 x 30 s, simulated windows %g s" % (machine, runs, truth_runs, 1 if a.quick else a.truth_blocks,
+                                                 config_number(a.config, "window_s")), machine_file, a.settings,
+             len(cases)),
           flush=True)
     rows = []
     start = time.time()

@@ -4,15 +4,19 @@
 // and is hit by media; a run stopped by its user reports what it ran.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <thread>
 
 #include "virtual_finishing/dem/media_config.hpp"
 #include "virtual_finishing/dem/yaml_reader.hpp"
 #include "virtual_finishing/experiments/experiment.hpp"
 #include "virtual_finishing/experiments/machine_setup.hpp"
+
+#include "machine_test_config.hpp"
 
 namespace fs = std::filesystem;
 using vf::experiments::ExperimentResult;
@@ -36,16 +40,7 @@ std::string write_config(const fs::path& dir, const std::string& name = "machine
                                                   "  workpieces: [{type: A, position: [0.10, 0.0, 0.05], "
                                                   "collision_radius: 0.001}]\n") {
   const fs::path file = dir / name;
-  std::ofstream(file) << "experiment: machine\n"
-                      << "materials: " << kRoot << "/config/materials.yaml\n"
-                      << "dem: " << kRoot << "/config/dem.yaml\n"
-                      << "machine:\n"
-                      << "  machine: " << kRoot << "/config/machine.yaml\n"
-                      << "  meshes_dir: " << kRoot << "/meshes\n"
-                      << "  media_file: " << kRoot << "/config/media.yaml\n"
-                      << fill << "  disc_speed_rpm: 140\n"
-                      << "  workpieces_file: " << kRoot << "/config/workpieces.yaml\n"
-                      << run << "  fill_cache: " << (dir / "fills").string() << "\n";
+  std::ofstream(file) << machine_config_head() << fill << run << "  fill_cache: " << (dir / "fills").string() << "\n";
   return file.string();
 }
 
@@ -235,6 +230,46 @@ TEST(MachineRun, AStoppedRunReportsWhatItRanAndLoggedEachPeriod) {
   EXPECT_EQ(g.count("simulated_seconds_since_disc_start"), 0u);
   EXPECT_EQ(at_once.frames, 0);
   EXPECT_NE(file_text(dir / "early" / "summary.txt").find("before the disc started"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// A sink that waits `pause` seconds during its second frame, as a paused session does, and says so
+// (idle_seconds) when `tells` is set; it stops the run at its third frame.
+class PausingSink : public StopAtFrame {
+ public:
+  PausingSink(double pause, bool tells) : StopAtFrame(3), pause_(pause), tells_(tells) {}
+  void write(const vf::dem::Simulation& sim) override {
+    StopAtFrame::write(sim);
+    if (frames != 2) return;
+    std::this_thread::sleep_for(std::chrono::duration<double>(pause_));
+    waited_ += pause_;
+  }
+  double idle_seconds() const override { return tells_ ? waited_ : 0.0; }
+
+ private:
+  double pause_;
+  bool tells_;
+  double waited_ = 0.0;
+};
+
+// The cost figures are the computation's: the time a paused session waits is not counted in them.
+TEST(MachineRun, APauseIsNotCountedAsComputation) {
+  const fs::path dir = fs::temp_directory_path() / ("vf_machine_pause_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string cfg = write_config(dir, "pause.yaml", "  media: RS 11 G\n  media_mass: 1.0\n",
+                                       "  settle_time: 0.1\n  spin_up_time: 0.1\n  duration: 0.4\n");
+  StopAtFrame fill_only(0);   // the fill made first, so that the pour's frames do not pause
+  vf::experiments::run_experiment(cfg, (dir / "fill").string(), &fill_only);
+  const double pause = 3.0;   // s; the 0.04 s run itself computes for about 1 s of it
+  const auto computed = [&](bool tells) {
+    PausingSink sink(pause, tells);
+    const auto f = figures(vf::experiments::run_experiment(cfg, (dir / "out").string(), &sink, nullptr,
+                                                           {"output_period=0.02"}));
+    EXPECT_NEAR(f.at("simulated_seconds_since_disc_start"), 0.04, 1e-4);
+    return f.at("compute_seconds_per_simulated_second") * f.at("simulated_seconds_since_disc_start");
+  };
+  EXPECT_LT(computed(true), pause);
+  EXPECT_GE(computed(false), pause);   // the same wait, not told, is counted
   fs::remove_all(dir);
 }
 

@@ -7,6 +7,7 @@
 
 #include "virtual_finishing/MediaState.h"
 #include "../src/nodes/sim_recorder.hpp"
+#include "machine_test_config.hpp"
 
 #include <array>
 #include <chrono>
@@ -201,15 +202,8 @@ TEST_F(RunnerCli, UnknownExperimentTypeIsRefused) {
 // summary of the time it ran and the exit status 130 say so (it used to end with the bag alone).
 TEST_F(RunnerCli, CtrlCOnAMachineRunKeepsTheBagAndWritesTheSummary) {
   const fs::path cfg = dir_ / "machine.yaml";
-  std::ofstream(cfg) << "experiment: machine\n"
-                     << "materials: " << source("config/materials.yaml") << "\n"
-                     << "dem: " << source("config/dem.yaml") << "\n"
-                     << "machine:\n"
-                     << "  machine: " << source("config/machine.yaml") << "\n"
-                     << "  meshes_dir: " << source("meshes") << "\n"
-                     << "  media_file: " << source("config/media.yaml") << "\n"
-                     << "  media: RS 11 G\n  media_mass: 1.0\n  disc_speed_rpm: 140\n"
-                     << "  settle_time: 0.1\n  spin_up_time: 0.1\n  duration: 5\n  progress_period: 0.05\n";
+  std::ofstream(cfg) << machine_config_head() << "  media: RS 11 G\n  media_mass: 1.0\n  settle_time: 0.1\n"
+                     << "  spin_up_time: 0.1\n  duration: 5\n  progress_period: 0.05\n";
   const InterruptedRun r =
       run_and_interrupt({cfg.string(), "--out", (dir_ / "out").string()}, "per simulated second", 120.0);
   ASSERT_TRUE(r.interrupted) << r.output;

@@ -88,6 +88,23 @@ int add_machine_walls(Simulation& sim, const MachineSetup& setup) {
   return add_wall(sim, setup.disc);
 }
 
+// Wall-clock seconds of computation since the clock was made: the time the sink spent waiting on
+// its user (a paused session) is left out, so that the cost figures stay those of the run.
+class ComputeClock {
+ public:
+  explicit ComputeClock(const FrameSink* sink) : sink_(sink), wall_start_(now()), idle_start_(idle()) {}
+  double seconds() const {
+    return std::chrono::duration<double>(now() - wall_start_).count() - (idle() - idle_start_);
+  }
+
+ private:
+  static std::chrono::steady_clock::time_point now() { return std::chrono::steady_clock::now(); }
+  double idle() const { return sink_ ? sink_->idle_seconds() : 0.0; }
+  const FrameSink* sink_;
+  std::chrono::steady_clock::time_point wall_start_;
+  double idle_start_;
+};
+
 // Pours `count` bodies into the machine and lets them settle with the disc at rest, in a
 // simulation of its own, and saves the settled states as the fill (when `fill_file` is set).
 // The run then starts from these states exactly as a later run starts from the saved fill, so
@@ -101,13 +118,12 @@ std::vector<BodyState> pour_and_settle(const ExperimentInput& in, const MachineS
   pour.set_logger(in.log);
   add_machine_walls(pour, setup);
   if (in.sink) in.sink->on_layout(pour, layout);
-  const auto pour_start = std::chrono::steady_clock::now();
+  const ComputeClock pour_clock(in.sink);
   pour_fill(pour, media.shape, media_mat, density, static_cast<int>(count), setup, in.sink, in.sink_period, in.log);
   r.figures.push_back({"pour_simulated_seconds", pour.time()});
   if (in.log) in.log("settling for " + number_text(setup.settle_time) + " s");
   pour.run_until(pour.time() + setup.settle_time);
-  r.figures.push_back({"fill_compute_seconds",
-                       std::chrono::duration<double>(std::chrono::steady_clock::now() - pour_start).count()});
+  r.figures.push_back({"fill_compute_seconds", pour_clock.seconds()});
   std::vector<BodyState> settled = body_states(pour, 0, static_cast<int>(count));
   if (!fill_file.empty()) {
     save_states(fill_file, fill_key, pour.time(), settled);
@@ -138,25 +154,25 @@ void add_settled_media(Simulation& sim, const std::vector<BodyState>& states, co
 // that a long run shows whether it slows down as the bed mixes (more pairs, more rebuilds).
 class ProgressLog {
  public:
-  ProgressLog(const Simulation& sim, double period, double t_end, std::function<void(const std::string&)> log)
+  ProgressLog(const Simulation& sim, const FrameSink* sink, double period, double t_end,
+              std::function<void(const std::string&)> log)
       : period_(period), t_start_(sim.time()), t_end_(t_end), next_(sim.time() + period), log_(std::move(log)),
-        rebuilds_(sim.neighbors().rebuild_count()), t_last_(sim.time()), wall_last_(std::chrono::steady_clock::now()) {}
+        rebuilds_(sim.neighbors().rebuild_count()), t_last_(sim.time()), clock_(sink) {}
 
   void tick(const Simulation& sim) {
     if (!log_ || sim.time() + 0.5 * sim.timestep() < next_) return;
     while (next_ <= sim.time() + 0.5 * sim.timestep()) next_ += period_;
-    const auto now = std::chrono::steady_clock::now();
-    const double wall = std::chrono::duration<double>(now - wall_last_).count();
+    const double computed = clock_.seconds();
     char line[200];
     std::snprintf(line, sizeof line,
                   "t = %.3f s, %.3f of %.3f s since the disc started: %.1f s of computation per simulated "
                   "second over the last %.3f s, %d neighbour-list rebuilds, %d pairs",
-                  sim.time(), sim.time() - t_start_, t_end_ - t_start_, wall / (sim.time() - t_last_),
-                  sim.time() - t_last_, sim.neighbors().rebuild_count() - rebuilds_, sim.neighbors().pairs());
+                  sim.time(), sim.time() - t_start_, t_end_ - t_start_,
+                  (computed - computed_last_) / (sim.time() - t_last_), sim.time() - t_last_, sim.neighbors().rebuild_count() - rebuilds_, sim.neighbors().pairs());
     log_(line);
     rebuilds_ = sim.neighbors().rebuild_count();
     t_last_ = sim.time();
-    wall_last_ = now;
+    computed_last_ = computed;
   }
 
  private:
@@ -164,7 +180,8 @@ class ProgressLog {
   std::function<void(const std::string&)> log_;
   int rebuilds_;
   double t_last_;
-  std::chrono::steady_clock::time_point wall_last_;
+  ComputeClock clock_;
+  double computed_last_ = 0.0;
 };
 
 // Where a run stopped by its user ended, and what its results then cover.
@@ -268,9 +285,9 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   const double t_end = t_drop + setup.duration;
   const double t_profile = t_end - setup.profile_window;
   double next_frame = sim.time();
-  const auto wall_start = std::chrono::steady_clock::now();
+  const ComputeClock clock(in.sink);
   const double sim_start = sim.time();
-  ProgressLog progress(sim, setup.progress_period, t_end, in.log);
+  ProgressLog progress(sim, in.sink, setup.progress_period, t_end, in.log);
   const auto running = [&] { return sim.time() + 0.5 * sim.timestep() < t_end; };
   // A stop asked for while the fill settled (no frames there) ends the run with its fill.
   bool stopped = in.sink && in.sink->stop_requested();
@@ -316,11 +333,11 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   }
 
   if (in.sink) in.sink->on_end(sim);
-  const double wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const double compute_seconds = clock.seconds();
   // Speed of the machine phase (disc turning, fill done): wall-clock, so it varies between runs.
   // A run that only makes its fill has no machine phase to time.
   if (sim.time() > sim_start) {
-    r.figures.push_back({"compute_seconds_per_simulated_second", wall_seconds / (sim.time() - sim_start)});
+    r.figures.push_back({"compute_seconds_per_simulated_second", compute_seconds / (sim.time() - sim_start)});
     r.figures.push_back({"simulated_seconds_since_disc_start", sim.time() - sim_start});
   }
   r.figures.push_back({"stopped_on_request", stopped ? 1.0 : 0.0});

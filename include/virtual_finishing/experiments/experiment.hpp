@@ -50,6 +50,9 @@ class FrameSink {
   // reports what it ran. (The calibration runs are short and stop, as every run while it pours,
   // by a throw from write; a sink should throw only while it has not been asked, and serves one run.)
   virtual bool stop_requested() const { return false; }
+  // Wall-clock seconds the sink has spent so far waiting on its user (a paused session): the runs'
+  // cost figures leave them out.
+  virtual double idle_seconds() const { return 0.0; }
 };
 
 // Calls a sink every `period` of simulated time, from the first tick on.
