@@ -23,6 +23,8 @@
   <depend>std_srvs</depend>
   <depend>tf2_msgs</depend>
   <exec_depend>rviz</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>         <!-- scripts/, bench/ -->
+  <exec_depend>python3-matplotlib</exec_depend>   <!-- the validation report's plots -->
   <depend>eigen</depend>
   <depend>assimp</depend>
   <depend>yaml-cpp</depend>

@@ -7,8 +7,8 @@ first, the error of the recovered parameter, the fit before and after, and false
   bench/bench_diagnose.py [--out DIR] [--seeds N] [--nulls N] [--config FILE] [--settings "MEDIA:RPM,..."]
                           [--truth-blocks N] [--mechanisms NAME,...] [--quick]
 
-The machine is reduced (config/experiments/diagnose_machine.yaml: 1.5 kg of media, 1 s of DEM per
-setting); the output says so. Targets (issue 5): right mechanism first in >= 90 % of cases,
+The machine is reduced (the diagnosis config's baseline, config/experiments/diagnose_machine.yaml:
+less media, short DEM runs); the output says how. Targets (issue 5): right mechanism first in >= 90 % of cases,
 parameters within 25 %, after-fit error within the noise, <= 1 false alarm in 10 null cases.
 """
 import argparse
@@ -67,19 +67,28 @@ def config_number(path, key):
 
 
 def reduced_machine(config):
-    """What the baseline's machine is, from the diagnosis config: its file, and a line naming the media,
-    the bowl, the bodies in it and the length of a DEM run."""
-    here = os.path.dirname(os.path.abspath(config))
-    path = os.path.normpath(os.path.join(here, yaml.safe_load(open(config))["diagnose"]["baseline"]))
-    run = yaml.safe_load(open(path))
-    m = run["machine"]
-    bowl = yaml.safe_load(open(os.path.join(os.path.dirname(path), m["machine"])))["bowl"]["inner_diameter"]
-    types = [w["type"] for w in m.get("workpieces", [])]
-    named = [("the sensor" if t == "sensor" else "%d %s workpiece%s" % (types.count(t), t, "s" * (types.count(t) > 1)))
-             for t in sorted(set(types), key=types.index)]
-    bodies = " and ".join([", ".join(named[:-1]), named[-1]] if len(named) > 1 else named)
-    line = "%g kg of %s in the %g mm bowl with %s, %g s DEM runs" % (m["media_mass"], m["media"], bowl * 1000,
-                                                                    bodies or "no workpiece", m["duration"])
+    """What the baseline's machine is, from the diagnosis config: its file, and a line naming the media
+    mass, the bowl, the bodies in it and the length of a DEM run (the media are set per setting)."""
+    with open(config) as f:
+        path = os.path.join(os.path.dirname(os.path.abspath(config)), yaml.safe_load(f)["diagnose"]["baseline"])
+    path = os.path.normpath(path)
+    with open(path) as f:
+        m = yaml.safe_load(f)["machine"]
+    with open(os.path.join(os.path.dirname(path), m["machine"])) as f:
+        bowl = yaml.safe_load(f)["bowl"]["inner_diameter"]
+    types = [w["type"] for w in m.get("workpieces") or []]
+
+    def bodies_of(kind):
+        n = types.count(kind)
+        if kind == "sensor":
+            return "the sensor" if n == 1 else "%d sensors" % n
+        return "%d %s workpiece%s" % (n, kind, "s" if n > 1 else "")
+
+    named = [bodies_of(kind) for kind in sorted(set(types), key=types.index)]
+    bodies = " and ".join([", ".join(named[:-1]), named[-1]] if len(named) > 1 else named) or "no workpiece"
+    # The defaults are machine_setup.cpp's.
+    line = "%g kg of media in the %g mm bowl with %s, %g s DEM runs" % (m.get("media_mass", 30.0), bowl * 1000,
+                                                                       bodies, m.get("duration", 1.0))
     return os.path.relpath(path, ROOT), line
 
 

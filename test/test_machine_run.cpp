@@ -1,7 +1,8 @@
 // A machine run end to end on a reduced fill: the fill has the right mass, no deep media-media
 // overlaps and is at rest; it is saved and reused (the run that pours it and the runs that reuse
 // it give the same result), and a workpiece dropped into the running machine reaches the bulk
-// and is hit by media; a run stopped by its user reports what it ran.
+// and is hit by media; a run stopped by its user reports what it ran, and a pause is not counted
+// as computation.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -233,14 +234,18 @@ TEST(MachineRun, AStoppedRunReportsWhatItRanAndLoggedEachPeriod) {
   fs::remove_all(dir);
 }
 
-// A sink that waits `pause` seconds during its second frame, as a paused session does, and says so
-// (idle_seconds) when `tells` is set; it stops the run at its third frame.
+// A sink that waits `pause` seconds during the second frame of each layout (of the pour, of the
+// turning phase), as a paused session does, and says so (idle_seconds) when `tells` is set.
 class PausingSink : public StopAtFrame {
  public:
-  PausingSink(double pause, bool tells) : StopAtFrame(3), pause_(pause), tells_(tells) {}
+  PausingSink(double pause, bool tells, int stop_at) : StopAtFrame(stop_at), pause_(pause), tells_(tells) {}
+  void on_layout(vf::dem::Simulation& sim, const vf::experiments::RunLayout& layout) override {
+    StopAtFrame::on_layout(sim, layout);
+    written_ = 0;
+  }
   void write(const vf::dem::Simulation& sim) override {
     StopAtFrame::write(sim);
-    if (frames != 2) return;
+    if (++written_ != 2) return;
     std::this_thread::sleep_for(std::chrono::duration<double>(pause_));
     waited_ += pause_;
   }
@@ -249,27 +254,54 @@ class PausingSink : public StopAtFrame {
  private:
   double pause_;
   bool tells_;
+  int written_ = 0;   // frames since the last layout (StopAtFrame stops counting once it stops)
   double waited_ = 0.0;
 };
 
-// The cost figures are the computation's: the time a paused session waits is not counted in them.
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// The cost figures are the computation's: the time a paused session waits is not counted in
+// them. Each is bounded by the run's whole wall-clock time less the pause, whatever the load.
 TEST(MachineRun, APauseIsNotCountedAsComputation) {
   const fs::path dir = fs::temp_directory_path() / ("vf_machine_pause_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const std::string cfg = write_config(dir, "pause.yaml", "  media: RS 11 G\n  media_mass: 1.0\n",
-                                       "  settle_time: 0.1\n  spin_up_time: 0.1\n  duration: 0.4\n");
-  StopAtFrame fill_only(0);   // the fill made first, so that the pour's frames do not pause
-  vf::experiments::run_experiment(cfg, (dir / "fill").string(), &fill_only);
-  const double pause = 3.0;   // s; the 0.04 s run itself computes for about 1 s of it
-  const auto computed = [&](bool tells) {
-    PausingSink sink(pause, tells);
-    const auto f = figures(vf::experiments::run_experiment(cfg, (dir / "out").string(), &sink, nullptr,
-                                                           {"output_period=0.02"}));
+                                       "  settle_time: 0.1\n  spin_up_time: 0.1\n  duration: 0.4\n"
+                                       "  progress_period: 0.02\n");
+  const double pause = 3.0;   // s
+  // The pour, paused in its second frame; the run stops before the disc starts.
+  PausingSink pour(pause, true, 0);
+  auto start = std::chrono::steady_clock::now();
+  const auto fill = figures(vf::experiments::run_experiment(cfg, (dir / "fill").string(), &pour, nullptr,
+                                                            {"output_period=0.02"}));
+  EXPECT_LE(fill.at("fill_compute_seconds"), seconds_since(start) - pause);
+  EXPECT_EQ(pour.idle_seconds(), pause);   // the pour had its second frame
+
+  // The turning phase from the saved fill, paused in its second frame and stopped at its third.
+  const auto turning = [&](bool tells, double& wall, double& logged) {
+    PausingSink sink(pause, tells, 3);
+    logged = 0.0;   // s of computation, summed over the progress lines (one per 0.02 s)
+    start = std::chrono::steady_clock::now();
+    const auto f = figures(vf::experiments::run_experiment(
+        cfg, (dir / "out").string(), &sink, [&](const std::string& line) {
+          const std::size_t per = line.find(" s of computation per simulated second");
+          if (per != std::string::npos) logged += 0.02 * std::stod(line.substr(line.rfind(' ', per - 1)));
+        }, {"output_period=0.02"}));
+    wall = seconds_since(start);
+    EXPECT_EQ(f.at("fill_reused"), 1.0);   // no pour, so no pause but the one of the turning phase
     EXPECT_NEAR(f.at("simulated_seconds_since_disc_start"), 0.04, 1e-4);
     return f.at("compute_seconds_per_simulated_second") * f.at("simulated_seconds_since_disc_start");
   };
-  EXPECT_LT(computed(true), pause);
-  EXPECT_GE(computed(false), pause);   // the same wait, not told, is counted
+  double wall = 0.0, logged = 0.0;
+  const double told = turning(true, wall, logged);
+  EXPECT_LE(told, wall - pause);
+  EXPECT_LE(logged, wall - pause);
+  EXPECT_GT(logged, 0.0);
+  const double not_told = turning(false, wall, logged);
+  EXPECT_GE(not_told, pause);   // the same wait, not told, is counted
+  EXPECT_GE(logged, pause);
   fs::remove_all(dir);
 }
 

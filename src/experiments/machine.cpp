@@ -168,7 +168,8 @@ class ProgressLog {
                   "t = %.3f s, %.3f of %.3f s since the disc started: %.1f s of computation per simulated "
                   "second over the last %.3f s, %d neighbour-list rebuilds, %d pairs",
                   sim.time(), sim.time() - t_start_, t_end_ - t_start_,
-                  (computed - computed_last_) / (sim.time() - t_last_), sim.time() - t_last_, sim.neighbors().rebuild_count() - rebuilds_, sim.neighbors().pairs());
+                  (computed - computed_last_) / (sim.time() - t_last_), sim.time() - t_last_,
+                  sim.neighbors().rebuild_count() - rebuilds_, sim.neighbors().pairs());
     log_(line);
     rebuilds_ = sim.neighbors().rebuild_count();
     t_last_ = sim.time();
@@ -334,7 +335,8 @@ ExperimentResult run_machine(const ExperimentInput& in) {
 
   if (in.sink) in.sink->on_end(sim);
   const double compute_seconds = clock.seconds();
-  // Speed of the machine phase (disc turning, fill done): wall-clock, so it varies between runs.
+  // Speed of the machine phase (disc turning, fill done): wall-clock less the sink's waits, so it
+  // varies between runs.
   // A run that only makes its fill has no machine phase to time.
   if (sim.time() > sim_start) {
     r.figures.push_back({"compute_seconds_per_simulated_second", compute_seconds / (sim.time() - sim_start)});

@@ -31,9 +31,11 @@ class ControlledRecorder : public vf::nodes::SimRecorder<LiveOut> {
     const double t = session_time(sim);
     if (t >= step_until_) {
       step_until_ = 0.0;
-      const auto wait_start = std::chrono::steady_clock::now();
-      while (paused && steps == 0 && !stop && ros::ok()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      idle_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - wait_start).count();
+      if (paused && steps == 0) {
+        const auto wait_start = std::chrono::steady_clock::now();
+        while (paused && steps == 0 && !stop && ros::ok()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        idle_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - wait_start).count();
+      }
       if (paused && steps > 0) {
         --steps;
         step_until_ = t + periods().media;

@@ -50,8 +50,8 @@ class FrameSink {
   // reports what it ran. (The calibration runs are short and stop, as every run while it pours,
   // by a throw from write; a sink should throw only while it has not been asked, and serves one run.)
   virtual bool stop_requested() const { return false; }
-  // Wall-clock seconds the sink has spent so far waiting on its user (a paused session): the runs'
-  // cost figures leave them out.
+  // Wall-clock seconds the sink has spent waiting on its user (a paused session) since it was
+  // made, a sum that never decreases: the runs' cost figures leave out what it grew by.
   virtual double idle_seconds() const { return 0.0; }
 };
 
