@@ -267,11 +267,15 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   spin.start_time = sim.time();
   spin.speed_rpm = setup.disc_speed_rpm;
   sim.set_wall_motion(disc, spin);
-  if (in.log)
-    in.log("disc at " + number_text(setup.disc_speed_rpm) + " min^-1 from t = " + std::to_string(sim.time()) + " s; " +
-           (setup.workpieces.empty() ? "no workpieces"
-                                     : "workpieces drop at t = " + std::to_string(sim.time() + setup.spin_up_time) + " s"));
   const double t_drop = sim.time() + setup.spin_up_time;
+  if (in.log) {
+    char line[160];
+    std::snprintf(line, sizeof line, "disc at %s min^-1 from t = %.3f s; ", number_text(setup.disc_speed_rpm).c_str(),
+                  sim.time());
+    char drop[60];
+    std::snprintf(drop, sizeof drop, "workpieces drop at t = %.3f s", t_drop);
+    in.log(line + std::string(setup.workpieces.empty() ? "no workpieces" : drop));
+  }
   std::vector<int> pieces;
   RegionTally tally(sim);
   sim.add_observer(&tally);
