@@ -181,7 +181,7 @@ class StopAtFrame : public vf::experiments::FrameSink {
     frames = 0;   // the pour's frames do not count
     stop_ = stop_at_ == 0;
   }
-  void write(const vf::dem::Simulation&) override { stop_ = stop_ || ++frames == stop_at_; }
+  void write(const vf::dem::Simulation&) override { stop_ = ++frames == stop_at_ || stop_; }
   bool stop_requested() const override { return stop_; }
   int frames = 0;   // since the last layout: with no workpiece, those of the turning phase
 
@@ -239,13 +239,9 @@ TEST(MachineRun, AStoppedRunReportsWhatItRanAndLoggedEachPeriod) {
 class PausingSink : public StopAtFrame {
  public:
   PausingSink(double pause, bool tells, int stop_at) : StopAtFrame(stop_at), pause_(pause), tells_(tells) {}
-  void on_layout(vf::dem::Simulation& sim, const vf::experiments::RunLayout& layout) override {
-    StopAtFrame::on_layout(sim, layout);
-    written_ = 0;
-  }
   void write(const vf::dem::Simulation& sim) override {
     StopAtFrame::write(sim);
-    if (++written_ != 2) return;
+    if (frames != 2) return;
     std::this_thread::sleep_for(std::chrono::duration<double>(pause_));
     waited_ += pause_;
   }
@@ -254,7 +250,6 @@ class PausingSink : public StopAtFrame {
  private:
   double pause_;
   bool tells_;
-  int written_ = 0;   // frames since the last layout (StopAtFrame stops counting once it stops)
   double waited_ = 0.0;
 };
 

@@ -154,10 +154,12 @@ void add_settled_media(Simulation& sim, const std::vector<BodyState>& states, co
 // that a long run shows whether it slows down as the bed mixes (more pairs, more rebuilds).
 class ProgressLog {
  public:
-  ProgressLog(const Simulation& sim, const FrameSink* sink, double period, double t_end,
+  // `clock` is the run's, timing its computation from the disc's start.
+  ProgressLog(const Simulation& sim, const ComputeClock& clock, double period, double t_end,
               std::function<void(const std::string&)> log)
       : period_(period), t_start_(sim.time()), t_end_(t_end), next_(sim.time() + period), log_(std::move(log)),
-        rebuilds_(sim.neighbors().rebuild_count()), t_last_(sim.time()), clock_(sink) {}
+        rebuilds_(sim.neighbors().rebuild_count()), t_last_(sim.time()), clock_(clock),
+        computed_last_(clock.seconds()) {}
 
   void tick(const Simulation& sim) {
     if (!log_ || sim.time() + 0.5 * sim.timestep() < next_) return;
@@ -181,8 +183,8 @@ class ProgressLog {
   std::function<void(const std::string&)> log_;
   int rebuilds_;
   double t_last_;
-  ComputeClock clock_;
-  double computed_last_ = 0.0;
+  const ComputeClock& clock_;
+  double computed_last_;
 };
 
 // Where a run stopped by its user ended, and what its results then cover.
@@ -292,7 +294,7 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   double next_frame = sim.time();
   const ComputeClock clock(in.sink);
   const double sim_start = sim.time();
-  ProgressLog progress(sim, in.sink, setup.progress_period, t_end, in.log);
+  ProgressLog progress(sim, clock, setup.progress_period, t_end, in.log);
   const auto running = [&] { return sim.time() + 0.5 * sim.timestep() < t_end; };
   // A stop asked for while the fill settled (no frames there) ends the run with its fill.
   bool stopped = in.sink && in.sink->stop_requested();
