@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <iterator>
 #include <memory>
@@ -550,10 +551,9 @@ ForwardModel truth_machine(const ReducedCase& c) {
 }
 
 // Generates recordings from `truth` and diagnoses them blind; returns the diagnosis.
-// `tool_min_face_contacts` >= 0 replaces the tool's replay.min_face_contacts, and its
-// min_reach_contacts (at least 1), so that no interval counts as beyond the media's reach either.
+// `tool_change` (optional) changes the tool's config, never the truth's.
 DiagnosisResult blind_case(const std::string& name, const TruthSpec& truth, GeneratedTruth& hidden,
-                           double tool_min_face_contacts = -1) {
+                           const std::function<void(DiagnoseConfig&)>& tool_change = nullptr) {
   ReducedCase& c = reduced();
   const fs::path dir = c.dir / name;
   // The truth's machine goes before the tool's comes (the fits keep instrument noise in memory).
@@ -561,10 +561,7 @@ DiagnosisResult blind_case(const std::string& name, const TruthSpec& truth, Gene
   // The tool sees the recordings and the baseline, nothing else.
   const Recordings rec = read_recordings((dir / "recordings.yaml").string());
   DiagnoseConfig tool_config = c.config;
-  if (tool_min_face_contacts >= 0) {
-    tool_config.forward.analysis.min_face_contacts = tool_min_face_contacts;
-    tool_config.forward.analysis.min_reach_contacts = std::max(1.0, tool_min_face_contacts);
-  }
+  if (tool_change) tool_change(tool_config);
   const ForwardModel tool(runs(c, c.config.population_seed, c.config.population_runs), plans_of(rec), c.sensor,
                           c.predictor, tool_config.forward);
   return diagnose(tool, load_recordings(rec, c.sensor), tool_config, 1);
@@ -642,6 +639,38 @@ TEST(BlindDiagnosis, ConcealedZeroOffsetOfTheInstrumentIsFound) {
   EXPECT_LT(std::abs(offset.value + 0.15), 3.0 * std::hypot(offset.error, offset.dem_error));
 }
 
+// The same concealed offset, with the tool searching offsets only within +-0.05 N and without
+// ringing (which, with an offset inside that range, fits the rest: measured, delta BIC 169): the
+// best fit presses against the range's end, which is the range's limit, not a measurement. The
+// tool says so and names nothing.
+TEST(BlindDiagnosis, AFitPinnedToAnEndOfItsRangeIsNotNamed) {
+  GeneratedTruth hidden;
+  const DiagnosisResult r = blind_case("offset_beyond_range", {{{"zero_offset", -0.15}}}, hidden, [](DiagnoseConfig& tool) {
+    tool.mechanisms.erase(std::remove_if(tool.mechanisms.begin(), tool.mechanisms.end(),
+                                         [](const Mechanism& m) { return m.name == "ringing"; }),
+                          tool.mechanisms.end());
+    for (Mechanism& m : tool.mechanisms)
+      if (m.name == "zero_offset") m.parameters.front().lo = -0.05, m.parameters.front().hi = 0.05;
+  });
+  std::cout << "offset beyond the range: best " << r.best << "; " << ranking_summary(r) << '\n';
+  for (const Fit& f : r.ranking)
+    for (const FittedValue& v : f.values) std::cout << "  " << f.label << ": " << v.name << " = " << v.value << " " << v.at_end << '\n';
+  const auto offset = std::find_if(r.ranking.begin(), r.ranking.end(), [](const Fit& f) { return f.label == "zero_offset"; });
+  ASSERT_NE(offset, r.ranking.end());
+  ASSERT_EQ(offset->values.front().name, "zero_offset_n");
+  EXPECT_EQ(offset->values.front().value, -0.05);
+  EXPECT_EQ(offset->values.front().at_end, "lower");
+  ASSERT_GE(offset->delta_bic, reduced().config.rank.evidence_bic) << "the pinned offset must be worth naming but for its range";
+  EXPECT_EQ(r.best, "baseline");
+  const auto said = [&](const std::string& start, const std::string& part) {
+    return std::any_of(r.findings.begin(), r.findings.end(), [&](const std::string& f) {
+      return f.rfind(start, 0) == 0 && f.find(part) != std::string::npos;
+    });
+  };
+  EXPECT_TRUE(said("zero_offset: BIC better", "the lower end of its physical range"));
+  EXPECT_TRUE(said("No mechanism of the library explains the data within its physical range", ""));
+}
+
 // The signal is what the effect leaves once f_k and the roughness coefficient are refitted, as the
 // tool refits them, so the concealment's retuning of them is not counted as signal. Media wear at
 // 5 %/h makes the concealment raise f_k by about half, which shortens every impact by a fifth;
@@ -699,7 +728,11 @@ TEST(BlindDiagnosis, NullCaseNamesNoMechanism) {
 // roughness-only mechanisms can be neither shown nor ruled out: listed as untested, not fitted.
 TEST(BlindDiagnosis, MechanismsActingOnlyOnAnUncomparedPartAreListedNotRanked) {
   GeneratedTruth hidden;
-  const DiagnosisResult r = blind_case("null_uncompared", {}, hidden, 1e9);
+  // No interval has enough contacts, and none counts as beyond the media's reach either.
+  const DiagnosisResult r = blind_case("null_uncompared", {}, hidden, [](DiagnoseConfig& tool) {
+    tool.forward.analysis.min_face_contacts = 1e9;
+    tool.forward.analysis.min_reach_contacts = 1e9;
+  });
   EXPECT_TRUE(std::none_of(r.before.differences.begin(), r.before.differences.end(),
                            [](const Difference& d) { return d.real.part == "roughness"; }));
   EXPECT_EQ(r.untested, (std::vector<std::string>{"fluid_abrasion", "sliding_work"}));

@@ -89,6 +89,24 @@ std::string describe(const FittedValue& v) {
   return s.str();
 }
 
+// The first mechanism parameter of `f` whose best value is an end of its physical range other than
+// the mechanism's null value (the baseline's physics), or nullptr. The search keeps the end itself
+// only when no value inside the range fits better, so the data ask for a value beyond what the
+// range calls physical: the fitted value is the range's limit, not a measurement, and the candidate
+// explains the mismatch only with physics the range rules out.
+const FittedValue* pinned_value(const Fit& f) {
+  const ModelParameters null;
+  for (const Mechanism* m : f.mechanisms)
+    for (const MechanismParameter& q : m->parameters)
+      for (const FittedValue& v : f.values) {
+        if (v.name != q.name) continue;
+        const double tolerance = 1e-9 * (q.hi - q.lo);
+        const double end = std::abs(v.value - q.lo) <= tolerance ? q.lo : std::abs(v.value - q.hi) <= tolerance ? q.hi : NAN;
+        if (std::isfinite(end) && std::abs(end - null.*(q.field)) > tolerance) return &v;
+      }
+  return nullptr;
+}
+
 std::string joined(const std::vector<std::string>& items) {
   std::string s;
   for (const std::string& i : items) s += (s.empty() ? "" : ", ") + i;
@@ -136,7 +154,9 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
   // the choice made again: its surrogate score may have been a lucky interpolation.
   // A confirmed flow candidate that does not beat the baseline's other DEM realisations by the
   // evidence level is out of the choice.
-  const auto out = [&](const Fit& f) { return f.surrogate_chi2 >= 0 && f.delta_bic < config.rank.evidence_bic; };
+  // A candidate pinned to an end of a physical range is out of the choice as well.
+  const auto unconfirmed = [&](const Fit& f) { return f.surrogate_chi2 >= 0 && f.delta_bic < config.rank.evidence_bic; };
+  const auto out = [&](const Fit& f) { return unconfirmed(f) || pinned_value(f) != nullptr; };
   auto choose = [&] {
     const Fit* top = &*std::find_if(r.ranking.begin(), r.ranking.end(), [&](const Fit& f) { return !out(f); });
     for (const Fit& f : r.ranking)
@@ -157,8 +177,20 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
     if (f.label == "baseline") baseline = &f;
     r.evaluations += f.evaluations;
   }
+  bool pinned_evidence = false;  // a candidate beat the baseline by the evidence level, but only at a range's end
   for (const Fit& f : r.ranking)
-    if (out(f)) {
+    if (const FittedValue* v = pinned_value(f); v && f.delta_bic >= config.rank.evidence_bic) {
+      pinned_evidence = true;
+      std::ostringstream t;
+      t.precision(4);
+      t << f.label << ": BIC better than the baseline by " << f.delta_bic << ", but only with " << v->name << " = "
+        << v->value << " " << v->unit << ", the " << v->at_end << " end of its physical range (" << v->lo << " to " << v->hi
+        << "): not named. The data ask for more than that physics allows, so what it absorbs may be physics the "
+           "library lacks; if the range is too narrow for this process, widen it in the diagnose config.";
+      r.findings.push_back(t.str());
+    }
+  for (const Fit& f : r.ranking)
+    if (unconfirmed(f)) {
       std::ostringstream t;
       t.precision(4);
       t << f.label << ": on DEM runs at its fitted value chi^2 " << f.chi2 << " (" << f.surrogate_chi2
@@ -192,13 +224,17 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
       r.findings.push_back(c.str());
     }
   } else {
-    s << "No mechanism of the library is needed: the best candidate (" << r.ranking.front().label << ") gains only "
-      << r.ranking.front().delta_bic << " in BIC over the baseline with its ordinary parameters refitted ("
-      << values_of(*baseline) << "), below the evidence level " << config.rank.evidence_bic << ".";
+    const Fit& runner = *std::find_if(r.ranking.begin(), r.ranking.end(),
+                                      [&](const Fit& f) { return f.label == "baseline" || !pinned_value(f); });
+    s << (pinned_evidence ? "No mechanism of the library explains the data within its physical range"
+                          : "No mechanism of the library is needed")
+      << ": the best candidate inside its range (" << runner.label << ") gains only " << runner.delta_bic
+      << " in BIC over the baseline with its ordinary parameters refitted (" << values_of(*baseline)
+      << "), below the evidence level " << config.rank.evidence_bic << ".";
     r.findings.push_back(s.str());
   }
   for (const Fit& f : r.ranking)
-    if (&f != &chosen && f.label != "baseline" && std::abs(f.bic - chosen.bic) <= config.rank.tie_bic && evidence)
+    if (&f != &chosen && f.label != "baseline" && !out(f) && std::abs(f.bic - chosen.bic) <= config.rank.tie_bic && evidence)
       r.equally_good.push_back(f.label);
   if (!r.equally_good.empty())
     r.findings.push_back("Equally good (within " + std::to_string(config.rank.tie_bic).substr(0, 4) +

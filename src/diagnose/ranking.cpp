@@ -126,9 +126,7 @@ Diagnoser::Score Diagnoser::evaluate(const ModelParameters& p, bool force, bool 
 }
 
 // Fits the ordinary parameters of the parts that are evaluated; returns the total chi^2 of those parts.
-double Diagnoser::fit_ordinary(ModelParameters& p, bool force, bool roughness, Score& s) {
-  // From the baseline's values (or the configured ones) with a step of 15 % (first fit: 35 %).
-  const double step = have_baseline_ ? 0.15 : 0.35;
+double Diagnoser::fit_ordinary(ModelParameters& p, bool force, bool roughness, Score& s, double step) {
   force = force && force_compared_;
   roughness = roughness && roughness_compared_;
   if (force) {
@@ -170,6 +168,23 @@ int Diagnoser::ordinary_values(const ModelParameters& p, std::vector<FittedValue
   return (force_compared_ ? 1 : 0) + (roughness_compared_ ? 1 : 0);
 }
 
+// Every candidate refits the ordinary parameters from the baseline's values, so a mechanism at its
+// null value is one more pass of the baseline's own fit: had the baseline stopped early, that pass
+// would gain in chi^2 and the mechanism in BIC for nothing it does (measured: 29 in chi^2 for a
+// mechanism at its null value, after one pass of six evaluations from the configured f_k).
+double Diagnoser::converge_ordinary(ModelParameters& p, Score& s, double first_step) {
+  double chi2 = fit_ordinary(p, true, true, s, first_step);
+  for (int pass = 1; pass < kMaxOrdinaryPasses; ++pass) {
+    ModelParameters q = p;
+    Score t;
+    const double c = fit_ordinary(q, true, true, t);
+    if (c < chi2) p = q, s = t;
+    if (!(c < chi2 - kConvergedChi2)) break;
+    chi2 = c;
+  }
+  return s.force + s.roughness;
+}
+
 Fit Diagnoser::fit_baseline() {
   if (have_baseline_) return baseline_;
   const int before = evaluations_;
@@ -177,7 +192,7 @@ Fit Diagnoser::fit_baseline() {
   f.label = "baseline";
   f.params = model_.baseline();
   Score s;
-  fit_ordinary(f.params, true, true, s);
+  converge_ordinary(f.params, s, 0.35);  // from the configured values: 35 %
   f.chi2_force = s.force;
   f.chi2_roughness = s.roughness;
   f.chi2 = s.force + s.roughness;
@@ -284,10 +299,11 @@ void Diagnoser::score(Fit& f, const Fit& base, bool force, bool roughness, int p
 double Diagnoser::baseline_chi2_on(const ForwardModel& realisation) {
   const Fit base = fit_baseline();
   realisation_ = &realisation;
-  Fit f = base;
-  score(f, base, true, true, 0);
+  ModelParameters p = base.params;
+  Score s;
+  const double chi2 = converge_ordinary(p, s, kRefitStep);
   realisation_ = nullptr;
-  return f.chi2;
+  return chi2;
 }
 
 void Diagnoser::confirm(Fit& f) {

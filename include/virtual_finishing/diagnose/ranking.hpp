@@ -101,7 +101,15 @@ class Diagnoser {
   void score(Fit& f, const Fit& base, bool force, bool roughness, int parameters);
   // chi^2 of the baseline refitted on another DEM realisation of its machine.
   double baseline_chi2_on(const ForwardModel& realisation);
-  double fit_ordinary(ModelParameters& p, bool force, bool roughness, Score& s);
+  // One pass over the ordinary parameters from p, a first step of `step` (log f_k; the
+  // coefficient's scale); returns the total chi^2 of the evaluated parts.
+  double fit_ordinary(ModelParameters& p, bool force, bool roughness, Score& s, double step = kRefitStep);
+  // Passes of fit_ordinary until one gains less than kConvergedChi2: the baseline's physics fitted
+  // as far as a candidate's own refit could take it.
+  double converge_ordinary(ModelParameters& p, Score& s, double first_step);
+  static constexpr double kRefitStep = 0.15;      // from the baseline's values: 15 %
+  static constexpr double kConvergedChi2 = 0.1;   // -, far below the ln n a parameter costs in the BIC
+  static constexpr int kMaxOrdinaryPasses = 10;
   // Appends the fitted ordinary parameters of the compared parts to `values`; returns their count.
   int ordinary_values(const ModelParameters& p, std::vector<FittedValue>& values) const;
 
