@@ -89,24 +89,6 @@ std::string describe(const FittedValue& v) {
   return s.str();
 }
 
-// The first mechanism parameter of `f` whose best value is an end of its physical range other than
-// the mechanism's null value (the baseline's physics), or nullptr. The search keeps the end itself
-// only when no value inside the range fits better, so the data ask for a value beyond what the
-// range calls physical: the fitted value is the range's limit, not a measurement, and the candidate
-// explains the mismatch only with physics the range rules out.
-const FittedValue* pinned_value(const Fit& f) {
-  const ModelParameters null;
-  for (const Mechanism* m : f.mechanisms)
-    for (const MechanismParameter& q : m->parameters)
-      for (const FittedValue& v : f.values) {
-        if (v.name != q.name) continue;
-        const double tolerance = 1e-9 * (q.hi - q.lo);
-        const double end = std::abs(v.value - q.lo) <= tolerance ? q.lo : std::abs(v.value - q.hi) <= tolerance ? q.hi : NAN;
-        if (std::isfinite(end) && std::abs(end - null.*(q.field)) > tolerance) return &v;
-      }
-  return nullptr;
-}
-
 std::string joined(const std::vector<std::string>& items) {
   std::string s;
   for (const std::string& i : items) s += (s.empty() ? "" : ", ") + i;
@@ -156,7 +138,7 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
   // evidence level is out of the choice.
   // A candidate pinned to an end of a physical range is out of the choice as well.
   const auto unconfirmed = [&](const Fit& f) { return f.surrogate_chi2 >= 0 && f.delta_bic < config.rank.evidence_bic; };
-  const auto out = [&](const Fit& f) { return unconfirmed(f) || pinned_value(f) != nullptr; };
+  const auto out = [&](const Fit& f) { return unconfirmed(f) || pinned_value(f, model.baseline()) != nullptr; };
   auto choose = [&] {
     const Fit* top = &*std::find_if(r.ranking.begin(), r.ranking.end(), [&](const Fit& f) { return !out(f); });
     for (const Fit& f : r.ranking)
@@ -179,14 +161,17 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
   }
   bool pinned_evidence = false;  // a candidate beat the baseline by the evidence level, but only at a range's end
   for (const Fit& f : r.ranking)
-    if (const FittedValue* v = pinned_value(f); v && f.delta_bic >= config.rank.evidence_bic) {
+    if (const FittedValue* v = pinned_value(f, model.baseline()); v && f.delta_bic >= config.rank.evidence_bic) {
       pinned_evidence = true;
       std::ostringstream t;
       t.precision(4);
-      t << f.label << ": BIC better than the baseline by " << f.delta_bic << ", but only with " << v->name << " = "
+      const bool interpolated = f.surrogate_chi2 < 0 && std::any_of(f.mechanisms.begin(), f.mechanisms.end(),
+                                                                    [](const Mechanism* m) { return m->acts_in == ActsIn::Flow; });
+      t << f.label << ": BIC better than the baseline by " << f.delta_bic
+        << (interpolated ? " (on the interpolation between its DEM runs)" : "") << ", but only with " << v->name << " = "
         << v->value << " " << v->unit << ", the " << v->at_end << " end of its physical range (" << v->lo << " to " << v->hi
-        << "): not named. The data ask for more than that physics allows, so what it absorbs may be physics the "
-           "library lacks; if the range is too narrow for this process, widen it in the diagnose config.";
+        << "): not named. The data ask for a value beyond what that physics allows, so what it absorbs may be physics "
+           "the library lacks; if the range is too narrow for this process, widen it in the diagnose config.";
       r.findings.push_back(t.str());
     }
   for (const Fit& f : r.ranking)
@@ -224,13 +209,21 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
       r.findings.push_back(c.str());
     }
   } else {
-    const Fit& runner = *std::find_if(r.ranking.begin(), r.ranking.end(),
-                                      [&](const Fit& f) { return f.label == "baseline" || !pinned_value(f); });
+    // What the choice weighed against the evidence level: the candidate it ended on, or, where
+    // that is the baseline, the best candidate still in the choice.
+    const Fit* runner = top;
+    for (const Fit& f : r.ranking)
+      if (runner == baseline && f.label != "baseline" && !out(f)) runner = &f;
     s << (pinned_evidence ? "No mechanism of the library explains the data within its physical range"
                           : "No mechanism of the library is needed")
-      << ": the best candidate inside its range (" << runner.label << ") gains only " << runner.delta_bic
-      << " in BIC over the baseline with its ordinary parameters refitted (" << values_of(*baseline)
-      << "), below the evidence level " << config.rank.evidence_bic << ".";
+      << ": ";
+    if (runner == baseline)
+      s << "no candidate inside its range is left to weigh against the baseline with its ordinary parameters refitted ("
+        << values_of(*baseline) << ").";
+    else
+      s << "the best candidate inside its range (" << runner->label << ") gains only " << runner->delta_bic
+        << " in BIC over the baseline with its ordinary parameters refitted (" << values_of(*baseline)
+        << "), below the evidence level " << config.rank.evidence_bic << ".";
     r.findings.push_back(s.str());
   }
   for (const Fit& f : r.ranking)

@@ -87,6 +87,18 @@ std::string end_of_range(double x, double lo, double hi, double tolerance) {
 
 }  // namespace
 
+const FittedValue* pinned_value(const Fit& f, const ModelParameters& baseline) {
+  for (const Mechanism* m : f.mechanisms)
+    for (const MechanismParameter& q : m->parameters)
+      for (const FittedValue& v : f.values) {
+        if (v.name != q.name) continue;
+        const double tolerance = 1e-9 * (q.hi - q.lo);
+        const double end = std::abs(v.value - q.lo) <= tolerance ? q.lo : std::abs(v.value - q.hi) <= tolerance ? q.hi : NAN;
+        if (std::isfinite(end) && std::abs(end - baseline.*(q.field)) > tolerance) return &v;
+      }
+  return nullptr;
+}
+
 Diagnoser::Diagnoser(const ForwardModel& model, std::vector<Observable> real, RankSettings settings, std::uint64_t seed,
                      std::function<void(const std::string&)> log, FlowModels* flow)
     : model_(model), real_(std::move(real)), settings_(settings), seed_(seed), log_(std::move(log)), flow_(flow) {
@@ -171,16 +183,21 @@ int Diagnoser::ordinary_values(const ModelParameters& p, std::vector<FittedValue
 // Every candidate refits the ordinary parameters from the baseline's values, so a mechanism at its
 // null value is one more pass of the baseline's own fit: had the baseline stopped early, that pass
 // would gain in chi^2 and the mechanism in BIC for nothing it does (measured: 29 in chi^2 for a
-// mechanism at its null value, after one pass of six evaluations from the configured f_k).
-double Diagnoser::converge_ordinary(ModelParameters& p, Score& s, double first_step) {
-  double chi2 = fit_ordinary(p, true, true, s, first_step);
-  for (int pass = 1; pass < kMaxOrdinaryPasses; ++pass) {
+// mechanism at its null value, after one pass of six evaluations from the configured f_k). The
+// candidates' own scores and the baseline's on other DEM realisations converge the same way.
+double Diagnoser::converge_ordinary(ModelParameters& p, bool force, bool roughness, Score& s, double first_step) {
+  fit_ordinary(p, force, roughness, s, first_step);
+  for (int pass = 1;; ++pass) {
+    if (pass == kMaxOrdinaryPasses) {
+      if (log_) log_("the ordinary parameters did not converge in " + std::to_string(pass) + " passes");
+      break;
+    }
     ModelParameters q = p;
     Score t;
-    const double c = fit_ordinary(q, true, true, t);
-    if (c < chi2) p = q, s = t;
-    if (!(c < chi2 - kConvergedChi2)) break;
-    chi2 = c;
+    fit_ordinary(q, force, roughness, t);
+    const double gain_force = s.force - t.force, gain_roughness = s.roughness - t.roughness;
+    if (gain_force > 0 || (gain_force == 0 && gain_roughness > 0)) p = q, s = t;
+    if (gain_force <= kConvergedChi2 && gain_roughness <= kConvergedChi2) break;
   }
   return s.force + s.roughness;
 }
@@ -192,7 +209,7 @@ Fit Diagnoser::fit_baseline() {
   f.label = "baseline";
   f.params = model_.baseline();
   Score s;
-  converge_ordinary(f.params, s, 0.35);  // from the configured values: 35 %
+  converge_ordinary(f.params, true, true, s, 0.35);  // from the configured values: 35 %
   f.chi2_force = s.force;
   f.chi2_roughness = s.roughness;
   f.chi2 = s.force + s.roughness;
@@ -286,7 +303,7 @@ Fit Diagnoser::fit(const std::vector<const Mechanism*>& mechanisms) {
 // `parameters` > 0 also its BIC against `base`.
 void Diagnoser::score(Fit& f, const Fit& base, bool force, bool roughness, int parameters) {
   Score s;
-  fit_ordinary(f.params, force, roughness, s);
+  converge_ordinary(f.params, force, roughness, s, kRefitStep);
   f.chi2_force = force && force_compared_ ? s.force : base.chi2_force;
   f.chi2_roughness = roughness && roughness_compared_ ? s.roughness : base.chi2_roughness;
   f.chi2 = f.chi2_force + f.chi2_roughness;
@@ -301,7 +318,7 @@ double Diagnoser::baseline_chi2_on(const ForwardModel& realisation) {
   realisation_ = &realisation;
   ModelParameters p = base.params;
   Score s;
-  const double chi2 = converge_ordinary(p, s, kRefitStep);
+  const double chi2 = converge_ordinary(p, true, true, s, kRefitStep);
   realisation_ = nullptr;
   return chi2;
 }
@@ -352,15 +369,23 @@ std::vector<Fit> Diagnoser::rank(const std::vector<Mechanism>& library) {
     else untested_.push_back(&m);
   }
   std::sort(singles.begin(), singles.end(), [](const Fit& a, const Fit& b) { return a.bic < b.bic; });
-  // Pairs only when the best single leaves more than noise: chi^2 above n + 3 sqrt(2 n).
+  // Pairs only when the best single leaves more than noise: chi^2 above n + 3 sqrt(2 n); of the
+  // best singles that are not pinned to a range's end (a pair with one could not be named).
+  std::vector<const Fit*> partners;
+  for (const Fit& f : singles)
+    if (static_cast<int>(partners.size()) < settings_.pair_top && !pinned_value(f, model_.baseline())) partners.push_back(&f);
   const bool residual = !singles.empty() && singles.front().chi2 > n_ + 3.0 * std::sqrt(2.0 * n_);
-  const int top = residual ? std::min<int>(settings_.pair_top, singles.size()) : 0;
+  const int top = residual ? static_cast<int>(partners.size()) : 0;
+  std::vector<Fit> pairs;
   for (int i = 0; i < top; ++i)
-    for (int j = i + 1; j < top; ++j)
+    for (int j = i + 1; j < top; ++j) {
+      const Fit &a = *partners[i], &b = *partners[j];
       // Two flow candidates together would need DEM runs over a grid of both.
-      if (singles[i].delta_bic > 0 && singles[j].delta_bic > 0 &&
-          !(singles[i].mechanisms[0]->acts_in == ActsIn::Flow && singles[j].mechanisms[0]->acts_in == ActsIn::Flow))
-        fits.push_back(fit({singles[i].mechanisms[0], singles[j].mechanisms[0]}));
+      if (a.delta_bic > 0 && b.delta_bic > 0 &&
+          !(a.mechanisms[0]->acts_in == ActsIn::Flow && b.mechanisms[0]->acts_in == ActsIn::Flow))
+        pairs.push_back(fit({a.mechanisms[0], b.mechanisms[0]}));
+    }
+  fits.insert(fits.end(), pairs.begin(), pairs.end());
   fits.insert(fits.end(), singles.begin(), singles.end());
   std::sort(fits.begin(), fits.end(), [](const Fit& a, const Fit& b) { return a.bic < b.bic; });
   return fits;

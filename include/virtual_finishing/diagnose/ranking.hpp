@@ -47,7 +47,7 @@ struct FittedValue {
 
 struct Fit {
   std::string label;               // "baseline", "hertz", "hertz + ringing"
-  std::vector<const Mechanism*> mechanisms;
+  std::vector<const Mechanism*> mechanisms;  // into the library given to rank(): valid while it lives
   ModelParameters params;
   std::vector<FittedValue> values; // mechanism parameters, then the ordinary ones
   double chi2 = 0, chi2_force = 0, chi2_roughness = 0;
@@ -61,6 +61,14 @@ struct Fit {
   double surrogate_chi2 = -1;
   std::vector<double> other_baseline_chi2;
 };
+
+// The first mechanism parameter of `f` whose best value is an end of its physical range other than
+// its value in `baseline` (the mechanism's null value), or nullptr. The search keeps an end itself
+// only when no value inside the range fits better, so the data ask for a value beyond what the
+// range calls physical: the value is the range's limit, not a measurement, and the candidate
+// explains the data only with physics the range rules out. (FittedValue::at_end marks values
+// within one uncertainty step of an end, which may still be estimates.)
+const FittedValue* pinned_value(const Fit& f, const ModelParameters& baseline);
 
 class Diagnoser {
  public:
@@ -98,15 +106,17 @@ class Diagnoser {
   // The forward model's observables at p, through the flow models where p sets a flow mechanism.
   std::vector<Observable> observe(const ModelParameters& p, int replicates, bool force, bool roughness, std::uint64_t seed,
                                   bool keep_noise = false) const;
+  // Refits the ordinary parameters of f.params (to convergence, the mechanisms' values kept) and
+  // sets f's chi^2; with `parameters` > 0 also its BIC against `base`.
   void score(Fit& f, const Fit& base, bool force, bool roughness, int parameters);
   // chi^2 of the baseline refitted on another DEM realisation of its machine.
   double baseline_chi2_on(const ForwardModel& realisation);
   // One pass over the ordinary parameters from p, a first step of `step` (log f_k; the
   // coefficient's scale); returns the total chi^2 of the evaluated parts.
   double fit_ordinary(ModelParameters& p, bool force, bool roughness, Score& s, double step = kRefitStep);
-  // Passes of fit_ordinary until one gains less than kConvergedChi2: the baseline's physics fitted
-  // as far as a candidate's own refit could take it.
-  double converge_ordinary(ModelParameters& p, Score& s, double first_step);
+  // Passes of fit_ordinary until neither part gains more than kConvergedChi2 (the force part
+  // first: it depends on f_k alone, the profile on both); returns the total chi^2.
+  double converge_ordinary(ModelParameters& p, bool force, bool roughness, Score& s, double first_step);
   static constexpr double kRefitStep = 0.15;      // from the baseline's values: 15 %
   static constexpr double kConvergedChi2 = 0.1;   // -, far below the ln n a parameter costs in the BIC
   static constexpr int kMaxOrdinaryPasses = 10;
