@@ -11,6 +11,7 @@
 #include <functional>
 #include <iostream>
 #include <iterator>
+#include <map>
 #include <memory>
 
 #include "virtual_finishing/dem/config_error.hpp"
@@ -586,6 +587,26 @@ FittedValue fitted(const DiagnosisResult& r, const std::string& parameter) {
   return none;
 }
 
+// A single mechanism fitted at its null value is the baseline's physics with its own refit of the
+// ordinary parameters: with the baseline's fitted to convergence, it gains nothing. (When the
+// baseline's fit stopped after one pass, such fits came out up to 29 better in chi^2 in the offset
+// case, and a mechanism could be named for the baseline's unfinished fit.)
+void expect_null_values_gain_nothing(const DiagnosisResult& r) {
+  const std::map<std::string, double> null_value = {{"force_exponent", 1.0}, {"lubrication_speed", 0.0},
+                                                    {"wear_rate", 0.0},      {"zero_offset_n", 0.0},
+                                                    {"ringing_damping", 0.3}, {"fluid_removal", 0.0},
+                                                    {"sliding_weight", 0.0}};
+  const auto base = std::find_if(r.ranking.begin(), r.ranking.end(), [](const Fit& f) { return f.label == "baseline"; });
+  ASSERT_NE(base, r.ranking.end());
+  for (const Fit& f : r.ranking) {
+    if (f.label == "baseline" || f.label.find('+') != std::string::npos) continue;
+    const FittedValue& v = f.values.front();  // the mechanism's parameter comes first
+    const auto null = null_value.find(v.name);
+    if (null == null_value.end() || v.value != null->second) continue;
+    EXPECT_GE(f.chi2, base->chi2 - 0.5) << f.label << " at its null value fits better than the baseline";
+  }
+}
+
 }  // namespace
 
 // A named mechanism: concealed (the headline force matches), found first, its strength (departure
@@ -598,6 +619,7 @@ void expect_found(const DiagnosisResult& r, const GeneratedTruth& hidden, const 
   EXPECT_NEAR(hidden.headline_force, hidden.headline_force_baseline, 0.02 * hidden.headline_force_baseline);
   EXPECT_GT(r.before.significant, 0) << "nothing located";
   EXPECT_EQ(r.best, mechanism) << ranking_summary(r);
+  expect_null_values_gain_nothing(r);
   EXPECT_NEAR(fitted(r, parameter).value - null_value, truth - null_value, tolerance * std::abs(truth - null_value));
   EXPECT_LT(r.after.significant, r.before.significant);
   EXPECT_LT(r.after.chi2, r.before.chi2);
@@ -706,6 +728,7 @@ TEST(BlindDiagnosis, NullCaseNamesNoMechanism) {
   const DiagnosisResult r = blind_case("null", {}, hidden);
   EXPECT_EQ(r.best, "baseline");
   EXPECT_EQ(hidden.signal_chi2, 0.0) << "no effect, yet a signal";
+  expect_null_values_gain_nothing(r);
   // Three 0.4 s runs leave few face contacts: where no dRa interval is compared, the roughness-only
   // mechanisms are listed as untested, not ranked behind the baseline as if the data had spoken
   // against them; where one is, they are ranked.
