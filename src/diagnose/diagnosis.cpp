@@ -89,6 +89,11 @@ std::string describe(const FittedValue& v) {
   return s.str();
 }
 
+// Whether a candidate holds a flow mechanism: its fit stands on DEM runs of its own.
+bool acts_on_flow(const Fit& f) {
+  return std::any_of(f.mechanisms.begin(), f.mechanisms.end(), [](const Mechanism* m) { return m->acts_in == ActsIn::Flow; });
+}
+
 std::string joined(const std::vector<std::string>& items) {
   std::string s;
   for (const std::string& i : items) s += (s.empty() ? "" : ", ") + i;
@@ -146,10 +151,7 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
     return top;
   };
   const Fit* top = choose();
-  for (int confirmed = 0; flow && confirmed < 3 && top->surrogate_chi2 < 0 &&
-                          std::any_of(top->mechanisms.begin(), top->mechanisms.end(),
-                                      [](const Mechanism* m) { return m->acts_in == ActsIn::Flow; });
-       ++confirmed) {
+  for (int confirmed = 0; flow && confirmed < 3 && top->surrogate_chi2 < 0 && acts_on_flow(*top); ++confirmed) {
     diagnoser.confirm(r.ranking[top - r.ranking.data()]);
     std::sort(r.ranking.begin(), r.ranking.end(), [](const Fit& a, const Fit& b) { return a.bic < b.bic; });
     top = choose();
@@ -165,8 +167,7 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
       pinned_evidence = true;
       std::ostringstream t;
       t.precision(4);
-      const bool interpolated = f.surrogate_chi2 < 0 && std::any_of(f.mechanisms.begin(), f.mechanisms.end(),
-                                                                    [](const Mechanism* m) { return m->acts_in == ActsIn::Flow; });
+      const bool interpolated = f.surrogate_chi2 < 0 && acts_on_flow(f);
       t << f.label << ": BIC better than the baseline by " << f.delta_bic
         << (interpolated ? " (on the interpolation between its DEM runs)" : "") << ", but only with " << v->name << " = "
         << v->value << " " << v->unit << ", the " << v->at_end << " end of its physical range (" << v->lo << " to " << v->hi

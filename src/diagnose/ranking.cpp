@@ -209,7 +209,7 @@ Fit Diagnoser::fit_baseline() {
   f.label = "baseline";
   f.params = model_.baseline();
   Score s;
-  converge_ordinary(f.params, true, true, s, 0.35);  // from the configured values: 35 %
+  converge_ordinary(f.params, true, true, s, kFirstFitStep);
   f.chi2_force = s.force;
   f.chi2_roughness = s.roughness;
   f.chi2 = s.force + s.roughness;

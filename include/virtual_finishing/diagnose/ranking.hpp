@@ -117,6 +117,7 @@ class Diagnoser {
   // Passes of fit_ordinary until neither part gains more than kConvergedChi2 (the force part
   // first: it depends on f_k alone, the profile on both); returns the total chi^2.
   double converge_ordinary(ModelParameters& p, bool force, bool roughness, Score& s, double first_step);
+  static constexpr double kFirstFitStep = 0.35;   // from the configured values: 35 %
   static constexpr double kRefitStep = 0.15;      // from the baseline's values: 15 %
   static constexpr double kConvergedChi2 = 0.1;   // -, far below the ln n a parameter costs in the BIC
   static constexpr int kMaxOrdinaryPasses = 10;
