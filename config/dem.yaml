@@ -10,6 +10,8 @@ mesh_merge_angle_deg: 15.0   # deg, [0, 60]: wall contacts of one sphere whose n
 threads: 0                   # -, [0, 256]: OpenMP threads, 0 = all cores (results are identical for a fixed count)
                              #   Runs sharing the cores should split them (e.g. 1 each): a thread waiting for a
                              #   descheduled partner spins, and two 2-thread runs on 2 cores ran 7 to 9 times slower
+sphere_orientation: false    # true/false, default false: turn centred spheres as they spin; a sphere's orientation acts on
+                             #   nothing (off, each keeps the one it was added with, as in LIGGGHTS; the dynamics are the same)
 fluid:                       # the process fluid as a still pool (issue 5's viscous drag; SPEC 1: the study's DEM leaves it out)
   density: 0.0               # kg/m^3, [0, 5000], default 0: no fluid; 1000 for the study's 1 % water solution.
                              #   Bodies below `level` are buoyed (rho V_submerged g) and slowed by the drag of

@@ -213,9 +213,9 @@ TEST(Conservation, MomentaInFrictionalClusterCollapse) {
 
 }  // namespace
 
-// A free sphere spinning about a tilted axis: its orientation (integrated with the cheaper
-// rotation of spin-only bodies) follows the exact rotation exp(w t / 2) to rounding over many
-// steps, and stays a unit quaternion.
+// A free sphere spinning about a tilted axis, its orientation turned on request
+// (dem.sphere_orientation): it follows the exact rotation exp(w t / 2) to rounding over many
+// steps (integrated with the cheaper rotation of spin-only bodies), and stays a unit quaternion.
 TEST(Conservation, SpinningSphereOrientationFollowsTheExactRotation) {
   MaterialTable t;
   const int c = t.add({"ceramic", kDensity, 77e9, 0.19});
@@ -223,6 +223,7 @@ TEST(Conservation, SpinningSphereOrientationFollowsTheExactRotation) {
   s.gravity = Vec3::Zero();
   s.timestep = 1e-5;
   s.threads = 1;
+  s.sphere_orientation = true;
   Simulation sim(t, s);
   BodySpec spec = solid_sphere(kRadius, kDensity, c, Vec3::Zero());
   const Vec3 w = Vec3(30.0, -55.0, 80.0);   // rad/s

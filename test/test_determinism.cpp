@@ -55,7 +55,7 @@ constexpr int kSpheres = kLayers * kPerRow * kPerRow;
 // Enough spheres that the engine's loops really run in parallel.
 static_assert(kSpheres >= kMinParallelItems, "the scene must be large enough for the parallel loops");
 
-State run_box(int threads, int steps) {
+State run_box(int threads, int steps, bool sphere_orientation = false) {
   MaterialTable t;
   const int c = t.add({"ceramic", kDensity, 77e9, 0.19});
   const int pu = t.add({"polyurethane", 1250, 0.1e9, 0.45});
@@ -64,6 +64,7 @@ State run_box(int threads, int steps) {
   t.set_pair(pu, pu, {0.9, 0.7, 0.0, 0.0});
   Settings s;
   s.threads = threads;
+  s.sphere_orientation = sphere_orientation;
   Simulation sim(t, s);
   std::mt19937 rng(12345u);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -135,6 +136,26 @@ TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalResults) {
 // Three threads cut the rows at other places than two: still the same result.
 TEST(Determinism, ThreeThreadsGiveBitIdenticalResults) {
   expect_identical(run_box(3, kSteps), reference());
+}
+
+// A centred sphere's orientation acts on nothing: turning it (dem.sphere_orientation) changes
+// no position, velocity or contact to the bit; left off, every sphere keeps the orientation it
+// was added with, while turned ones have really turned.
+TEST(Determinism, TurningTheSpheresChangesNothingButTheirOrientation) {
+  const State& still = reference();
+  const State turned = run_box(2, kSteps, true);
+  EXPECT_TRUE(same_bits(still.position, turned.position));
+  EXPECT_TRUE(same_bits(still.velocity, turned.velocity));
+  EXPECT_TRUE(same_bits(still.angular_velocity, turned.angular_velocity));
+  EXPECT_EQ(still.contacts, turned.contacts);
+  EXPECT_EQ(still.wall_contacts, turned.wall_contacts);
+  int kept = 0, moved = 0;
+  for (std::size_t b = 0; b < still.orientation.size(); ++b) {
+    if (still.orientation[b].coeffs() == Quat::Identity().coeffs()) ++kept;
+    if (turned.orientation[b].angularDistance(Quat::Identity()) > 1e-3) ++moved;
+  }
+  EXPECT_EQ(kept, kSpheres);
+  EXPECT_GT(moved, kSpheres / 2);
 }
 
 // The force loops give each thread a contiguous range of rows cut by work, not by count: a dense

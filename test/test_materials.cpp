@@ -198,6 +198,7 @@ TEST_F(BadFiles, SettingsFileLoadsAndRefusesBadKeys) {
   EXPECT_DOUBLE_EQ(d.stiffness_factor, 1e-3);
   EXPECT_DOUBLE_EQ(d.timestep, 0.0);
   EXPECT_DOUBLE_EQ(d.gravity.z(), -9.81);
+  EXPECT_FALSE(d.sphere_orientation);
 
   const Settings s = load_settings(write("dem_ok.yaml", "stiffness_factor: 2.0e-3\ntimestep_fraction: 0.5\nthreads: 2\n"));
   EXPECT_DOUBLE_EQ(s.stiffness_factor, 2e-3);
@@ -210,6 +211,8 @@ TEST_F(BadFiles, SettingsFileLoadsAndRefusesBadKeys) {
   expect_settings_refused(write("dem_range.yaml", "timestep_fraction: 2.0\n"), {"timestep_fraction", "2"});
   expect_settings_refused(write("dem_negative.yaml", "stiffness_factor: -1\n"), {"stiffness_factor"});
   expect_settings_refused(write("dem_type.yaml", "max_speed: fast\n"), {"max_speed"});
+  EXPECT_TRUE(load_settings(write("dem_turn.yaml", "sphere_orientation: true\n")).sphere_orientation);
+  expect_settings_refused(write("dem_flag.yaml", "sphere_orientation: 2\n"), {"sphere_orientation"});
 }
 
 TEST_F(BadFiles, ProcessFluidIsOffByDefaultAndBadValuesAreRefused) {

@@ -146,17 +146,22 @@ bool Simulation::kick_drift_place(double h, double dt) {
   const bool check = neighbors_.built_for(spheres_.size());
   const bool records = check && motion_.size() == static_cast<std::size_t>(spheres_.size());
   int moved = check ? 0 : 1;
+  const bool turn_spheres = settings_.sphere_orientation;
 #pragma omp parallel for schedule(static) reduction(max : moved) if (nb >= kMinParallelItems)
   for (int b = 0; b < nb; ++b) {
     // A centred sphere has its own path to the end, placing and checking its one sphere: going
     // through place_spheres and the loop over the body's spheres below cost 8 % of the benchmark
-    // (four side-by-side pairs of runs, one thread each).
+    // (four side-by-side pairs of runs, one thread each). Its orientation acts on nothing and
+    // is turned only on request: turning it was a third of this loop (perf, benchmark case).
     if (spin_only_[b]) {
       if (bodies_.inv_mass[b] != 0.0) {
         kick_sphere_body(bodies_.velocity[b], bodies_.angular_velocity[b], bodies_.force[b], bodies_.torque[b],
                          bodies_.inv_mass[b], bodies_.inv_inertia[b].x(), h);
-        drift_sphere_body(bodies_.position[b], bodies_.orientation[b], bodies_.velocity[b],
-                          bodies_.angular_velocity[b], dt);
+        if (turn_spheres)
+          drift_sphere_body(bodies_.position[b], bodies_.orientation[b], bodies_.velocity[b],
+                            bodies_.angular_velocity[b], dt);
+        else
+          bodies_.position[b] += bodies_.velocity[b] * dt;
       }
       const int s = bodies_.first_sphere[b];
       spheres_.position[s] = bodies_.position[b];

@@ -18,6 +18,10 @@ struct Settings {
   double max_overlap_fraction = 0.5;  // of the smaller body size (stiffness length L); more stops the run
   double mesh_merge_angle_deg = 15.0; // wall contacts of one sphere closer in normal are one contact
   int threads = 0;                    // OpenMP threads, 0 = all cores
+  // Turn centred spheres (bodies whose orientation acts on nothing) as they spin. Off, they keep
+  // the orientation they were added with, as spheres do in LIGGGHTS; the dynamics are the same
+  // to the bit either way.
+  bool sphere_orientation = false;
   ProcessFluid fluid;                 // none by default (density 0)
 };
 
