@@ -515,6 +515,34 @@ TEST(DemStage, RunsSideBySideGiveWhatTheyGiveOneAtATime) {
   EXPECT_NE(populations[0][0], populations[0][1]);  // another seed is another run
 }
 
+// The DEM's runs are kept while the baseline's values stay: a comment or the layout of a file
+// it names may change, a value may not. Keyed by the text, a comment edit in dem.yaml threw
+// away hours of runs.
+TEST(DemStage, APopulationIsKeptUntilAValueOfTheBaselineChanges) {
+  const fs::path dir = fs::temp_directory_path() / ("vf_cache_key_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string dem_text = file_text(kRoot + "/config/dem.yaml");
+  std::ofstream(dir / "dem.yaml") << dem_text;
+  std::ofstream(dir / "experiment.yaml") << "experiment: machine  # the baseline\ndem: dem.yaml\n";
+  const PopulationRequest r{(dir / "experiment.yaml").string(), "RS 11 G 120", "RS 11 G", 120, 0, 1, ""};
+  const std::string kept = population_cache_name(r);
+
+  std::ofstream(dir / "dem.yaml") << "# a note on the engine\n" << dem_text << "\n# and another\n";
+  std::ofstream(dir / "experiment.yaml") << "experiment:   machine\n\ndem: dem.yaml   # the engine\n";
+  EXPECT_EQ(population_cache_name(r), kept);
+
+  std::string changed = dem_text;
+  replace_once(changed, "skin: 0.25 ", "skin: 0.3  ");
+  std::ofstream(dir / "dem.yaml") << changed;
+  EXPECT_NE(population_cache_name(r), kept);
+  PopulationRequest other_seed = r;
+  other_seed.seed = 2;
+  std::ofstream(dir / "dem.yaml") << dem_text;
+  EXPECT_EQ(population_cache_name(r), kept);
+  EXPECT_NE(population_cache_name(other_seed), kept);
+  fs::remove_all(dir);
+}
+
 // A flow candidate's DEM runs are another machine: the same seed with rolling resistance in it
 // gives other contacts (in the sensor's and the faces' statistics, not just a reshuffle), is
 // cached under its own name, and reads back as it was made.

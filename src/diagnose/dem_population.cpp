@@ -77,14 +77,12 @@ double baseline_stiffness_factor(const std::string& experiment) {
   return s.stiffness_factor;
 }
 
-// The text of the experiment and of every file it names (materials, engine, machine, media,
-// workpieces): a change to any of them is another baseline.
+// The values of the experiment and of every file it names (materials, engine, machine, media,
+// workpieces), each document as YAML writes it back: a changed value is another baseline, an
+// edited comment or layout is not (the text itself kept the DEM's runs only until a comment changed).
 std::string baseline_text(const std::string& experiment) {
   std::stringstream text;
-  auto add = [&](const std::string& file) {
-    std::ifstream in(file);
-    text << in.rdbuf() << '\x1f';
-  };
+  auto add = [&](const std::string& file) { text << YAML::Dump(dem::YamlReader::open(file).node()) << '\x1f'; };
   add(experiment);
   const dem::YamlReader root = dem::YamlReader::open(experiment);
   for (const char* key : {"materials", "dem"})
@@ -97,7 +95,11 @@ std::string baseline_text(const std::string& experiment) {
   return text.str();
 }
 
-std::string cache_name(const PopulationRequest& r, double fk_run) {
+}  // namespace
+
+std::string population_cache_name(const PopulationRequest& r) {
+  const double fk_base = baseline_stiffness_factor(r.baseline_experiment);
+  const double fk_run = r.run_stiffness_factor > 0 ? r.run_stiffness_factor : fk_base;
   std::stringstream text;
   text << "population 5|" << baseline_text(r.baseline_experiment) << '|' << r.media << '|'
        << dem::number_text(r.disc_speed_rpm) << '|' << dem::number_text(fk_run) << '|' << r.seed;
@@ -108,12 +110,10 @@ std::string cache_name(const PopulationRequest& r, double fk_run) {
   return safe + "_seed" + std::to_string(r.seed) + "_" + std::to_string(std::hash<std::string>{}(text.str()) % 1000000007) + ".csv";
 }
 
-}  // namespace
-
 ContactPopulation dem_population(const PopulationRequest& r, const std::function<void(const std::string&)>& log) {
   const double fk_base = baseline_stiffness_factor(r.baseline_experiment);
   const double fk_run = r.run_stiffness_factor > 0 ? r.run_stiffness_factor : fk_base;
-  const std::string cached = r.cache_dir.empty() ? "" : (fs::path(r.cache_dir) / cache_name(r, fk_run)).string();
+  const std::string cached = r.cache_dir.empty() ? "" : (fs::path(r.cache_dir) / population_cache_name(r)).string();
   if (!cached.empty() && fs::exists(cached)) {
     if (log) log("population of " + r.setting + " (seed " + std::to_string(r.seed) + ") from " + cached);
     return read_population(cached);

@@ -27,6 +27,11 @@ struct PopulationRequest {
                                        //   candidate's machine (flow_overrides); part of the cache key
 };
 
+// The file name of a request's population in its cache: the setting, the seed and a hash of
+// the baseline's values (the experiment and the files it names, read as YAML, so comments do
+// not count), the media, speed, f_k of the run and the overrides.
+std::string population_cache_name(const PopulationRequest& r);
+
 // Runs (or reads from the cache) the population of one setting. The stiffness of every contact
 // is stored as the run had it, with stiffness_rescale = f_k baseline / f_k run.
 // `log` may be called from several threads at once by dem_populations.
