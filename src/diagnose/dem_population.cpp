@@ -79,7 +79,7 @@ double baseline_stiffness_factor(const std::string& experiment) {
 
 // The values of the experiment and of every file it names (materials, engine, machine, media,
 // workpieces), each document as YAML writes it back: a changed value is another baseline, an
-// edited comment or layout is not (the text itself kept the DEM's runs only until a comment changed).
+// edited comment or layout is not (keyed by the text, a comment edit threw the DEM's runs away).
 std::string baseline_text(const std::string& experiment) {
   std::stringstream text;
   auto add = [&](const std::string& file) { text << YAML::Dump(dem::YamlReader::open(file).node()) << '\x1f'; };
