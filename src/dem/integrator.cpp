@@ -125,17 +125,23 @@ inline void Simulation::kick_drift_body(int b, double h, double dt) {
   w = omega_from_momentum(q1, inv_inertia, L);
 }
 
-void Simulation::kick(double h) {
+// The second half kick, which also finds the first body that moves too fast or not finitely
+// while its velocities are at hand (a pass of its own over the bodies cost 1 % of the benchmark).
+int Simulation::kick(double h) {
   const int nb = bodies_.size();
-#pragma omp parallel for schedule(static) if (nb >= kMinParallelItems)
+  int bad = nb;
+#pragma omp parallel for schedule(static) reduction(min : bad) if (nb >= kMinParallelItems)
   for (int b = 0; b < nb; ++b) {
-    if (bodies_.inv_mass[b] == 0.0) continue;
-    if (spin_only_[b])
-      kick_sphere_body(bodies_.velocity[b], bodies_.angular_velocity[b], bodies_.force[b], bodies_.torque[b],
-                       bodies_.inv_mass[b], bodies_.inv_inertia[b].x(), h);
-    else
-      kick_body(b, h);
+    if (bodies_.inv_mass[b] != 0.0) {
+      if (spin_only_[b])
+        kick_sphere_body(bodies_.velocity[b], bodies_.angular_velocity[b], bodies_.force[b], bodies_.torque[b],
+                         bodies_.inv_mass[b], bodies_.inv_inertia[b].x(), h);
+      else
+        kick_body(b, h);
+    }
+    if (!moving_sanely(b) && b < bad) bad = b;
   }
+  return bad;
 }
 
 // The first half of a step in one pass over the bodies (each body's data is read once):

@@ -282,10 +282,11 @@ void Simulation::step() {
   else if (wall_set_changed_ || wall_proximity_.outdated(walls_, time_, bodies_))
     update_wall_proximity();
   compute_forces();
-  kick(0.5 * dt_);
+  const int unstable = kick(0.5 * dt_);
   apply_constraints_velocity();
   ++steps_;
-  check_stability();
+  // The kick has looked at every body as it left it; the constraints then change some velocities.
+  check_stability(constraints_.empty() ? unstable : first_unstable_body());
   notify_observers();
 }
 
@@ -300,16 +301,17 @@ void Simulation::update_sphere_positions() {
   for (int b = 0; b < nb; ++b) place_spheres(b);
 }
 
-void Simulation::check_stability() {
+int Simulation::first_unstable_body() const {
   const int nb = bodies_.size();
   int bad = nb;
 #pragma omp parallel for schedule(static) reduction(min : bad) if (nb >= kMinParallelItems)
-  for (int b = 0; b < nb; ++b) {
-    const double v2 = bodies_.velocity[b].squaredNorm();
-    const bool ok = std::isfinite(v2) && bodies_.angular_velocity[b].allFinite() &&
-                    v2 <= settings_.max_speed * settings_.max_speed;
-    if (!ok && b < bad) bad = b;
-  }
+  for (int b = 0; b < nb; ++b)
+    if (!moving_sanely(b) && b < bad) bad = b;
+  return bad;
+}
+
+void Simulation::check_stability(int bad) {
+  const int nb = bodies_.size();
   const bool overlap_bad = worst_overlap_ratio_ > settings_.max_overlap_fraction;
   if (bad == nb && !overlap_bad) return;
 

@@ -2,6 +2,7 @@
 // section 5, velocity Verlet integration, and the contact record stream.
 #pragma once
 
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -112,14 +113,21 @@ class Simulation {
   void gather_body_forces();
   void add_fluid_forces();
   void add_surface_reactions();
-  void kick(double half_dt);
+  int kick(double half_dt);  // returns first_unstable_body() after the kick
   void kick_body(int b, double half_dt);
   Vec3 kicked_momentum(int b, double half_dt) const;
   void kick_drift_body(int b, double half_dt, double dt);
   bool kick_drift_place(double half_dt, double dt);
   void apply_constraints_position();
   void apply_constraints_velocity();
-  void check_stability();
+  // Finite velocities within dem.max_speed.
+  bool moving_sanely(int b) const {
+    const double v2 = bodies_.velocity[b].squaredNorm();
+    return std::isfinite(v2) && bodies_.angular_velocity[b].allFinite() && v2 <= settings_.max_speed * settings_.max_speed;
+  }
+  int first_unstable_body() const;  // the lowest such index that is not, or the body count
+  // Stops the run (InstabilityError) when body `bad` (< body count) moves insanely or an overlap is too deep.
+  void check_stability(int bad);
   void notify_observers();
   bool watched_wall_contact(int s, int wall) const;
   ContactState pair_state(int k) const;
