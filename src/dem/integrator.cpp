@@ -163,11 +163,8 @@ bool Simulation::kick_drift_place(double h, double dt) {
       if (bodies_.inv_mass[b] != 0.0) {
         kick_sphere_body(bodies_.velocity[b], bodies_.angular_velocity[b], bodies_.force[b], bodies_.torque[b],
                          bodies_.inv_mass[b], bodies_.inv_inertia[b].x(), h);
-        if (turn_spheres)
-          drift_sphere_body(bodies_.position[b], bodies_.orientation[b], bodies_.velocity[b],
-                            bodies_.angular_velocity[b], dt);
-        else
-          bodies_.position[b] += bodies_.velocity[b] * dt;
+        bodies_.position[b] += bodies_.velocity[b] * dt;
+        if (turn_spheres) bodies_.orientation[b] = turned(bodies_.orientation[b], bodies_.angular_velocity[b], dt);
       }
       const int s = bodies_.first_sphere[b];
       spheres_.position[s] = bodies_.position[b];

@@ -82,9 +82,10 @@ double baseline_stiffness_factor(const std::string& experiment) {
 // edited comment or layout is not (keyed by the text, a comment edit threw the DEM's runs away).
 std::string baseline_text(const std::string& experiment) {
   std::stringstream text;
-  auto add = [&](const std::string& file) { text << YAML::Dump(dem::YamlReader::open(file).node()) << '\x1f'; };
-  add(experiment);
+  auto add_values = [&](const dem::YamlReader& file) { text << YAML::Dump(file.node()) << '\x1f'; };
+  auto add = [&](const std::string& file) { add_values(dem::YamlReader::open(file)); };
   const dem::YamlReader root = dem::YamlReader::open(experiment);
+  add_values(root);
   for (const char* key : {"materials", "dem"})
     if (root.has(key)) add(dem::resolve_path(experiment, root.text(key)));
   if (root.has("machine")) {
@@ -95,11 +96,15 @@ std::string baseline_text(const std::string& experiment) {
   return text.str();
 }
 
+// f_k of the request's run: its own, or the baseline's.
+double run_stiffness_factor(const PopulationRequest& r) {
+  return r.run_stiffness_factor > 0 ? r.run_stiffness_factor : baseline_stiffness_factor(r.baseline_experiment);
+}
+
 }  // namespace
 
 std::string population_cache_name(const PopulationRequest& r) {
-  const double fk_base = baseline_stiffness_factor(r.baseline_experiment);
-  const double fk_run = r.run_stiffness_factor > 0 ? r.run_stiffness_factor : fk_base;
+  const double fk_run = run_stiffness_factor(r);
   std::stringstream text;
   text << "population 5|" << baseline_text(r.baseline_experiment) << '|' << r.media << '|'
        << dem::number_text(r.disc_speed_rpm) << '|' << dem::number_text(fk_run) << '|' << r.seed;
