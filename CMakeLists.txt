@@ -43,6 +43,7 @@ add_library(vf_dem
   src/dem/bodies.cpp
   src/dem/clump_builder.cpp
   src/dem/contact_forces.cpp
+  src/dem/fingerprint.cpp
   src/dem/fluid_forces.cpp
   src/dem/integrator.cpp
   src/dem/mass_properties.cpp

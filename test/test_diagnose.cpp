@@ -543,6 +543,34 @@ TEST(DemStage, APopulationIsKeptUntilAValueOfTheBaselineChanges) {
   fs::remove_all(dir);
 }
 
+// A mesh regenerated with other dimensions is another machine though no YAML value changed: the
+// bowl's, the disc's and each piece's mesh count by their bytes.
+TEST(DemStage, APopulationIsRemadeWhenAMeshOfTheMachineChanges) {
+  const fs::path dir = fs::temp_directory_path() / ("vf_mesh_key_" + std::to_string(::getpid()));
+  fs::create_directories(dir / "meshes");
+  for (const char* mesh : {"bowl_wall.stl", "disc.stl", "force_sensor.stl"})
+    fs::copy_file(kRoot + "/meshes/" + mesh, dir / "meshes" / mesh);
+  std::ofstream(dir / "experiment.yaml")
+      << "experiment: machine\nmachine:\n  machine: " << kRoot << "/config/machine.yaml\n  meshes_dir: meshes\n"
+      << "  media_file: " << kRoot << "/config/media.yaml\n  media: RS 11 G\n"
+      << "  workpieces_file: " << kRoot << "/config/workpieces.yaml\n"
+      << "  workpieces:\n    - {type: sensor, position: [0.1, 0.0, 0.08]}\n";
+  const PopulationRequest r{(dir / "experiment.yaml").string(), "RS 11 G 120", "RS 11 G", 120, 1e-3, 1, ""};
+  const std::string kept = population_cache_name(r);
+  EXPECT_EQ(population_cache_name(r), kept);
+  for (const char* mesh : {"bowl_wall.stl", "disc.stl", "force_sensor.stl"}) {
+    const fs::path file = dir / "meshes" / mesh;
+    const std::string bytes = file_text(file.string());
+    std::ofstream(file, std::ios::binary) << bytes << ' ';
+    EXPECT_NE(population_cache_name(r), kept) << mesh;
+    std::ofstream(file, std::ios::binary) << bytes;
+    EXPECT_EQ(population_cache_name(r), kept) << mesh;
+  }
+  fs::remove(dir / "meshes" / "disc.stl");
+  EXPECT_THROW(population_cache_name(r), vf::dem::ConfigError);
+  fs::remove_all(dir);
+}
+
 // A flow candidate's DEM runs are another machine: the same seed with rolling resistance in it
 // gives other contacts (in the sensor's and the faces' statistics, not just a reshuffle), is
 // cached under its own name, and reads back as it was made.

@@ -15,11 +15,13 @@
 #include <omp.h>
 
 #include "virtual_finishing/dem/config_error.hpp"
+#include "virtual_finishing/dem/fingerprint.hpp"
 #include "virtual_finishing/dem/number_text.hpp"
 #include "virtual_finishing/dem/settings.hpp"
 #include "virtual_finishing/dem/yaml_reader.hpp"
 #include "virtual_finishing/experiments/contact_stream.hpp"
 #include "virtual_finishing/experiments/experiment.hpp"
+#include "virtual_finishing/experiments/machine_setup.hpp"
 
 namespace vf::diagnose {
 
@@ -80,6 +82,8 @@ double baseline_stiffness_factor(const std::string& experiment) {
 // The values of the experiment and of every file it names (materials, engine, machine, media,
 // workpieces), each document as YAML writes it back: a changed value is another baseline, an
 // edited comment or layout is not (keyed by the text, a comment edit threw the DEM's runs away).
+// The meshes of the bowl, the disc and the pieces count by their bytes: a mesh regenerated from
+// another config is another machine though every YAML value stayed.
 std::string baseline_text(const std::string& experiment) {
   std::stringstream text;
   auto add_values = [&](const dem::YamlReader& file) { text << YAML::Dump(file.node()) << '\x1f'; };
@@ -92,6 +96,10 @@ std::string baseline_text(const std::string& experiment) {
     const dem::YamlReader m = root.child("machine");
     for (const char* key : {"machine", "media_file", "workpieces_file"})
       if (m.has(key)) add(dem::resolve_path(experiment, m.text(key)));
+    const experiments::MachineSetup setup = experiments::parse_machine_setup(m);
+    std::vector<std::string> meshes = {setup.bowl.mesh_file, setup.disc.mesh_file};
+    for (const experiments::WorkpieceDrop& w : setup.workpieces) meshes.push_back(w.mesh_file);
+    for (const std::string& mesh : meshes) text << "mesh " << dem::hex_text(dem::file_fingerprint(mesh)) << '\x1f';
   }
   return text.str();
 }
@@ -112,7 +120,7 @@ std::string population_cache_name(const PopulationRequest& r) {
   std::string safe = r.setting;
   for (char& c : safe)
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  return safe + "_seed" + std::to_string(r.seed) + "_" + std::to_string(std::hash<std::string>{}(text.str()) % 1000000007) + ".csv";
+  return safe + "_seed" + std::to_string(r.seed) + "_" + dem::hex_text(dem::fnv1a(text.str())) + ".csv";
 }
 
 ContactPopulation dem_population(const PopulationRequest& r, const std::function<void(const std::string&)>& log) {

@@ -4,10 +4,10 @@
 #include <cstdio>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include "virtual_finishing/dem/config_error.hpp"
+#include "virtual_finishing/dem/fingerprint.hpp"
 #include "virtual_finishing/dem/random.hpp"
 
 namespace vf::experiments {
@@ -81,24 +81,6 @@ MachineSetup parse_machine_setup(const YamlReader& p) {
   return s;
 }
 
-namespace {
-
-// FNV-1a, 64 bit: the same text gives the same fingerprint on every machine and in every run.
-std::uint64_t fnv1a(const std::string& text, std::uint64_t h = 14695981039346656037ull) {
-  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
-
-std::uint64_t file_fingerprint(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path + ": cannot read the mesh");
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return fnv1a(bytes.str());
-}
-
-}  // namespace
-
 std::string fill_cache_key(const MachineSetup& s, const MediaShape& shape, int media_material,
                            const MaterialTable& materials, const Settings& settings, long count) {
   std::ostringstream physics;
@@ -139,9 +121,7 @@ std::string fill_cache_key(const MachineSetup& s, const MediaShape& shape, int m
   k << shape.params.name << " x" << count << " in " << std::filesystem::path(s.bowl.mesh_file).filename().string() << "+"
     << std::filesystem::path(s.disc.mesh_file).filename().string() << " seed " << s.seed;
   if (s.pour_layers != 1) k << " poured " << s.pour_layers << " layers at a time";
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-  k << " physics " << hex;
+  k << " physics " << hex_text(h);
   return k.str();
 }
 

@@ -27,9 +27,10 @@ struct PopulationRequest {
                                        //   candidate's machine (flow_overrides); part of the cache key
 };
 
-// The file name of a request's population in its cache: the setting, the seed and a hash of
-// the baseline's values (the experiment and the files it names, read as YAML, so comments do
-// not count), the media, speed, f_k of the run and the overrides.
+// The file name of a request's population in its cache: the setting, the seed and a fingerprint
+// (FNV-1a, the same on every machine) of the baseline's values (the experiment and the files it
+// names, read as YAML, so comments do not count), the bytes of its meshes, the media, speed, f_k
+// of the run and the overrides.
 std::string population_cache_name(const PopulationRequest& r);
 
 // Runs (or reads from the cache) the population of one setting. The stiffness of every contact
