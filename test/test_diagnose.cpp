@@ -663,6 +663,19 @@ void expect_null_values_gain_nothing(const DiagnosisResult& r) {
   }
 }
 
+// Before and after are scored on the uncertainty replicates, the fits on the fit replicates.
+// Where after reads above before, the report's fit line says so and gives the fit's own figures;
+// where it does not, the line says nothing of it.
+void expect_fit_line_explains_a_rise(const DiagnosisResult& r) {
+  const auto line = std::find_if(r.findings.begin(), r.findings.end(),
+                                 [](const std::string& f) { return f.rfind("Fit: chi^2", 0) == 0; });
+  ASSERT_NE(line, r.findings.end());
+  const bool rose = r.after.chi2 > r.before.chi2;
+  std::cout << "chi^2 before " << r.before.chi2 << ", after " << r.after.chi2 << '\n';
+  EXPECT_EQ(line->find("After is above before") != std::string::npos, rose) << *line;
+  EXPECT_EQ(line->find("where it took chi^2 from") != std::string::npos, rose) << *line;
+}
+
 }  // namespace
 
 // A named mechanism: concealed (the headline force matches), found first, its strength (departure
@@ -676,6 +689,7 @@ void expect_found(const DiagnosisResult& r, const GeneratedTruth& hidden, const 
   EXPECT_GT(r.before.significant, 0) << "nothing located";
   EXPECT_EQ(r.best, mechanism) << ranking_summary(r);
   expect_null_values_gain_nothing(r);
+  expect_fit_line_explains_a_rise(r);
   EXPECT_NEAR(fitted(r, parameter).value - null_value, truth - null_value, tolerance * std::abs(truth - null_value));
   EXPECT_LT(r.after.significant, r.before.significant);
   EXPECT_LT(r.after.chi2, r.before.chi2);
@@ -785,6 +799,7 @@ TEST(BlindDiagnosis, NullCaseNamesNoMechanism) {
   EXPECT_EQ(r.best, "baseline");
   EXPECT_EQ(hidden.signal_chi2, 0.0) << "no effect, yet a signal";
   expect_null_values_gain_nothing(r);
+  expect_fit_line_explains_a_rise(r);
   // Three 0.4 s runs leave few face contacts: where no dRa interval is compared, the roughness-only
   // mechanisms are listed as untested, not ranked behind the baseline as if the data had spoken
   // against them; where one is, they are ranked.

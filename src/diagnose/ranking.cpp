@@ -128,6 +128,11 @@ std::vector<Observable> Diagnoser::simulated(const ModelParameters& p) const {
   return observe(p, settings_.uncertainty_replicates, true, true, seed_ + 1);
 }
 
+double Diagnoser::fit_chi2(const ModelParameters& p) {
+  return (force_compared_ ? evaluate(p, true, false).force : 0.0) +
+         (roughness_compared_ ? evaluate(p, false, true).roughness : 0.0);
+}
+
 Diagnoser::Score Diagnoser::evaluate(const ModelParameters& p, bool force, bool roughness) {
   ++evaluations_;
   const auto sim = observe(p, settings_.fit_replicates, force, roughness, seed_, true);
