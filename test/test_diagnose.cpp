@@ -473,46 +473,51 @@ TEST(FlowCandidates, TheirMachineGetsTheValueExactlyInItsShortestText) {
 // The DEM stage's runs side by side, each on one engine thread, give what they give one at a time
 // on all cores: the runs share no state, a run depends neither on the thread count nor on whether
 // it poured its fill itself (seed 1 at 120 min^-1) or read the one another run poured (seed 1 at 160).
+// The side-by-side runs are the suite's own (seeds 1 and 2 of both settings, as the DEM stage
+// makes them for the blind diagnoses below, which then read them from the cache).
 TEST(DemStage, RunsSideBySideGiveWhatTheyGiveOneAtATime) {
   const ReducedCase& c = reduced();
-  const std::string base = file_text(c.config.baseline);
-  std::vector<std::string> populations[2];
-  for (int side_by_side = 0; side_by_side < 2; ++side_by_side) {
-    const fs::path dir = c.dir / ("side_by_side_" + std::to_string(side_by_side));
-    fs::create_directories(dir);
-    std::string text = base;
-    replace_once(text, "fill_cache: " + (c.dir / "fills").string(), "fill_cache: " + (dir / "fills").string());
-    const std::string machine = (dir / "machine.yaml").string();
-    std::ofstream(machine) << text;
-    std::vector<PopulationRequest> requests;
-    for (const auto& [rpm, seed] : {std::pair{120.0, 1UL}, {120.0, 2UL}, {160.0, 1UL}})
-      requests.push_back({machine, "RS 11 G " + std::to_string(int(rpm)), "RS 11 G", rpm, c.config.run_stiffness_factor, seed, ""});
-    const auto made = dem_populations(requests, side_by_side ? 2 : 1, nullptr);
-    ASSERT_EQ(made.size(), requests.size());
-    for (std::size_t i = 0; i < made.size(); ++i) {
-      const fs::path file = dir / ("population_" + std::to_string(i) + ".csv");
-      write_population(file.string(), made[i]);
-      populations[side_by_side].push_back(file_text(file));
-      EXPECT_FALSE(made[i].sensor.empty());
-      // Face contacts lie on the face. Inside variant B's channel (away from its open ends, where
-      // media from outside touch the face's edge) a 10 mm sphere (RS 11 G) touches the floor no
-      // nearer than its radius to an adapter's wall; 0.3 mm is more than the overlap with steel.
-      // (Contacts on the face's edge lie up to a few um beyond it: 10 um is allowed.)
-      const double w = made[i].face_width, r = 0.005, edge = 1e-5;
-      for (const FaceContact& f : made[i].face) {
-        EXPECT_GE(f.x_w, -edge);
-        EXPECT_LE(f.x_w, w + edge);
-        EXPECT_GE(f.y_w, -edge);
-        EXPECT_LE(f.y_w, w + edge);
-        if (f.y_w > 5e-4 && f.y_w < w - 5e-4) {
-          EXPECT_GT(f.x_w, r - 3e-4) << "request " << i;
-          EXPECT_LT(f.x_w, w - r + 3e-4) << "request " << i;
-        }
+  ASSERT_GE(c.config.population_runs, 2);
+  const auto side_by_side = runs(c, c.config.population_seed, 2);  // [setting][seed]
+  const fs::path dir = c.dir / "one_at_a_time";
+  fs::create_directories(dir);
+  std::string text = file_text(c.config.baseline);
+  replace_once(text, "fill_cache: " + (c.dir / "fills").string(), "fill_cache: " + (dir / "fills").string());
+  const std::string machine = (dir / "machine.yaml").string();
+  std::ofstream(machine) << text;
+  const unsigned long seed = c.config.population_seed;
+  std::vector<PopulationRequest> requests;
+  for (const auto& [rpm, s] : {std::pair{120.0, seed}, {120.0, seed + 1}, {160.0, seed}})
+    requests.push_back({machine, "RS 11 G " + std::to_string(int(rpm)), "RS 11 G", rpm, c.config.run_stiffness_factor, s, ""});
+  const auto one_at_a_time = dem_populations(requests, 1, nullptr);
+  ASSERT_EQ(one_at_a_time.size(), requests.size());
+  const ContactPopulation* paired[] = {&side_by_side[0][0], &side_by_side[0][1], &side_by_side[1][0]};
+  auto text_of = [&](const ContactPopulation& p, const std::string& name) {
+    const fs::path file = dir / (name + ".csv");
+    write_population(file.string(), p);
+    return file_text(file);
+  };
+  for (std::size_t i = 0; i < requests.size(); ++i) {
+    const ContactPopulation& made = one_at_a_time[i];
+    EXPECT_EQ(text_of(made, "one_" + std::to_string(i)), text_of(*paired[i], "side_" + std::to_string(i))) << "request " << i;
+    EXPECT_FALSE(made.sensor.empty());
+    // Face contacts lie on the face. Inside variant B's channel (away from its open ends, where
+    // media from outside touch the face's edge) a 10 mm sphere (RS 11 G) touches the floor no
+    // nearer than its radius to an adapter's wall; 0.3 mm is more than the overlap with steel.
+    // (Contacts on the face's edge lie up to a few um beyond it: 10 um is allowed.)
+    const double w = made.face_width, r = 0.005, edge = 1e-5;
+    for (const FaceContact& f : made.face) {
+      EXPECT_GE(f.x_w, -edge);
+      EXPECT_LE(f.x_w, w + edge);
+      EXPECT_GE(f.y_w, -edge);
+      EXPECT_LE(f.y_w, w + edge);
+      if (f.y_w > 5e-4 && f.y_w < w - 5e-4) {
+        EXPECT_GT(f.x_w, r - 3e-4) << "request " << i;
+        EXPECT_LT(f.x_w, w - r + 3e-4) << "request " << i;
       }
     }
   }
-  for (std::size_t i = 0; i < populations[0].size(); ++i) EXPECT_EQ(populations[1][i], populations[0][i]) << "request " << i;
-  EXPECT_NE(populations[0][0], populations[0][1]);  // another seed is another run
+  EXPECT_NE(text_of(one_at_a_time[0], "one_0"), text_of(one_at_a_time[1], "one_1"));  // another seed is another run
 }
 
 // The DEM's runs are kept while the baseline's values stay: a comment or the layout of a file
@@ -547,12 +552,13 @@ TEST(DemStage, APopulationIsKeptUntilAValueOfTheBaselineChanges) {
 // bowl's, the disc's and each piece's mesh count by their bytes.
 TEST(DemStage, APopulationIsRemadeWhenAMeshOfTheMachineChanges) {
   const fs::path dir = fs::temp_directory_path() / ("vf_mesh_key_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
   fs::create_directories(dir / "meshes");
   for (const char* mesh : {"bowl_wall.stl", "disc.stl", "force_sensor.stl"})
     fs::copy_file(kRoot + "/meshes/" + mesh, dir / "meshes" / mesh);
   std::ofstream(dir / "experiment.yaml")
       << "experiment: machine\nmachine:\n  machine: " << kRoot << "/config/machine.yaml\n  meshes_dir: meshes\n"
-      << "  media_file: " << kRoot << "/config/media.yaml\n  media: RS 11 G\n"
+      << "  media_file: " << kRoot << "/config/media.yaml\n"  // the media type is the run's (machine.media)
       << "  workpieces_file: " << kRoot << "/config/workpieces.yaml\n"
       << "  workpieces:\n    - {type: sensor, position: [0.1, 0.0, 0.08]}\n";
   const PopulationRequest r{(dir / "experiment.yaml").string(), "RS 11 G 120", "RS 11 G", 120, 1e-3, 1, ""};
@@ -566,8 +572,15 @@ TEST(DemStage, APopulationIsRemadeWhenAMeshOfTheMachineChanges) {
     std::ofstream(file, std::ios::binary) << bytes;
     EXPECT_EQ(population_cache_name(r), kept) << mesh;
   }
+  // A mesh that is gone is named, with the experiment whose machine needs it.
   fs::remove(dir / "meshes" / "disc.stl");
-  EXPECT_THROW(population_cache_name(r), vf::dem::ConfigError);
+  try {
+    population_cache_name(r);
+    ADD_FAILURE() << "a missing mesh was not refused";
+  } catch (const vf::dem::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("disc.stl"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("experiment.yaml"), std::string::npos) << e.what();
+  }
   fs::remove_all(dir);
 }
 
@@ -576,12 +589,17 @@ TEST(DemStage, APopulationIsRemadeWhenAMeshOfTheMachineChanges) {
 // cached under its own name, and reads back as it was made.
 TEST(DemStage, AFlowCandidatesRunsAreAnotherMachine) {
   const ReducedCase& c = reduced();
+  // The plain run is the suite's own (seed 1 at 120 min^-1, in its cache); the candidate's goes to a cache of its own.
   const fs::path cache = c.dir / "flow_cache";
-  PopulationRequest plain{c.config.baseline, "RS 11 G 120", "RS 11 G", 120, c.config.run_stiffness_factor, 1, cache.string()};
+  PopulationRequest plain{c.config.baseline, "RS 11 G 120", "RS 11 G", 120, c.config.run_stiffness_factor,
+                          c.config.population_seed, c.cache.string()};
   PopulationRequest rolling = plain;
+  rolling.cache_dir = cache.string();
   rolling.overrides = {"rolling_friction=0.1"};
   const ContactPopulation a = dem_population(plain, nullptr), b = dem_population(rolling, nullptr);
-  EXPECT_EQ(std::distance(fs::directory_iterator(cache), fs::directory_iterator{}), 2);
+  EXPECT_NE(population_cache_name(rolling), population_cache_name(plain));
+  EXPECT_EQ(std::distance(fs::directory_iterator(cache), fs::directory_iterator{}), 1);
+  EXPECT_TRUE(fs::exists(cache / population_cache_name(rolling)));
   auto mean_speed = [](const ContactPopulation& p) {
     double sum = 0;
     for (const SensorContact& s : p.sensor) sum += s.approach_speed;
@@ -671,9 +689,19 @@ void expect_fit_line_explains_a_rise(const DiagnosisResult& r) {
                                  [](const std::string& f) { return f.rfind("Fit: chi^2", 0) == 0; });
   ASSERT_NE(line, r.findings.end());
   const bool rose = r.after.chi2 > r.before.chi2;
-  std::cout << "chi^2 before " << r.before.chi2 << ", after " << r.after.chi2 << '\n';
   EXPECT_EQ(line->find("After is above before") != std::string::npos, rose) << *line;
-  EXPECT_EQ(line->find("where it took chi^2 from") != std::string::npos, rose) << *line;
+  const auto from = line->find("where it took chi^2 from ");
+  EXPECT_EQ(from != std::string::npos, rose) << *line;
+  if (from != std::string::npos) {
+    // The second figure is the chosen fit's own score.
+    std::istringstream figures(line->substr(from + 25));
+    double before = 0, after = 0;
+    std::string to;
+    figures >> before >> to >> after;
+    const auto chosen = std::find_if(r.ranking.begin(), r.ranking.end(), [&](const Fit& f) { return f.label == r.best; });
+    ASSERT_NE(chosen, r.ranking.end());
+    EXPECT_NEAR(after, chosen->chi2, 1e-3 * chosen->chi2) << *line;
+  }
 }
 
 }  // namespace

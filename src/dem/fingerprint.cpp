@@ -1,8 +1,9 @@
 #include "virtual_finishing/dem/fingerprint.hpp"
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
-#include <sstream>
+#include <iterator>
 
 #include "virtual_finishing/dem/config_error.hpp"
 
@@ -15,10 +16,10 @@ std::uint64_t fnv1a(const std::string& bytes, std::uint64_t h) {
 
 std::uint64_t file_fingerprint(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path + ": cannot read the file");
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return fnv1a(bytes.str());
+  if (!in || !std::filesystem::is_regular_file(path)) throw ConfigError(path + ": cannot be read (no such file)");
+  const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (in.bad()) throw ConfigError(path + ": reading it failed");
+  return fnv1a(bytes);
 }
 
 std::string hex_text(std::uint64_t h) {

@@ -82,8 +82,6 @@ double baseline_stiffness_factor(const std::string& experiment) {
 // The values of the experiment and of every file it names (materials, engine, machine, media,
 // workpieces), each document as YAML writes it back: a changed value is another baseline, an
 // edited comment or layout is not (keyed by the text, a comment edit threw the DEM's runs away).
-// The meshes of the bowl, the disc and the pieces count by their bytes: a mesh regenerated from
-// another config is another machine though every YAML value stayed.
 std::string baseline_text(const std::string& experiment) {
   std::stringstream text;
   auto add_values = [&](const dem::YamlReader& file) { text << YAML::Dump(file.node()) << '\x1f'; };
@@ -96,10 +94,6 @@ std::string baseline_text(const std::string& experiment) {
     const dem::YamlReader m = root.child("machine");
     for (const char* key : {"machine", "media_file", "workpieces_file"})
       if (m.has(key)) add(dem::resolve_path(experiment, m.text(key)));
-    const experiments::MachineSetup setup = experiments::parse_machine_setup(m);
-    std::vector<std::string> meshes = {setup.bowl.mesh_file, setup.disc.mesh_file};
-    for (const experiments::WorkpieceDrop& w : setup.workpieces) meshes.push_back(w.mesh_file);
-    for (const std::string& mesh : meshes) text << "mesh " << dem::hex_text(dem::file_fingerprint(mesh)) << '\x1f';
   }
   return text.str();
 }
@@ -109,13 +103,46 @@ double run_stiffness_factor(const PopulationRequest& r) {
   return r.run_stiffness_factor > 0 ? r.run_stiffness_factor : baseline_stiffness_factor(r.baseline_experiment);
 }
 
+// What the request's run changes in the baseline experiment.
+std::vector<std::string> run_overrides(const PopulationRequest& r) {
+  std::vector<std::string> o = {"machine.media=" + r.media, "machine.disc_speed_rpm=" + dem::number_text(r.disc_speed_rpm),
+                                "dem_overrides.stiffness_factor=" + dem::number_text(run_stiffness_factor(r)),
+                                "machine.seed=" + std::to_string(r.seed)};
+  if (r.engine_threads > 0) o.push_back("dem_overrides.threads=" + std::to_string(r.engine_threads));
+  o.insert(o.end(), r.overrides.begin(), r.overrides.end());
+  return o;
+}
+
+// The bytes of the meshes the run uses (bowl, disc, pieces): a mesh regenerated from another
+// config is another machine though every YAML value stayed. The machine is read as the run has
+// it (its overrides of machine.*, e.g. the media type the baseline may leave to the run).
+std::string mesh_text(const PopulationRequest& r) {
+  if (!dem::YamlReader::open(r.baseline_experiment).has("machine")) return "";
+  std::vector<std::string> machine_overrides;
+  for (const std::string& o : run_overrides(r))
+    if (o.rfind("machine.", 0) == 0) machine_overrides.push_back(o);
+  const dem::YamlReader root = dem::YamlReader::open(r.baseline_experiment, machine_overrides);
+  const experiments::MachineSetup setup = experiments::parse_machine_setup(root.child("machine"));
+  std::vector<std::string> meshes = {setup.bowl.mesh_file, setup.disc.mesh_file};
+  for (const experiments::WorkpieceDrop& w : setup.workpieces)
+    if (std::find(meshes.begin(), meshes.end(), w.mesh_file) == meshes.end()) meshes.push_back(w.mesh_file);
+  std::string text;
+  for (const std::string& mesh : meshes) {
+    try {
+      text += "mesh " + dem::hex_text(dem::file_fingerprint(mesh)) + '\x1f';
+    } catch (const dem::ConfigError& e) {
+      throw dem::ConfigError(r.baseline_experiment + ": a mesh of its machine: " + e.what());
+    }
+  }
+  return text;
+}
+
 }  // namespace
 
 std::string population_cache_name(const PopulationRequest& r) {
-  const double fk_run = run_stiffness_factor(r);
   std::stringstream text;
-  text << "population 5|" << baseline_text(r.baseline_experiment) << '|' << r.media << '|'
-       << dem::number_text(r.disc_speed_rpm) << '|' << dem::number_text(fk_run) << '|' << r.seed;
+  text << "population 5|" << baseline_text(r.baseline_experiment) << mesh_text(r) << '|' << r.media << '|'
+       << dem::number_text(r.disc_speed_rpm) << '|' << dem::number_text(run_stiffness_factor(r)) << '|' << r.seed;
   for (const std::string& o : r.overrides) text << '|' << o;
   std::string safe = r.setting;
   for (char& c : safe)
@@ -131,12 +158,7 @@ ContactPopulation dem_population(const PopulationRequest& r, const std::function
     if (log) log("population of " + r.setting + " (seed " + std::to_string(r.seed) + ") from " + cached);
     return read_population(cached);
   }
-  std::vector<std::string> overrides = {"machine.media=" + r.media,
-                                        "machine.disc_speed_rpm=" + dem::number_text(r.disc_speed_rpm),
-                                        "dem_overrides.stiffness_factor=" + dem::number_text(fk_run),
-                                        "machine.seed=" + std::to_string(r.seed)};
-  if (r.engine_threads > 0) overrides.push_back("dem_overrides.threads=" + std::to_string(r.engine_threads));
-  overrides.insert(overrides.end(), r.overrides.begin(), r.overrides.end());
+  const std::vector<std::string> overrides = run_overrides(r);
   std::string changed;
   for (const std::string& o : r.overrides) changed += ", " + o;
   Collector collector;

@@ -247,10 +247,11 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
   // two draws of the forward model's noise. A refit that moved little can read higher on the
   // draw it was not fitted on; say so, with the figures of the draw it was fitted on.
   if (r.after.chi2 > r.before.chi2) {
-    const double fit_before = diagnoser.fit_chi2(model.baseline()), fit_after = diagnoser.fit_chi2(chosen.params);
+    const double fit_before = diagnoser.fit_chi2(model.baseline()), fit_after = chosen.chi2;
     fit << " After is above before: these are scored on the uncertainty replicates, the fit on other replicates"
         << " of the forward model, where it took chi^2 from " << fit_before << " to " << fit_after
-        << (fit_after <= fit_before ? ". The rise is that noise, not a worse fit." : ".");
+        << (fit_after <= fit_before ? ". The rise is that noise, not a worse fit."
+                                    : ". The fit did not lower it on its own replicates either.");
   }
   r.findings.push_back(fit.str());
   return r;

@@ -97,7 +97,8 @@ class Diagnoser {
 
   // The simulated observables of a fit (with the uncertainty replicates).
   std::vector<Observable> simulated(const ModelParameters& p) const;
-  // chi^2 at p as the fits score it: on the fit replicates, each compared part on its own.
+  // chi^2 at p as the fits score it: on the fit replicates, each compared part on its own. Runs
+  // the forward model once per compared part, and counts those runs as evaluations.
   double fit_chi2(const ModelParameters& p);
 
  private:
