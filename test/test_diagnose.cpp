@@ -497,9 +497,11 @@ TEST(DemStage, RunsSideBySideGiveWhatTheyGiveOneAtATime) {
     write_population(file.string(), p);
     return file_text(file);
   };
+  std::vector<std::string> one_texts;
   for (std::size_t i = 0; i < requests.size(); ++i) {
     const ContactPopulation& made = one_at_a_time[i];
-    EXPECT_EQ(text_of(made, "one_" + std::to_string(i)), text_of(*paired[i], "side_" + std::to_string(i))) << "request " << i;
+    one_texts.push_back(text_of(made, "one_" + std::to_string(i)));
+    EXPECT_EQ(one_texts.back(), text_of(*paired[i], "side_" + std::to_string(i))) << "request " << i;
     EXPECT_FALSE(made.sensor.empty());
     // Face contacts lie on the face. Inside variant B's channel (away from its open ends, where
     // media from outside touch the face's edge) a 10 mm sphere (RS 11 G) touches the floor no
@@ -517,7 +519,7 @@ TEST(DemStage, RunsSideBySideGiveWhatTheyGiveOneAtATime) {
       }
     }
   }
-  EXPECT_NE(text_of(one_at_a_time[0], "one_0"), text_of(one_at_a_time[1], "one_1"));  // another seed is another run
+  EXPECT_NE(one_texts[0], one_texts[1]);  // another seed is another run
 }
 
 // The DEM's runs are kept while the baseline's values stay: a comment or the layout of a file
