@@ -336,6 +336,7 @@ Result run_case(int n, int threads, const fs::path& mesh_dir, double scale, bool
     std::fflush(stdout);
 
     const int rebuilds0 = sim.neighbors().rebuild_count();
+    sim.reset_step_times();
     t0 = clock::now();
     for (long k = 0; k < n_timed; ++k) sim.step();
     t1 = clock::now();
@@ -346,6 +347,14 @@ Result run_case(int n, int threads, const fs::path& mesh_dir, double scale, bool
                 "load average %s)\n",
                 n_timed, r.timed_s, r.rate, r.rebuilds_timed,
                 r.rebuilds_timed > 0 ? double(n_timed) / r.rebuilds_timed : 0.0, load_average().c_str());
+    // The parts LIGGGHTS's timer breakdown names (Pair, Neigh; its Other holds the walls and the
+    // integration), so that compare_liggghts.py can set them side by side.
+    const vf::dem::StepTimes& parts = sim.step_times();
+    const double per = 1e9 / (double(n) * n_timed);  // s -> ns per particle-step
+    std::printf("    PARTS   ns per particle-step: pair %.1f, neighbour list %.1f, walls %.1f, other %.1f "
+                "(sum %.1f of %.1f timed)\n",
+                parts.pair * per, parts.neighbor * per, parts.wall * per, parts.other * per, parts.total() * per,
+                r.timed_s * per);
 
     measure_state(sim, disc, wall, kWallRadius * lateral, r);
     std::printf("    state at t = %.4f s: mean speed %.4f m/s, mean tangential %.4f m/s, KE %.4g J (rot %.4g J), "

@@ -2,8 +2,10 @@
 """Side-by-side speed comparison with LIGGGHTS 3.8 on the case of /work/shared/bench/CASE.md
 ("cdf-spheres"), in one run: for every N and core count, this engine (vf_bench_spheres, threads) and
 LIGGGHTS (mpirun ranks, input files written here from the same parameters) run alternately; prints
-particle-steps per second of the timed phase for each, their ratio, and checks that both ran the
-same physics (mean speed and kinetic energy at the end within 10 %).
+particle-steps per second of the timed phase for each, their ratio, where the ratio comes from (ns per
+particle-step of the pair forces, the neighbour list, and the walls with the rest, from each code's
+own timers), and checks that both ran the same physics (mean speed and kinetic energy at the end
+within 10 %).
 
 usage: /usr/bin/python3 bench/compare_liggghts.py [--n 5000 17000] [--cores 1 2] [--scale S]
                                                   [--meshes DIR] [--out DIR] [--repeat R]
@@ -141,8 +143,14 @@ def run_liggghts(folder, cores):
     rows = re.findall(r"^\s*(\d+)\s+(\d+)\s+([0-9.eE+-]+)\s+([0-9.eE+-]+)\s+([0-9.eE+-]+)\s+([0-9.eE+-]+)\s+"
                       r"([0-9.eE+-]+)\s*$", log, re.M)
     step, atoms, v, vt, ke, rke, zmax = rows[-1]
+    # The timed run's breakdown (the last of each line): Pair, Neigh, and the rest (Comm, Outpt and
+    # Other, which holds the mesh walls, the integration and the other fixes), in seconds.
+    part = {name: float(re.findall(r"^%s\s+time \(%%\) = ([0-9.eE+-]+)" % name, log, re.M)[-1])
+            for name in ("Pair", "Neigh", "Comm", "Outpt", "Other")}
+    parts = {"pair": part["Pair"], "neighbour list": part["Neigh"],
+             "walls and the rest": part["Comm"] + part["Outpt"] + part["Other"]}
     return loop, {"speed": float(v), "tangential": float(vt), "ke": float(ke), "rot_ke": float(rke),
-                  "z_max": float(zmax), "atoms": int(atoms)}
+                  "z_max": float(zmax), "atoms": int(atoms)}, parts
 
 
 def run_engine(n, threads, scale, meshes):
@@ -153,8 +161,12 @@ def run_engine(n, threads, scale, meshes):
     rate = float(re.search(r"TIMED\s+\d+ steps\s+[0-9.]+ s\s+-> ([0-9.eE+-]+) particle-steps/s", r.stdout).group(1))
     m = re.search(r"mean speed ([0-9.eE+-]+) m/s, mean tangential ([0-9.eE+-]+) m/s, KE ([0-9.eE+-]+) J "
                   r"\(rot ([0-9.eE+-]+) J\)", r.stdout)
+    p = re.search(r"PARTS\s+ns per particle-step: pair ([0-9.]+), neighbour list ([0-9.]+), walls ([0-9.]+), "
+                  r"other ([0-9.]+)", r.stdout)
+    parts = {"pair": float(p.group(1)), "neighbour list": float(p.group(2)),
+             "walls and the rest": float(p.group(3)) + float(p.group(4))}  # ns per particle-step
     return rate, {"speed": float(m.group(1)), "tangential": float(m.group(2)), "ke": float(m.group(3)),
-                  "rot_ke": float(m.group(4))}, r.stdout
+                  "rot_ke": float(m.group(4))}, parts
 
 
 def main():
@@ -179,8 +191,8 @@ def main():
             for rep in range(a.repeat):
                 folder = out / ("N%d_p%d_r%d" % (n, cores, rep))
                 timed = write_liggghts(folder, n, meshes, a.scale)
-                rate_e, state_e, _ = run_engine(n, cores, a.scale, meshes)
-                loop, state_l = run_liggghts(folder, cores)
+                rate_e, state_e, parts_e = run_engine(n, cores, a.scale, meshes)
+                loop, state_l, parts_l = run_liggghts(folder, cores)
                 rate_l = n * timed / loop
                 agree = all(abs(state_e[q] - state_l[q]) <= 0.10 * abs(state_l[q]) for q in ("speed", "ke"))
                 ok = ok and agree
@@ -188,6 +200,11 @@ def main():
                         "mean speed %.4f / %.4f m/s, KE %.4g / %.4g J  %s" %
                         (n, cores, rep + 1, rate_e, rate_l, rate_e / rate_l, state_e["speed"], state_l["speed"],
                          state_e["ke"], state_l["ke"], "same physics" if agree else "DIFFERENT PHYSICS (> 10 %)"))
+                # Where the ratio comes from: wall-clock ns per particle-step of each part, both codes.
+                ns_l = {k: 1e9 * v / (n * timed) for k, v in parts_l.items()}
+                line += "\n    ns per particle-step, this engine / LIGGGHTS: " + ", ".join(
+                    "%s %.1f / %.1f (%.2f)" % (k, parts_e[k], ns_l[k], ns_l[k] / parts_e[k] if parts_e[k] > 0 else 0.0)
+                    for k in parts_e)
                 print(line, flush=True)
                 lines.append(line)
     (out / "summary.txt").write_text("\n".join(lines) + "\n")

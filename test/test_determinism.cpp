@@ -6,6 +6,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -31,6 +32,8 @@ struct State {
   int contacts = 0;
   int rebuilds = 0;
   int wall_contacts = 0;
+  StepTimes times;            // the engine's own account of the steps, part by part
+  double loop_seconds = 0.0;  // s, wall clock of the steps, timed around the loop
 };
 
 bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
@@ -83,7 +86,9 @@ State run_box(int threads, int steps, bool sphere_orientation = false) {
   for (const Vec3& n : {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0)})
     sim.add_wall(side_wall("side", -half * n, n, half, 0.2), pu);
   sim.initialize();
+  const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < steps; ++i) sim.step();
+  const double loop_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Only a comparison of thread counts if OpenMP really gave the engine a team of this size.
   int team = 0;
 #pragma omp parallel
@@ -98,6 +103,8 @@ State run_box(int threads, int steps, bool sphere_orientation = false) {
   st.contacts = sim.sphere_contact_count();
   st.rebuilds = sim.neighbors().rebuild_count();
   for (int sp = 0; sp < sim.spheres().size(); ++sp) st.wall_contacts += sim.wall_contact_count(sp);
+  st.times = sim.step_times();
+  st.loop_seconds = loop_seconds;
   return st;
 }
 
@@ -127,6 +134,20 @@ TEST(Determinism, SameThreadCountGivesBitIdenticalResults) {
   EXPECT_GT(a.wall_contacts, 50);
   EXPECT_GT(a.rebuilds, 3);
   expect_identical(a, run_box(2, kSteps));
+}
+
+// The benchmark's breakdown (bench/compare_liggghts.py): the parts cover the steps and nothing
+// else - not the set-up's own neighbour list - and each part that the scene exercises is booked.
+TEST(Determinism, StepTimesAccountForTheStepsPartByPart) {
+  const State& a = reference();
+  const StepTimes& t = a.times;
+  EXPECT_EQ(t.steps, kSteps);
+  EXPECT_GT(t.pair, 0.0);
+  EXPECT_GT(t.neighbor, 0.0);
+  EXPECT_GT(t.wall, 0.0);
+  EXPECT_GT(t.other, 0.0);
+  EXPECT_LE(t.total(), a.loop_seconds);
+  EXPECT_GE(t.total(), 0.9 * a.loop_seconds) << "parts of the step were left out";
 }
 
 TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalResults) {

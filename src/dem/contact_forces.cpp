@@ -69,8 +69,11 @@ void Simulation::compute_forces() {
                                                bodies_.angular_velocity[b]);
   }
   worst_overlap_ratio_ = 0.0;
+  step_clock_.lap(step_times_.other);
   sphere_sphere_forces();
+  step_clock_.lap(step_times_.pair);
   sphere_wall_forces();
+  step_clock_.lap(step_times_.wall);
   gather_body_forces();
   add_fluid_forces();
   add_surface_reactions();

@@ -230,11 +230,13 @@ void Simulation::initialize() {
   update_sphere_positions();
   rebuild_neighbors();
   compute_forces();
+  reset_step_times();
 }
 
 void Simulation::rebuild_neighbors() {
   neighbors_.build(spheres_, bodies_, settings_.skin * 2.0 * max_radius_);
   balance_pair_split();
+  step_clock_.lap(step_times_.neighbor);
   update_wall_proximity();
 }
 
@@ -243,6 +245,7 @@ void Simulation::update_wall_proximity() {
   wall_set_changed_ = false;
   wall_proximity_.update(walls_, time_, spheres_, neighbors_.built_at(), bodies_);
   balance_wall_split();
+  step_clock_.lap(step_times_.wall);
 }
 
 // The weights are rough costs in units of a pair that does not touch (a distance test): a row's
@@ -269,6 +272,7 @@ void Simulation::balance_wall_split() {
 
 void Simulation::step() {
   if (!initialized_) initialize();
+  step_clock_.start();
   bool moved = kick_drift_place(0.5 * dt_, dt_);
   time_ += dt_;
   if (!constraints_.empty()) {
@@ -277,6 +281,7 @@ void Simulation::step() {
     motion_current_ = false;
     moved = neighbors_.needs_rebuild(spheres_);
   }
+  step_clock_.lap(step_times_.other);
   if (moved)
     rebuild_neighbors();
   else if (wall_set_changed_ || wall_proximity_.outdated(walls_, time_, bodies_))
@@ -288,6 +293,8 @@ void Simulation::step() {
   // The kick has looked at every body as it left it; the constraints then change some velocities.
   check_stability(constraints_.empty() ? unstable : first_unstable_body());
   notify_observers();
+  step_clock_.lap(step_times_.other);
+  ++step_times_.steps;
 }
 
 void Simulation::run_until(double t_end) {

@@ -14,6 +14,7 @@
 #include "virtual_finishing/dem/neighbor_list.hpp"
 #include "virtual_finishing/dem/row_split.hpp"
 #include "virtual_finishing/dem/settings.hpp"
+#include "virtual_finishing/dem/step_times.hpp"
 #include "virtual_finishing/dem/wall_contacts.hpp"
 #include "virtual_finishing/dem/wall_proximity.hpp"
 
@@ -95,6 +96,10 @@ class Simulation {
   double kinetic_energy() const;
   // Elastic energy (J) stored in normal and tangential springs.
   double elastic_energy() const;
+
+  // Computation time per part of the steps since initialize() or the last reset (for benchmarks).
+  const StepTimes& step_times() const { return step_times_; }
+  void reset_step_times() { step_times_ = StepTimes{}; }
 
   static constexpr int kMaxWallContacts = 6;
 
@@ -220,6 +225,8 @@ class Simulation {
   std::vector<int> watched_pairs_;  // scratch of notify_observers
   // Worst overlap / diameter this step, for the stability check.
   double worst_overlap_ratio_ = 0.0;
+  StepTimes step_times_;
+  StepClock step_clock_;
 
   std::function<void(const std::string&)> log_;
   double dt_ = 0.0;
