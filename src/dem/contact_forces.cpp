@@ -148,7 +148,6 @@ void Simulation::sphere_sphere_forces() {
   if (!motion_current_) copy_sphere_motion();
   motion_current_ = false;
   const int n_pairs = neighbors_.pairs();
-  pair_reaction_.resize(n_pairs);
   row_force_.resize(n);
   row_torque_.resize(n);
   ended_by_thread_.resize(std::max<std::size_t>(ended_by_thread_.size(), omp_get_max_threads()));
@@ -159,6 +158,9 @@ void Simulation::sphere_sphere_forces() {
 #pragma omp parallel reduction(max : worst) if (n >= kMinParallelItems)
   {
     const auto [r0, r1] = pair_split_.range(omp_get_thread_num(), omp_get_num_threads(), n);
+    // This thread's reactions, one after the other from its first pair's index on (it has no
+    // more touching pairs than pairs): written densely, not one scattered line per pair.
+    int reaction = neighbors_.row_start(r0);
     for (int idx = r0; idx < r1; ++idx) {
       const SphereMotion& mi = motion_[idx];
       const int i = mi.sphere;
@@ -188,6 +190,7 @@ void Simulation::sphere_sphere_forces() {
               ended_by_thread_[omp_get_thread_num()].emplace_back(2L * i, rec);
             }
             neighbors_.history(k) = PairHistory();
+            reaction_of_slot_[neighbors_.reverse_slot(k)] = n_pairs;
             // Observations are only ever written for watched pairs: the others stay at the default.
             if (watched) neighbors_.observation(k) = PairObservation();
             neighbors_.set_touching(k, false);
@@ -231,7 +234,8 @@ void Simulation::sphere_sphere_forces() {
           tq_i += roll;
           tq_j += roll;  // the gather subtracts it: the second body gets -roll
         }
-        pair_reaction_[neighbors_.reverse_slot(k)] = {f.force, tq_j};
+        pair_reaction_[reaction] = {f.force, tq_j};
+        reaction_of_slot_[neighbors_.reverse_slot(k)] = reaction++;
       }
       row_force_[idx] = f_i;
       row_torque_[idx] = tq_i;
@@ -247,10 +251,12 @@ void Simulation::sphere_sphere_forces() {
     for (int idx = r0; idx < r1; ++idx) {
       const int q0 = neighbors_.reverse_start(idx), q1 = neighbors_.reverse_start(idx + 1);
       Vec3 f = row_force_[idx], tq = row_torque_[idx];
+      // A slot whose pair does not touch names the zero reaction: subtracting it changes nothing,
+      // and costs less than a branch on the touching flag, which the CPU cannot predict.
       for (int q = q0; q < q1; ++q) {
-        if (!neighbors_.touching_at_slot(q)) continue;
-        f -= pair_reaction_[q].force;
-        tq -= pair_reaction_[q].torque;
+        const PairReaction& r = pair_reaction_[reaction_of_slot_[q]];
+        f -= r.force;
+        tq -= r.torque;
       }
       const int i = order[idx];
       spheres_.force[i] = f;

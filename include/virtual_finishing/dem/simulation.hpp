@@ -201,7 +201,11 @@ class Simulation {
     Vec3 force;   // N, on the first sphere (the second gets -force)
     Vec3 torque;  // N m, (contact point - second body's centre) x force: the second body gets its negative
   };
-  std::vector<PairReaction> pair_reaction_;  // by the pair's reverse slot (gather order)
+  // Each thread's touching pairs' reactions one after the other, from the index of its first pair
+  // on; the last element is the zero reaction. reaction_of_slot_ names a pair's element, by the
+  // pair's reverse slot (gather order): the zero reaction while the pair does not touch.
+  std::vector<PairReaction> pair_reaction_;
+  std::vector<int> reaction_of_slot_;
   // Each thread's rows in the pair loop and the gather (weighted by pairs), and in the wall loop
   // (weighted by wall triangles): cut at every neighbour-list build, the wall split also when
   // the wall lists alone are rebuilt.
