@@ -382,8 +382,8 @@ TEST(Determinism, ObserversHearOfEveryWatchedPairOnce) {
   PairAudit audit(sim);
   sim.add_observer(&audit);
   sim.initialize();
-  // The cluster collapses (contacts start) and rebounds (they end) within 1500 steps. The gather
-  // reads the touching flags by reverse slot: they must follow every start and end, across rebuilds.
+  // The cluster collapses (contacts start) and rebounds (they end) within 1500 steps. The observers
+  // read the touching flags by reverse slot: they must follow every start and end, across rebuilds.
   long mismatched = 0, touching = 0;
   for (int i = 0; i < 1500 && !HasFailure(); ++i) {
     sim.step();

@@ -56,10 +56,10 @@ class NeighborList {
   // the order of their first member's index: [reverse_start(r), reverse_start(r+1)).
   int reverse_start(int r) const { return reverse_start_[r]; }
   int reverse_pair(int q) const { return reverse_pair_[q]; }
-  // Where pair k stands in that order: reaction data stored there is gathered front to back.
+  // Where pair k stands in that order: whatever is indexed by it is gathered front to back.
   int reverse_slot(int k) const { return reverse_slot_[k]; }
-  // Whether pair reverse_pair(q) touches, stored in reverse order: the gather reads these front
-  // to back instead of one byte of touching() per pair at random.
+  // Whether pair reverse_pair(q) touches, stored in reverse order: the observers' pass reads these
+  // front to back instead of one byte of touching() per pair at random.
   bool touching_at_slot(int q) const { return touching_by_slot_[q] != 0; }
   int first_of(int k) const { return first_[k]; }
 

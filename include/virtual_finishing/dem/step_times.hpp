@@ -9,7 +9,8 @@ namespace vf::dem {
 // Wall-clock seconds spent in each part of the steps since the counts were reset.
 struct StepTimes {
   double pair = 0.0;      // s, sphere-sphere forces: the force loop and the gather of its reactions
-  double neighbor = 0.0;  // s, neighbour-list builds and the split of their rows between threads
+  double neighbor = 0.0;  // s, neighbour-list builds, the split of their rows between threads and
+                          //   the reset of the reactions' slot index
   double wall = 0.0;      // s, sphere-wall contacts and the wall lists of the spheres near walls
   double other = 0.0;     // s, integration, body forces, constraints, stability check, observers
   long steps = 0;         // -, steps these times cover
