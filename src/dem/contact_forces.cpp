@@ -148,6 +148,7 @@ void Simulation::sphere_sphere_forces() {
   if (!motion_current_) copy_sphere_motion();
   motion_current_ = false;
   const int n_pairs = neighbors_.pairs();
+  const int zero_reaction = n_pairs;  // pair_reaction_'s last element (rebuild_neighbors)
   row_force_.resize(n);
   row_torque_.resize(n);
   ended_by_thread_.resize(std::max<std::size_t>(ended_by_thread_.size(), omp_get_max_threads()));
@@ -190,7 +191,7 @@ void Simulation::sphere_sphere_forces() {
               ended_by_thread_[omp_get_thread_num()].emplace_back(2L * i, rec);
             }
             neighbors_.history(k) = PairHistory();
-            reaction_of_slot_[neighbors_.reverse_slot(k)] = n_pairs;
+            reaction_of_slot_[neighbors_.reverse_slot(k)] = zero_reaction;
             // Observations are only ever written for watched pairs: the others stay at the default.
             if (watched) neighbors_.observation(k) = PairObservation();
             neighbors_.set_touching(k, false);

@@ -236,10 +236,10 @@ void Simulation::initialize() {
 void Simulation::rebuild_neighbors() {
   neighbors_.build(spheres_, bodies_, settings_.skin * 2.0 * max_radius_);
   // The slots are numbered anew: none has a reaction until the pair loop finds its pair touching.
-  const int n_pairs = neighbors_.pairs();
+  const int n_pairs = neighbors_.pairs(), zero_reaction = n_pairs;
   pair_reaction_.resize(n_pairs + 1);
-  pair_reaction_[n_pairs] = PairReaction{Vec3::Zero(), Vec3::Zero()};
-  reaction_of_slot_.assign(n_pairs, n_pairs);
+  pair_reaction_[zero_reaction] = PairReaction{Vec3::Zero(), Vec3::Zero()};
+  reaction_of_slot_.assign(n_pairs, zero_reaction);
   balance_pair_split();
   step_clock_.lap(step_times_.neighbor);
   update_wall_proximity();
