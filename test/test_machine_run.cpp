@@ -120,6 +120,9 @@ TEST(MachineRun, FillKeyChangesWithEveryInputThatShapesTheBed) {
   Settings stiffer = settings;
   stiffer.stiffness_factor *= 10;
   EXPECT_NE(base, fill_cache_key(setup, media.shape, mat, materials, stiffer, 1000));
+  Settings turned = settings;
+  turned.sphere_orientation = true;
+  EXPECT_NE(base, fill_cache_key(setup, media.shape, mat, materials, turned, 1000));
   EXPECT_NE(base, fill_cache_key(setup_with({"machine.settle_time=0.6"}), media.shape, mat, materials, settings, 1000));
   EXPECT_NE(base, fill_cache_key(setup_with({"machine.seed=2"}), media.shape, mat, materials, settings, 1000));
   EXPECT_NE(base, fill_cache_key(setup, media.shape, mat, materials, settings, 1001));

@@ -152,7 +152,7 @@ std::string population_cache_name(const PopulationRequest& r) {
 
 ContactPopulation dem_population(const PopulationRequest& r, const std::function<void(const std::string&)>& log) {
   const double fk_base = baseline_stiffness_factor(r.baseline_experiment);
-  const double fk_run = r.run_stiffness_factor > 0 ? r.run_stiffness_factor : fk_base;
+  const double fk_run = run_stiffness_factor(r);
   const std::string cached = r.cache_dir.empty() ? "" : (fs::path(r.cache_dir) / population_cache_name(r)).string();
   if (!cached.empty() && fs::exists(cached)) {
     if (log) log("population of " + r.setting + " (seed " + std::to_string(r.seed) + ") from " + cached);

@@ -107,6 +107,9 @@ std::string fill_cache_key(const MachineSetup& s, const MediaShape& shape, int m
   physics << "engine " << settings.stiffness_factor << ' ' << settings.timestep << ' ' << settings.timestep_fraction
           << ' ' << settings.mesh_merge_angle_deg << ' ';
   vec(settings.gravity);
+  // Turned spheres end the pour at other orientations (the dynamics are the same); the flag is
+  // written only when set, so that the keys of fills poured without it stay as they were.
+  if (settings.sphere_orientation) physics << "turned spheres ";
   physics << "fluid " << settings.fluid.density << ' ' << settings.fluid.viscosity << ' ' << settings.fluid.level << ' '
           << settings.fluid.wet_friction << ' ';
   physics << "pour " << s.settle_time << ' ' << s.layer_clearance << ' ' << s.bowl_radius << ' ' << s.wall_height << ' ';
