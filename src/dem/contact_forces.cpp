@@ -284,9 +284,12 @@ void Simulation::sphere_wall_forces() {
       // else of the sphere is read: the spheres come in spatial order, so each read here is a
       // cache miss.
       if (n_old == 0 && !wall_proximity_.near_wall(s)) continue;
-      const Vec3 c = spheres_.position[s];
-      const double r = spheres_.radius[s];
-      const int b = spheres_.body[s];
+      // The pair loop's record of this step (current since it ran): by row, so read in order,
+      // where the sphere's and its body's own arrays would be a cache miss each.
+      const SphereMotion& m = motion_[idx];
+      const Vec3 c = m.position;
+      const double r = m.radius;
+      const int b = m.body;
       WallContact* slots = &wall_slots_[static_cast<std::size_t>(s) * kMaxWallContacts];
       WallContact old[kMaxWallContacts];
       std::copy(slots, slots + n_old, old);
@@ -335,8 +338,9 @@ void Simulation::sphere_wall_forces() {
           wc.normal = hit.normal;
           wc.overlap = hit.overlap;
           wc.point = c - hit.normal * (r - 0.5 * hit.overlap);
-          worst = std::max(worst, hit.overlap / spheres_.stiffness_length[s]);
-          const Vec3 v = point_velocity(bodies_, b, wc.point) - wall_poses_[w].surface_velocity(wc.point);
+          worst = std::max(worst, hit.overlap / m.stiffness_length);
+          const Vec3 v = point_velocity(m.body_velocity, m.body_angular_velocity, m.body_position, wc.point) -
+                         wall_poses_[w].surface_velocity(wc.point);
           wc.overlap_rate = -v.dot(hit.normal);
           wc.slip_velocity = v + wc.overlap_rate * hit.normal;
           ContactCoefficients coefficients = wall_coefficients(s, w);
@@ -349,11 +353,11 @@ void Simulation::sphere_wall_forces() {
           wc.force = f.force;
           wc.peak_force = std::max(wc.peak_force, f.normal);
           f_sum += f.force;
-          t_sum += cross(wc.point - bodies_.position[b], f.force);
+          t_sum += cross(wc.point - m.body_position, f.force);
           if (rolling_) {
             const Vec3 w_wall = wall_body >= 0 ? bodies_.angular_velocity[wall_body] : wall_poses_[w].omega;
             const double inv_inertia_wall = wall_body >= 0 ? bodies_.inv_inertia[wall_body].maxCoeff() : 0.0;
-            wc.rolling_torque = rolling_torque(s, walls_[w].material, hit.normal, bodies_.angular_velocity[b], w_wall,
+            wc.rolling_torque = rolling_torque(s, walls_[w].material, hit.normal, m.body_angular_velocity, w_wall,
                                                inv_inertia_wall, r, 0.0, f.normal);
             t_sum += wc.rolling_torque;
           }

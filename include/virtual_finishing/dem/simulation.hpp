@@ -161,9 +161,10 @@ class Simulation {
   Vec3 rolling_torque(int a, int material_b, const Vec3& n, const Vec3& w_a, const Vec3& w_b, double inv_inertia_b,
                       double r_a, double r_b, double normal_force) const;
 
-  // What the sphere-pair loop reads of a sphere, copied once per step into one 64-byte-aligned
-  // record per neighbour-list row: a partner then costs one or two cache lines instead of a
-  // line in each of seven arrays. Its body's velocities and centre are those of the first half
+  // What the sphere-pair loop and the wall loop read of a sphere, copied once per step into one
+  // 64-byte-aligned record per neighbour-list row: a partner then costs one or two cache lines
+  // instead of a line in each of seven arrays, and the wall loop, which visits the rows in
+  // order, reads them front to back. Its body's velocities and centre are those of the first half
   // kick, as in BodyStore, so the forces are the same to the bit.
   struct alignas(64) SphereMotion {
     Vec3 position;          // m, sphere centre, world
@@ -173,6 +174,7 @@ class Simulation {
     Vec3 body_angular_velocity;  // rad/s, world
     Vec3 body_position;     // m, the body's centre of mass
     int sphere;
+    int body;
     bool watched;           // its body is watched: the pair's observation is kept
   };
   void copy_sphere_motion();
@@ -186,6 +188,7 @@ class Simulation {
     m.body_angular_velocity = bodies_.angular_velocity[b];
     m.body_position = bodies_.position[b];
     m.sphere = s;
+    m.body = b;
     m.watched = body_watched_[b] != 0;
   }
   std::vector<SphereMotion> motion_;  // by neighbour-list row (spatial order)
