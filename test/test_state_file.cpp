@@ -7,6 +7,8 @@
 #include <fstream>
 #include <numeric>
 #include <random>
+#include <sstream>
+#include <cstdio>
 
 #include "virtual_finishing/dem/config_error.hpp"
 #include "virtual_finishing/dem/space_filling_order.hpp"
@@ -20,11 +22,14 @@ std::string temp_file(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("vf_state_" + std::to_string(::getpid()) + "_" + name)).string();
 }
 
+// Their quaternions are unit only to round-off, as an integrated body's are.
 std::vector<BodyState> sample_states() {
   std::vector<BodyState> s;
-  for (int i = 0; i < 5; ++i)
-    s.push_back({Vec3(0.1 * i, 1.0 / 3.0, -2e-7 * i), Quat(Eigen::AngleAxisd(0.3 * i + 0.1, Vec3(1, 2, 3).normalized())),
-                 Vec3(1e-3 * i, M_PI, 0.0), Vec3(0.0, -i / 7.0, 1e10)});
+  for (int i = 0; i < 5; ++i) {
+    Quat q(Eigen::AngleAxisd(0.3 * i + 0.1, Vec3(1, 2, 3).normalized()));
+    q.coeffs() *= 1.0 + 3e-13 * i;
+    s.push_back({Vec3(0.1 * i, 1.0 / 3.0, -2e-7 * i), q, Vec3(1e-3 * i, M_PI, 0.0), Vec3(0.0, -i / 7.0, 1e10)});
+  }
   return s;
 }
 
@@ -40,7 +45,9 @@ TEST(StateFile, RoundTripIsExact) {
     EXPECT_EQ(back[i].position, states[i].position);
     EXPECT_EQ(back[i].velocity, states[i].velocity);
     EXPECT_EQ(back[i].angular_velocity, states[i].angular_velocity);
-    EXPECT_NEAR(back[i].orientation.angularDistance(states[i].orientation), 0.0, 1e-15);
+    // Every bit: the run that pours a fill goes on from these states, and every run that
+    // reuses the fill from the file's.
+    EXPECT_EQ(back[i].orientation.coeffs(), states[i].orientation.coeffs());
   }
   std::filesystem::remove(f);
 }
@@ -80,6 +87,19 @@ TEST(StateFile, TruncatedOrCorruptFilesAreRefused) {
   std::string corrupt = text;
   corrupt.replace(corrupt.find("bodies: 5\n") + 12, 3, "x#!");
   refused_with(corrupt, "line 5 is corrupt");
+  // The first body's orientation (numbers 4 to 7 of line 5) scaled to twice a unit quaternion.
+  std::istringstream first(text.substr(text.find("bodies: 5\n") + 10));
+  std::string line5;
+  std::getline(first, line5);
+  std::istringstream numbers(line5);
+  std::vector<double> v(13);
+  for (double& x : v) numbers >> x;
+  char doubled[512];
+  std::snprintf(doubled, sizeof doubled, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g",
+                v[0], v[1], v[2], 2 * v[3], 2 * v[4], 2 * v[5], 2 * v[6], v[7], v[8], v[9], v[10], v[11], v[12]);
+  std::string not_unit = text;
+  not_unit.replace(not_unit.find(line5), line5.size(), doubled);
+  refused_with(not_unit, "line 5 is corrupt (its orientation is not a unit quaternion)");
   EXPECT_THROW(load_states(f + ".missing", "k"), ConfigError);
   std::filesystem::remove(f);
 }

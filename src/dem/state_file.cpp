@@ -70,8 +70,13 @@ std::vector<BodyState> load_states(const std::string& path, const std::string& k
     std::istringstream s(line);
     for (double& x : v)
       if (!(s >> x) || !std::isfinite(x)) throw ConfigError(path + ": line " + std::to_string(i + 5) + " is corrupt");
-    states.push_back({Vec3(v[0], v[1], v[2]), Quat(v[3], v[4], v[5], v[6]).normalized(), Vec3(v[7], v[8], v[9]),
-                      Vec3(v[10], v[11], v[12])});
+    // Kept as written, not normalised: an integrated body's quaternion is unit only to round-off,
+    // and the run that pours goes on from the unrounded one (normalising it here made a clump
+    // bed's reused fill another run than the one that poured it).
+    const Quat q(v[3], v[4], v[5], v[6]);
+    if (!(std::abs(q.norm() - 1.0) <= 1e-6))
+      throw ConfigError(path + ": line " + std::to_string(i + 5) + " is corrupt (its orientation is not a unit quaternion)");
+    states.push_back({Vec3(v[0], v[1], v[2]), q, Vec3(v[7], v[8], v[9]), Vec3(v[10], v[11], v[12])});
   }
   return states;
 }
