@@ -143,12 +143,18 @@ def run_liggghts(folder, cores):
     rows = re.findall(r"^\s*(\d+)\s+(\d+)\s+([0-9.eE+-]+)\s+([0-9.eE+-]+)\s+([0-9.eE+-]+)\s+([0-9.eE+-]+)\s+"
                       r"([0-9.eE+-]+)\s*$", log, re.M)
     step, atoms, v, vt, ke, rke, zmax = rows[-1]
-    # The timed run's breakdown (the last of each line): Pair, Neigh, and the rest (Comm, Outpt and
-    # Other, which holds the mesh walls, the integration and the other fixes), in seconds.
-    part = {name: float(re.findall(r"^%s\s+time \(%%\) = ([0-9.eE+-]+)" % name, log, re.M)[-1])
-            for name in ("Pair", "Neigh", "Comm", "Outpt", "Other")}
+    # The timed run's breakdown (the last of each line): Pair, Neigh, and the rest (Comm, Outpt,
+    # Modfy where `modify_timing on` splits the fixes out, and Other, which holds the mesh walls,
+    # the integration and the other fixes), in seconds.
+    part = {}
+    for name in ("Pair", "Neigh", "Comm", "Outpt", "Modfy", "Other"):
+        found = re.findall(r"^%s\s+time \(%%\) = ([0-9.eE+-]+)" % name, log, re.M)
+        if found:
+            part[name] = float(found[-1])
+    if "Pair" not in part or "Neigh" not in part:
+        raise RuntimeError("LIGGGHTS's log in %s has no Pair or Neigh time" % folder)
     parts = {"pair": part["Pair"], "neighbour list": part["Neigh"],
-             "walls and the rest": part["Comm"] + part["Outpt"] + part["Other"]}
+             "walls and the rest": sum(t for name, t in part.items() if name not in ("Pair", "Neigh"))}
     return loop, {"speed": float(v), "tangential": float(vt), "ke": float(ke), "rot_ke": float(rke),
                   "z_max": float(zmax), "atoms": int(atoms)}, parts
 
