@@ -171,20 +171,28 @@ def main():
         n_obs = len(report["observables"])
         truth_text = open(os.path.join(d, "truth.yaml")).read()
         concealed = "concealed: true" in truth_text
-        signal = float(truth_text.split("signal_chi2:")[1].split("#")[0])
+        signal = float(truth_text.split("  signal_chi2:")[1].split("#")[0])
+        # Through the tool's own uncertainty (truth files written before it was stated: unknown).
+        tool_signal = (float(truth_text.split("tool_signal_chi2:")[1].split("#")[0])
+                       if "tool_signal_chi2:" in truth_text else None)
         rows.append({"case": label, "seed": seed, "expected": expected, "best": best, "right": best == expected,
                      "param_error": max(errors) if errors else None,
                      "pull": [max(p[0] for p in pulls), max(p[1] for p in pulls)] if pulls else None,
                      "chi2_before": report["chi2_before"],
                      "chi2_after": report["chi2_after"], "n": n_obs, "concealed": concealed, "signal_chi2": signal,
                      # a perfect simulation would need this much to name one mechanism (BIC, k + 1)
-                     "resolvable": signal >= evidence + math.log(n_obs)})
+                     "resolvable": signal >= evidence + math.log(n_obs),
+                     "tool_signal_chi2": tool_signal,
+                     "tool_resolvable": None if tool_signal is None else tool_signal >= evidence + math.log(n_obs)})
         r = rows[-1]
-        print("%-24s seed %3d  best %-26s %s  param err %s  chi2 %.1f -> %.1f (n %d)  signal %.0f%s%s  [%.0f s]"
+        print("%-24s seed %3d  best %-26s %s  param err %s  chi2 %.1f -> %.1f (n %d)  signal %.0f (tool's view %s)%s%s%s  [%.0f s]"
               % (label, seed, best, "ok " if r["right"] else "MISS",
                  "%.0f %%" % (100 * r["param_error"]) if r["param_error"] is not None else "  - ",
-                 r["chi2_before"], r["chi2_after"], n_obs, signal, "" if concealed else "  NOT CONCEALED",
-                 "" if r["resolvable"] or not truth else "  BELOW RESOLUTION", time.time() - start), flush=True)
+                 r["chi2_before"], r["chi2_after"], n_obs, signal, "-" if tool_signal is None else "%.0f" % tool_signal,
+                 "" if concealed else "  NOT CONCEALED",
+                 "" if r["resolvable"] or not truth else "  BELOW RESOLUTION",
+                 "" if not truth or not r["resolvable"] or r["tool_resolvable"] is not False else "  BELOW THE DEM STAGE'S RESOLUTION",
+                 time.time() - start), flush=True)
     json.dump(rows, open(os.path.join(a.out, "matrix.json"), "w"), indent=1)
     mech = [r for r in rows if r["expected"] != "baseline"]
     nulls = [r for r in rows if r["expected"] == "baseline"]
@@ -195,6 +203,10 @@ def main():
     resolvable = [r for r in mech if r["resolvable"]]
     print("  of the cases whose effect the recordings resolve at all (signal chi^2 >= %g + ln n, with a perfect "
           "simulation): %d of %d" % (evidence, sum(r["right"] for r in resolvable), len(resolvable)))
+    seen = [r for r in mech if r["tool_resolvable"]]
+    print("  of the cases whose effect stands out of the tool's own uncertainty (signal chi^2 through it, with "
+          "the simulation's variance of its DEM stage, >= %g + ln n): %d of %d"
+          % (evidence, sum(r["right"] for r in seen), len(seen)))
     for name in STRENGTHS:
         sub = [r for r in mech if r["case"].startswith(name + "=")]
         print("  %-15s %d of %d" % (name, sum(r["right"] for r in sub), len(sub)))

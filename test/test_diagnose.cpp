@@ -723,8 +723,12 @@ void expect_found(const DiagnosisResult& r, const GeneratedTruth& hidden, const 
   EXPECT_NEAR(fitted(r, parameter).value - null_value, truth - null_value, tolerance * std::abs(truth - null_value));
   EXPECT_LT(r.after.significant, r.before.significant);
   EXPECT_LT(r.after.chi2, r.before.chi2);
-  // What a perfect simulation would see of it is above what naming it takes.
-  EXPECT_GT(hidden.signal_chi2, reduced().config.rank.evidence_bic + std::log(r.before.differences.size()));
+  // What a perfect simulation would see of it is above what naming it takes, and so is what the
+  // tool sees through its own uncertainty, which only adds to the recordings'.
+  const double needed = reduced().config.rank.evidence_bic + std::log(r.before.differences.size());
+  EXPECT_GT(hidden.signal_chi2, needed);
+  EXPECT_GT(hidden.tool_signal_chi2, needed);
+  EXPECT_LT(hidden.tool_signal_chi2, hidden.signal_chi2);
 }
 
 // The tolerances are what the DEM realisation leaves on the reduced machine. Over five sets of DEM
@@ -828,6 +832,7 @@ TEST(BlindDiagnosis, NullCaseNamesNoMechanism) {
   const DiagnosisResult r = blind_case("null", {}, hidden);
   EXPECT_EQ(r.best, "baseline");
   EXPECT_EQ(hidden.signal_chi2, 0.0) << "no effect, yet a signal";
+  EXPECT_EQ(hidden.tool_signal_chi2, 0.0) << "no effect, yet a signal through the tool's uncertainty";
   expect_null_values_gain_nothing(r);
   expect_fit_line_explains_a_rise(r);
   // Three 0.4 s runs leave few face contacts: where no dRa interval is compared, the roughness-only

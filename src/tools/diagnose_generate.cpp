@@ -94,7 +94,9 @@ int main(int argc, char** argv) {
       << "  headline_force_N: [" << g.headline_force_baseline << ", " << g.headline_force << "]   # baseline, concealed\n"
       << "  headline_dra_percent: [" << g.headline_dra_baseline << ", " << g.headline_dra << "]\n"
       << "  concealed: " << (g.concealed ? "true" : "false") << "   # headlines matched (else f_k or the coefficient hit its range)\n"
-      << "  signal_chi2: " << g.signal_chi2 << "   # the effect's chi^2 at best (no simulation noise, f_k and coefficient refitted; generator.hpp)\n";
+      << "  signal_chi2: " << g.signal_chi2 << "   # the effect's chi^2 at best (no simulation noise, f_k and coefficient refitted; generator.hpp)\n"
+      << "  tool_signal_chi2: " << g.tool_signal_chi2
+      << "   # the same through the tool's uncertainty, with the simulation's variance of its DEM stage (generator.hpp)\n";
     if (!g.concealed)
       std::cerr << "vf_diagnose_generate: the headline figures could not be matched within the ordinary parameters' "
                    "ranges; the effect is not concealed (truth.yaml says so)\n";
