@@ -204,8 +204,8 @@ def main():
     print("  of the cases whose effect the recordings resolve at all (signal chi^2 >= %g + ln n, with a perfect "
           "simulation): %d of %d" % (evidence, sum(r["right"] for r in resolvable), len(resolvable)))
     seen = [r for r in mech if r["tool_resolvable"]]
-    print("  of the cases whose effect stands out of the tool's own uncertainty (signal chi^2 through it, with "
-          "the simulation's variance of its DEM stage, >= %g + ln n): %d of %d"
+    print("  of the cases whose effect may stand out of the tool's own uncertainty (signal chi^2 through it, with "
+          "the simulation's variance of its DEM stage, an upper bound, >= %g + ln n): %d of %d"
           % (evidence, sum(r["right"] for r in seen), len(seen)))
     for name in STRENGTHS:
         sub = [r for r in mech if r["case"].startswith(name + "=")]

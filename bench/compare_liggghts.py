@@ -146,9 +146,12 @@ def run_liggghts(folder, cores):
     # The timed run's breakdown (the last of each line): Pair, Neigh, and the rest (Comm, Outpt,
     # Modfy where `modify_timing on` splits the fixes out, and Other, which holds the mesh walls,
     # the integration and the other fixes), in seconds.
+    # Only the timed run's block, after the last "Loop time", so that a timer of an earlier run
+    # cannot be added in.
+    timed = log[log.rfind("Loop time"):]
     part = {}
     for name in ("Pair", "Neigh", "Comm", "Outpt", "Modfy", "Other"):
-        found = re.findall(r"^%s\s+time \(%%\) = ([0-9.eE+-]+)" % name, log, re.M)
+        found = re.findall(r"^%s\s+time \(%%\) = ([0-9.eE+-]+)" % name, timed, re.M)
         if found:
             part[name] = float(found[-1])
     if "Pair" not in part or "Neigh" not in part:

@@ -8,7 +8,7 @@
 // share one split, so each core reads in the gather and the next step what it wrote itself
 // (chunks handed out dynamically passed lines between the cores and cost a fifth of the
 // two-thread rate, measured: bench/run_bench.sh, N = 17,000); the wall loop has its own split by
-// wall triangles, and its few near-wall rows near a cut are the only ones shared between cores.
+// wall triangles, so the rows' records it reads near a cut may have been written by the other core.
 #include <algorithm>
 #include <cmath>
 

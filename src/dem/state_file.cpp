@@ -71,8 +71,9 @@ std::vector<BodyState> load_states(const std::string& path, const std::string& k
     for (double& x : v)
       if (!(s >> x) || !std::isfinite(x)) throw ConfigError(path + ": line " + std::to_string(i + 5) + " is corrupt");
     // Kept as written, not normalised: an integrated body's quaternion is unit only to round-off,
-    // and the run that pours goes on from the unrounded one (normalising it here made a clump
-    // bed's reused fill another run than the one that poured it).
+    // and add_body normalises it once, for the run that pours as for every run that reuses the
+    // fill (normalising it here as well changed the last bits, and made a clump bed's reused
+    // fill another run than the one that poured it).
     const Quat q(v[3], v[4], v[5], v[6]);
     if (!(std::abs(q.norm() - 1.0) <= 1e-6))
       throw ConfigError(path + ": line " + std::to_string(i + 5) + " is corrupt (its orientation is not a unit quaternion)");

@@ -164,6 +164,7 @@ GeneratedTruth generate_recordings(const ForwardModel& model, const DiagnoseConf
   // The simulation's variance from the truth's DEM runs stands for the tool's from its own: the
   // same machine, as many replicates (a roughness profile from a few face contacts per run is
   // uncertain by far more than the recordings' scatter, and hides what that scatter would not).
+  // The truth's runs are one merged population, so this variance is the smaller: an upper bound.
   RankSettings tool_view = exact;
   tool_view.simulation_variance_factor = config.rank.simulation_variance_factor;
   g.tool_signal_chi2 = Diagnoser(baseline, expected, tool_view, seed + 11).fit_baseline().chi2;

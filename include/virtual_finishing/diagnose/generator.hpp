@@ -34,10 +34,12 @@ struct GeneratedTruth {
   // perfect simulation could not name an effect whose signal is below its evidence level plus
   // the parameter's BIC cost.
   double signal_chi2 = 0;
-  // The same seen through the tool's uncertainty: the recordings' and, as the tool counts it
-  // (locate.simulation_variance_factor times the spread of rank.uncertainty_replicates), that of
-  // a simulation with DEM runs like the truth's. What this tool, with its DEM stage, could see at
-  // best; below the evidence level plus the parameter's BIC cost it cannot name the effect.
+  // The same seen through the tool's uncertainty: the recordings' and, counted as the tool
+  // counts it (locate.simulation_variance_factor times the spread of rank.uncertainty_replicates),
+  // that of a simulation made of the truth's DEM runs. Those are merged into one population, so
+  // the spread leaves out the run-to-run part that the tool's own runs have: the figure is an
+  // upper bound of what this tool, with its DEM stage, could see. Below the evidence level plus
+  // the parameter's BIC cost it cannot name the effect.
   double tool_signal_chi2 = 0;
 };
 
