@@ -171,6 +171,7 @@ def main():
         n_obs = len(report["observables"])
         truth_text = open(os.path.join(d, "truth.yaml")).read()
         concealed = "concealed: true" in truth_text
+        needed = evidence + math.log(n_obs)  # to name one mechanism (BIC, k + 1)
         signal = float(truth_text.split("  signal_chi2:")[1].split("#")[0])
         # Through the tool's own uncertainty (truth files written before it was stated: unknown).
         tool_signal = (float(truth_text.split("tool_signal_chi2:")[1].split("#")[0])
@@ -180,10 +181,9 @@ def main():
                      "pull": [max(p[0] for p in pulls), max(p[1] for p in pulls)] if pulls else None,
                      "chi2_before": report["chi2_before"],
                      "chi2_after": report["chi2_after"], "n": n_obs, "concealed": concealed, "signal_chi2": signal,
-                     # a perfect simulation would need this much to name one mechanism (BIC, k + 1)
-                     "resolvable": signal >= evidence + math.log(n_obs),
+                     "resolvable": signal >= needed,  # with a perfect simulation
                      "tool_signal_chi2": tool_signal,
-                     "tool_resolvable": None if tool_signal is None else tool_signal >= evidence + math.log(n_obs)})
+                     "tool_resolvable": None if tool_signal is None else tool_signal >= needed})
         r = rows[-1]
         print("%-24s seed %3d  best %-26s %s  param err %s  chi2 %.1f -> %.1f (n %d)  signal %.0f (tool's view %s)%s%s%s  [%.0f s]"
               % (label, seed, best, "ok " if r["right"] else "MISS",
@@ -191,7 +191,7 @@ def main():
                  r["chi2_before"], r["chi2_after"], n_obs, signal, "-" if tool_signal is None else "%.0f" % tool_signal,
                  "" if concealed else "  NOT CONCEALED",
                  "" if r["resolvable"] or not truth else "  BELOW RESOLUTION",
-                 "" if not truth or not r["resolvable"] or r["tool_resolvable"] is not False else "  BELOW THE DEM STAGE'S RESOLUTION",
+                 "  BELOW THE DEM STAGE'S RESOLUTION" if truth and r["resolvable"] and r["tool_resolvable"] is False else "",
                  time.time() - start), flush=True)
     json.dump(rows, open(os.path.join(a.out, "matrix.json"), "w"), indent=1)
     mech = [r for r in rows if r["expected"] != "baseline"]

@@ -143,11 +143,10 @@ def run_liggghts(folder, cores):
     rows = re.findall(r"^\s*(\d+)\s+(\d+)\s+([0-9.eE+-]+)\s+([0-9.eE+-]+)\s+([0-9.eE+-]+)\s+([0-9.eE+-]+)\s+"
                       r"([0-9.eE+-]+)\s*$", log, re.M)
     step, atoms, v, vt, ke, rke, zmax = rows[-1]
-    # The timed run's breakdown (the last of each line): Pair, Neigh, and the rest (Comm, Outpt,
-    # Modfy where `modify_timing on` splits the fixes out, and Other, which holds the mesh walls,
-    # the integration and the other fixes), in seconds.
-    # Only the timed run's block, after the last "Loop time", so that a timer of an earlier run
-    # cannot be added in.
+    # The timed run's breakdown, from its block after the last "Loop time" (a timer of an earlier
+    # run is not added in): Pair, Neigh, and the rest (Comm, Outpt, Modfy where `modify_timing on`
+    # splits the fixes out, and Other, which holds the mesh walls, the integration and the other
+    # fixes), in seconds.
     timed = log[log.rfind("Loop time"):]
     part = {}
     for name in ("Pair", "Neigh", "Comm", "Outpt", "Modfy", "Other"):

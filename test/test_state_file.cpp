@@ -7,8 +7,6 @@
 #include <fstream>
 #include <numeric>
 #include <random>
-#include <sstream>
-#include <cstdio>
 
 #include "virtual_finishing/dem/config_error.hpp"
 #include "virtual_finishing/dem/space_filling_order.hpp"
@@ -87,19 +85,13 @@ TEST(StateFile, TruncatedOrCorruptFilesAreRefused) {
   std::string corrupt = text;
   corrupt.replace(corrupt.find("bodies: 5\n") + 12, 3, "x#!");
   refused_with(corrupt, "line 5 is corrupt");
-  // The first body's orientation (numbers 4 to 7 of line 5) scaled to twice a unit quaternion.
-  std::istringstream first(text.substr(text.find("bodies: 5\n") + 10));
-  std::string line5;
-  std::getline(first, line5);
-  std::istringstream numbers(line5);
-  std::vector<double> v(13);
-  for (double& x : v) numbers >> x;
-  char doubled[512];
-  std::snprintf(doubled, sizeof doubled, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g",
-                v[0], v[1], v[2], 2 * v[3], 2 * v[4], 2 * v[5], 2 * v[6], v[7], v[8], v[9], v[10], v[11], v[12]);
-  std::string not_unit = text;
-  not_unit.replace(not_unit.find(line5), line5.size(), doubled);
-  refused_with(not_unit, "line 5 is corrupt (its orientation is not a unit quaternion)");
+  // The first body's orientation twice a unit quaternion.
+  std::vector<BodyState> doubled = sample_states();
+  doubled[0].orientation.coeffs() *= 2.0;
+  save_states(f, "k", 0.0, doubled);
+  std::ifstream saved(f);
+  refused_with(std::string((std::istreambuf_iterator<char>(saved)), {}),
+               "line 5 is corrupt (its orientation is not a unit quaternion)");
   EXPECT_THROW(load_states(f + ".missing", "k"), ConfigError);
   std::filesystem::remove(f);
 }

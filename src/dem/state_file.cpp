@@ -67,16 +67,17 @@ std::vector<BodyState> load_states(const std::string& path, const std::string& k
   for (long i = 0; i < count; ++i) {
     double v[13];
     if (!std::getline(in, line)) throw ConfigError(path + ": truncated, " + std::to_string(i) + " of " + std::to_string(count) + " bodies");
+    const std::string corrupt = path + ": line " + std::to_string(i + 5) + " is corrupt";
     std::istringstream s(line);
     for (double& x : v)
-      if (!(s >> x) || !std::isfinite(x)) throw ConfigError(path + ": line " + std::to_string(i + 5) + " is corrupt");
+      if (!(s >> x) || !std::isfinite(x)) throw ConfigError(corrupt);
     // Kept as written, not normalised: an integrated body's quaternion is unit only to round-off,
     // and add_body normalises it once, for the run that pours as for every run that reuses the
     // fill (normalising it here as well changed the last bits, and made a clump bed's reused
     // fill another run than the one that poured it).
     const Quat q(v[3], v[4], v[5], v[6]);
     if (!(std::abs(q.norm() - 1.0) <= 1e-6))
-      throw ConfigError(path + ": line " + std::to_string(i + 5) + " is corrupt (its orientation is not a unit quaternion)");
+      throw ConfigError(corrupt + " (its orientation is not a unit quaternion)");
     states.push_back({Vec3(v[0], v[1], v[2]), q, Vec3(v[7], v[8], v[9]), Vec3(v[10], v[11], v[12])});
   }
   return states;
