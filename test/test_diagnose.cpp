@@ -440,7 +440,10 @@ ReducedCase& reduced() {
     const fs::path machine = r.dir / "machine.yaml";
     std::ofstream(machine) << text;
     r.config = load_diagnose_config(kRoot + "/config/diagnose.yaml",
+                                    // Two runs at once whatever the config's default: the suite's
+                                    // runs are the side-by-side half of RunsSideBySideGiveWhatTheyGiveOneAtATime.
                                     {"diagnose.baseline=" + machine.string(), "diagnose.population.runs=4",
+                                     "diagnose.population.parallel_runs=2",
                                      "diagnose.population.cache=" + r.cache.string(), "diagnose.generator.population_runs=4", "diagnose.rank.fit_replicates=4",
                                      "diagnose.replay.window_s=3", "diagnose.rank.uncertainty_replicates=8"});
     r.sensor = vf::sensor::load_sensor_config(r.config.sensor_config);

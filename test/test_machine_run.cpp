@@ -120,9 +120,14 @@ TEST(MachineRun, FillKeyChangesWithEveryInputThatShapesTheBed) {
   Settings stiffer = settings;
   stiffer.stiffness_factor *= 10;
   EXPECT_NE(base, fill_cache_key(setup, media.shape, mat, materials, stiffer, 1000));
+  // Turning centred spheres changes a sphere bed's orientations; a clump turns either way.
   Settings turned = settings;
   turned.sphere_orientation = true;
-  EXPECT_NE(base, fill_cache_key(setup, media.shape, mat, materials, turned, 1000));
+  EXPECT_EQ(base, fill_cache_key(setup, media.shape, mat, materials, turned, 1000));
+  const MediaType spheres = load_media_type(setup.media_file, "RS 11 G");
+  const int sphere_mat = materials.id(spheres.material);
+  EXPECT_NE(fill_cache_key(setup, spheres.shape, sphere_mat, materials, settings, 1000),
+            fill_cache_key(setup, spheres.shape, sphere_mat, materials, turned, 1000));
   EXPECT_NE(base, fill_cache_key(setup_with({"machine.settle_time=0.6"}), media.shape, mat, materials, settings, 1000));
   EXPECT_NE(base, fill_cache_key(setup_with({"machine.seed=2"}), media.shape, mat, materials, settings, 1000));
   EXPECT_NE(base, fill_cache_key(setup, media.shape, mat, materials, settings, 1001));

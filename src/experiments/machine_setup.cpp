@@ -108,8 +108,12 @@ std::string fill_cache_key(const MachineSetup& s, const MediaShape& shape, int m
           << ' ' << settings.mesh_merge_angle_deg << ' ';
   vec(settings.gravity);
   // Turned spheres end the pour at other orientations (the dynamics are the same); the flag is
-  // written only when set, so that the keys of fills poured without it stay as they were.
-  if (settings.sphere_orientation) physics << "turned spheres ";
+  // written only when set, so that the keys of fills poured without it stay as they were, and
+  // only for media of one centred sphere: a clump turns whatever the flag says.
+  const Vec3& moments = shape.mass.principal_moments;
+  const bool centred_sphere = shape.spheres.size() == 1 && shape.spheres.front().offset.isZero(0.0) &&
+                              moments.x() == moments.y() && moments.y() == moments.z();
+  if (settings.sphere_orientation && centred_sphere) physics << "turned spheres ";
   physics << "fluid " << settings.fluid.density << ' ' << settings.fluid.viscosity << ' ' << settings.fluid.level << ' '
           << settings.fluid.wet_friction << ' ';
   physics << "pour " << s.settle_time << ' ' << s.layer_clearance << ' ' << s.bowl_radius << ' ' << s.wall_height << ' ';
