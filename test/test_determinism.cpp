@@ -207,6 +207,49 @@ TEST(Determinism, RowSplitBalancesTheWorkInContiguousRanges) {
   EXPECT_EQ(split.range(0, 1, n), std::make_pair(0, n));
 }
 
+// The next cut follows the threads' clocks: when the first range took three times the time per
+// weight of the second, the new ranges take equal time at those rates. Clocks that do not cover
+// the rows cut (another team, other rows, a thread without time) leave the cut to the weights,
+// and a thread the system paused does not lose all its rows.
+TEST(Determinism, RowSplitFollowsTheThreadsBusyTimes) {
+  const int n = 1000;
+  auto uniform = [](int) { return 1.0; };
+  auto time_of = [](int r0, int r1) {  // rows below 500 cost 3 ms each, the others 1 ms
+    double t = 0.0;
+    for (int r = r0; r < r1; ++r) t += r < 500 ? 3e-3 : 1e-3;
+    return t;
+  };
+  RowSplit split;
+  split.balance(n, 2, uniform);
+  ASSERT_EQ(split.range(0, 2, n), std::make_pair(0, 500));
+  split.add_busy(0, time_of(0, 500));
+  split.add_busy(1, time_of(500, n));
+  split.balance(n, 2, uniform);
+  const auto [a0, a1] = split.range(0, 2, n);
+  const auto [b0, b1] = split.range(1, 2, n);
+  EXPECT_EQ(a1, b0);
+  EXPECT_NEAR(time_of(a0, a1), time_of(b0, b1), 6e-3) << "cut at row " << a1;
+  // No time since the cut: the weights alone, rows [0, 500) again.
+  split.balance(n, 2, uniform);
+  EXPECT_EQ(split.range(0, 2, n).second, 500);
+
+  // Time from a run over other rows, or from one thread only, is not used.
+  split.add_busy(0, 3.0);
+  split.add_busy(1, 1.0);
+  split.balance(n + 1, 2, uniform);
+  EXPECT_EQ(split.range(0, 2, n + 1).second, 501);
+  split.add_busy(0, 3.0);
+  split.balance(n + 1, 2, uniform);
+  EXPECT_EQ(split.range(0, 2, n + 1).second, 501);
+  // A range that took a hundred times as long (a paused thread) keeps a third of the rows.
+  split.balance(n, 2, uniform);
+  split.add_busy(0, 100.0);
+  split.add_busy(1, 1.0);
+  split.balance(n, 2, uniform);
+  EXPECT_GT(split.range(0, 2, n).second, 300);
+  EXPECT_LT(split.range(0, 2, n).second, 500);
+}
+
 // Records the contact of the watched body at every step.
 struct ContactLog : ContactObserver {
   std::vector<ContactState> steps;

@@ -4,7 +4,7 @@
 // loops over spheres visit them in the neighbour list's spatial order: consecutive spheres are
 // neighbours, so their partners' data and the wall triangles they touch are still in cache
 // (the result does not depend on the order either). Each thread takes one contiguous range of
-// rows, cut by work at every rebuild (RowSplit): the pair loop, the gather and the record copy
+// rows, cut by work at every rebuild and fed by each thread's busy time (RowSplit): the pair loop, the gather and the record copy
 // share one split, so each core reads in the gather and the next step what it wrote itself
 // (chunks handed out dynamically passed lines between the cores and cost a fifth of the
 // two-thread rate, measured: bench/run_bench.sh, N = 17,000); the wall loop has its own split by
@@ -159,6 +159,7 @@ void Simulation::sphere_sphere_forces() {
 #pragma omp parallel reduction(max : worst) if (n >= kMinParallelItems)
   {
     const auto [r0, r1] = pair_split_.range(omp_get_thread_num(), omp_get_num_threads(), n);
+    const double busy_from = omp_get_wtime();  // the thread's busy time feeds the next cut
     // This thread's reactions, one after the other from its first pair's index on (it has no
     // more touching pairs than pairs): written densely, not one scattered line per pair.
     int reaction = neighbors_.row_start(r0);
@@ -241,6 +242,7 @@ void Simulation::sphere_sphere_forces() {
       row_force_[idx] = f_i;
       row_torque_[idx] = tq_i;
     }
+    pair_split_.add_busy(omp_get_thread_num(), omp_get_wtime() - busy_from);
   }
   worst_overlap_ratio_ = std::max(worst_overlap_ratio_, worst);
 
@@ -249,6 +251,7 @@ void Simulation::sphere_sphere_forces() {
 #pragma omp parallel if (n >= kMinParallelItems)
   {
     const auto [r0, r1] = pair_split_.range(omp_get_thread_num(), omp_get_num_threads(), n);
+    const double busy_from = omp_get_wtime();
     for (int idx = r0; idx < r1; ++idx) {
       const int q0 = neighbors_.reverse_start(idx), q1 = neighbors_.reverse_start(idx + 1);
       Vec3 f = row_force_[idx], tq = row_torque_[idx];
@@ -263,6 +266,7 @@ void Simulation::sphere_sphere_forces() {
       spheres_.force[i] = f;
       spheres_.torque[i] = tq;
     }
+    pair_split_.add_busy(omp_get_thread_num(), omp_get_wtime() - busy_from);
   }
 }
 
@@ -277,6 +281,7 @@ void Simulation::sphere_wall_forces() {
 #pragma omp parallel reduction(max : worst) if (n >= kMinParallelItems)
   {
     const auto [r0, r1] = wall_split_.range(omp_get_thread_num(), omp_get_num_threads(), n);
+    const double busy_from = omp_get_wtime();  // the thread's busy time feeds the next cut
     for (int idx = r0; idx < r1; ++idx) {
       const int s = order[idx];
       const int n_old = wall_count_[s];
@@ -377,6 +382,7 @@ void Simulation::sphere_wall_forces() {
         spheres_.torque[s] += t_sum;
       }
     }
+    wall_split_.add_busy(omp_get_thread_num(), omp_get_wtime() - busy_from);
   }
   worst_overlap_ratio_ = std::max(worst_overlap_ratio_, worst);
 }
