@@ -41,6 +41,7 @@ catkin_package(
 # ---- ROS-free core: Eigen, assimp, yaml-cpp, OpenMP; never roscpp ----
 add_library(vf_dem
   src/dem/bodies.cpp
+  src/dem/body_order.cpp
   src/dem/clump_builder.cpp
   src/dem/contact_forces.cpp
   src/dem/fingerprint.cpp

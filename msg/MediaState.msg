@@ -3,4 +3,4 @@ Header header                 # stamp: simulated time; frame_id: world (the bowl
 string[] type_names           # media type names (e.g. "RS 11 G"); type[i] indexes this list
 float64[] type_sizes          # m, per type: diameter of the volume-equivalent sphere (for display)
 uint8[] type                  # per body: index into type_names
-geometry_msgs/Pose[] poses    # per body: centre of mass (m, world) and orientation (principal frame -> world; a sphere keeps the one it was added with unless dem.sphere_orientation)
+geometry_msgs/Pose[] poses    # per body, in the order the bodies were added (their ids; the engine's memory order may differ): centre of mass (m, world) and orientation (principal frame -> world; a sphere keeps the one it was added with unless dem.sphere_orientation)

@@ -32,6 +32,7 @@ struct State {
   int contacts = 0;
   int rebuilds = 0;
   int wall_contacts = 0;
+  int moved_in_memory = 0;    // bodies whose index is not their id
   StepTimes times;            // the engine's own account of the steps, part by part
   double loop_seconds = 0.0;  // s, wall clock of the steps, timed around the loop
 };
@@ -58,7 +59,8 @@ constexpr int kSpheres = kLayers * kPerRow * kPerRow;
 // Enough spheres that the engine's loops really run in parallel.
 static_assert(kSpheres >= kMinParallelItems, "the scene must be large enough for the parallel loops");
 
-State run_box(int threads, int steps, bool sphere_orientation = false) {
+// The box's bodies trade places in memory every 500 steps unless told otherwise (0: never).
+State run_box(int threads, int steps, bool sphere_orientation = false, int resort_steps = 500) {
   MaterialTable t;
   const int c = t.add({"ceramic", kDensity, 77e9, 0.19});
   const int pu = t.add({"polyurethane", 1250, 0.1e9, 0.45});
@@ -68,6 +70,7 @@ State run_box(int threads, int steps, bool sphere_orientation = false) {
   Settings s;
   s.threads = threads;
   s.sphere_orientation = sphere_orientation;
+  s.resort_steps = resort_steps;
   Simulation sim(t, s);
   std::mt19937 rng(12345u);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -96,10 +99,14 @@ State run_box(int threads, int steps, bool sphere_orientation = false) {
   team = omp_get_num_threads();
   EXPECT_EQ(team, threads) << "OpenMP gave the run " << team << " threads";
   State st;
-  st.position = sim.bodies().position;
-  st.velocity = sim.bodies().velocity;
-  st.angular_velocity = sim.bodies().angular_velocity;
-  st.orientation = sim.bodies().orientation;
+  for (int id = 0; id < sim.bodies().size(); ++id) {  // by id: the bodies were re-sorted in memory
+    const int b = sim.body_index(id);
+    st.position.push_back(sim.bodies().position[b]);
+    st.velocity.push_back(sim.bodies().velocity[b]);
+    st.angular_velocity.push_back(sim.bodies().angular_velocity[b]);
+    st.orientation.push_back(sim.bodies().orientation[b]);
+    st.moved_in_memory += b != id;
+  }
   st.contacts = sim.sphere_contact_count();
   st.rebuilds = sim.neighbors().rebuild_count();
   for (int sp = 0; sp < sim.spheres().size(); ++sp) st.wall_contacts += sim.wall_contact_count(sp);
@@ -157,6 +164,32 @@ TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalResults) {
 // Three threads cut the rows at other places than two: still the same result.
 TEST(Determinism, ThreeThreadsGiveBitIdenticalResults) {
   expect_identical(run_box(3, kSteps), reference());
+}
+
+// Re-sorting the bodies in memory renumbers them, their spheres, their pairs and their wall
+// contacts; each body keeps its id, and each contact its history: the run agrees with one that
+// never re-sorts to round-off (the sums of a sphere's forces run in another order), where a pair
+// whose members changed order and kept its spring the wrong way round, or a wall contact left
+// behind, moves bodies by micrometres within a few steps.
+TEST(Determinism, ResortedBodiesKeepTheirIdsAndTheirContactsHistory) {
+  const int steps = 1050;  // re-sorted at steps 500 and 1000, when most spheres touch
+  const State kept = run_box(2, steps, false, 0);
+  const State resorted = run_box(2, steps, false, 500);
+  EXPECT_EQ(kept.moved_in_memory, 0);
+  EXPECT_GT(resorted.moved_in_memory, kSpheres / 2);
+  EXPECT_EQ(resorted.contacts, kept.contacts);
+  EXPECT_EQ(resorted.wall_contacts, kept.wall_contacts);
+  EXPECT_GT(kept.contacts, 50);
+  EXPECT_GT(kept.wall_contacts, 50);
+  double worst_position = 0.0, worst_velocity = 0.0;
+  for (int id = 0; id < kSpheres; ++id) {
+    worst_position = std::max(worst_position, (resorted.position[id] - kept.position[id]).norm());
+    worst_velocity = std::max(worst_velocity, (resorted.velocity[id] - kept.velocity[id]).norm());
+  }
+  EXPECT_LT(worst_position, 1e-12);  // m
+  EXPECT_LT(worst_velocity, 1e-9);   // m/s
+  std::printf("re-sorted against kept: %d bodies moved in memory, largest differences %.3g m, %.3g m/s\n",
+              resorted.moved_in_memory, worst_position, worst_velocity);
 }
 
 // A centred sphere's orientation acts on nothing: turning it (dem.sphere_orientation) changes
@@ -274,6 +307,7 @@ Settings weightless(double skin) {
   s.threads = 2;
   s.gravity = Vec3::Zero();
   s.skin = skin;
+  s.resort_steps = 500;
   return s;
 }
 
@@ -323,19 +357,21 @@ TEST(Determinism, TangentialHistorySurvivesNeighbourListRebuilds) {
   EXPECT_NEAR(sim.bodies().position[ib].y(), speed * n_steps * 5e-5, 0.05 * speed * n_steps * 5e-5);
 }
 
-// 1000 spheres thrown together in free space (no walls): a dense, churning cluster. With a
+// 1100 spheres thrown together in free space (no walls): a dense, churning cluster. With a
 // skin of 2 % of a diameter the list is rebuilt every few steps and the spheres change rows as
 // the grid order changes; with a skin of 100 % hardly ever. Each sphere's forces are summed in
-// partner order and the reactions in first-member order whatever the list holds, so the two
-// runs agree to the bit, unless a rebuild loses or misplaces a contact's history.
-// 1000 spheres at the corners of a 10 x 10 x 10 lattice, all moving inwards and spinning.
+// partner order and the reactions in first-member order whatever the list holds, and the
+// bodies are re-sorted in memory at the same steps by the same grid, so the two runs agree to
+// the bit, unless a rebuild loses or misplaces a contact's history.
+// 1100 spheres at the corners of a 10 x 10 x 11 lattice, all moving inwards and spinning.
 void add_cluster(Simulation& sim, int material) {
+  static_assert(1100 >= kMinParallelItems, "the cluster must be large enough to be re-sorted");
   std::mt19937 rng(777u);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (int k = 0; k < 10; ++k)
+  for (int k = 0; k < 11; ++k)
     for (int j = 0; j < 10; ++j)
       for (int i = 0; i < 10; ++i) {
-        const Vec3 p = 0.0115 * (Vec3(i, j, k) - Vec3::Constant(4.5)) + 0.0003 * Vec3(u(rng), u(rng), u(rng));
+        const Vec3 p = 0.0115 * (Vec3(i, j, k) - Vec3(4.5, 4.5, 5.0)) + 0.0003 * Vec3(u(rng), u(rng), u(rng));
         BodySpec b = solid_sphere(kRadius, kDensity, material, p);
         b.velocity = -10.0 * p + 0.02 * Vec3(u(rng), u(rng), u(rng));  // m/s: inwards, 0.5 m/s at the edge
         b.angular_velocity = 50.0 * Vec3(u(rng), u(rng), u(rng));
@@ -343,7 +379,8 @@ void add_cluster(Simulation& sim, int material) {
       }
 }
 
-std::vector<Vec3> run_cluster(double skin, int* rebuilds) {
+// The positions by index; `memory_order` gets each id's index.
+std::vector<Vec3> run_cluster(double skin, int* rebuilds, std::vector<int>* memory_order) {
   int c = 0;
   const MaterialTable t = ceramic(&c);
   const Settings s = weightless(skin);
@@ -357,14 +394,22 @@ std::vector<Vec3> run_cluster(double skin, int* rebuilds) {
     most_contacts = std::max(most_contacts, sim.sphere_contact_count());
   }
   *rebuilds = sim.neighbors().rebuild_count() - rebuilds0;
-  EXPECT_GT(most_contacts, 1000);  // dense: more than one contact per sphere at its densest
+  EXPECT_GT(most_contacts, 1100);  // dense: more than one contact per sphere at its densest
+  int moved = 0;
+  for (int id = 0; id < sim.bodies().size(); ++id) {
+    memory_order->push_back(sim.body_index(id));
+    moved += sim.body_index(id) != id;
+  }
+  EXPECT_GT(moved, 100);  // re-sorted in memory
   return sim.bodies().position;
 }
 
 TEST(Determinism, TheSkinDoesNotChangeTheResult) {
   int rebuilds_small = 0, rebuilds_large = 0;
-  const std::vector<Vec3> small = run_cluster(0.02, &rebuilds_small);
-  const std::vector<Vec3> large = run_cluster(1.0, &rebuilds_large);
+  std::vector<int> order_small, order_large;
+  const std::vector<Vec3> small = run_cluster(0.02, &rebuilds_small, &order_small);
+  const std::vector<Vec3> large = run_cluster(1.0, &rebuilds_large, &order_large);
+  EXPECT_EQ(order_small, order_large);
   EXPECT_GT(rebuilds_small, 10 * std::max(1, rebuilds_large));
   EXPECT_TRUE(same_bits(small, large));
 }
@@ -390,13 +435,17 @@ class PairAudit : public ContactObserver {
     previous_ = now;
   }
   void on_contact_ended(const ContactRecord& r) override { ++ended_[key(r.last.sphere_a, r.last.sphere_b)]; }
+  // By the bodies' ids (each body is one sphere): the unwatched ones are re-sorted in memory.
   // How often each pair's contact ended so far: (told, seen here).
   using Ends = std::map<std::pair<int, int>, int>;
   std::pair<Ends, Ends> ends() const { return {ended_, expected_ended_}; }
   std::size_t most_active = 0;
 
  private:
-  static std::pair<int, int> key(int a, int b) { return {std::min(a, b), std::max(a, b)}; }
+  std::pair<int, int> key(int sphere_a, int sphere_b) const {
+    const int a = sim_.body_id(sim_.spheres().body[sphere_a]), b = sim_.body_id(sim_.spheres().body[sphere_b]);
+    return {std::min(a, b), std::max(a, b)};
+  }
   std::set<std::pair<int, int>> touching_pairs() {
     std::set<std::pair<int, int>> out;
     const SphereStore& sp = sim_.spheres();

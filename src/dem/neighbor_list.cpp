@@ -188,6 +188,45 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
   for (std::size_t q = 0; q < reverse_pair_.size(); ++q) touching_by_slot_[q] = touching_[reverse_pair_[q]];
 }
 
+void NeighborList::renumber(const std::vector<int>& new_of_old) {
+  const int n = static_cast<int>(new_of_old.size());
+  if (static_cast<int>(row_of_.size()) != n) return;  // never built for these spheres: no history
+  struct Kept {
+    int first, second, pair;
+    bool turned;  // the members changed order
+  };
+  std::vector<Kept> kept;
+  for (int i = 0; i < n; ++i)
+    for (int k = row_start_[row_of_[i]]; k < row_start_[row_of_[i] + 1]; ++k) {
+      if (!touching_[k]) continue;
+      const int a = new_of_old[i], b = new_of_old[partner_[k]];
+      kept.push_back({std::min(a, b), std::max(a, b), k, a > b});
+    }
+  std::sort(kept.begin(), kept.end(),
+            [](const Kept& x, const Kept& y) { return x.first != y.first ? x.first < y.first : x.second < y.second; });
+  // Row r is sphere r's and holds only its touching pairs, sorted by partner: what build() reads.
+  for (int i = 0; i < n; ++i) row_of_[i] = i;
+  row_start_.assign(n + 1, 0);
+  for (const Kept& k : kept) ++row_start_[k.first + 1];
+  for (int r = 0; r < n; ++r) row_start_[r + 1] += row_start_[r];
+  partner_.resize(kept.size());
+  history_next_.resize(kept.size());
+  observation_next_.resize(kept.size());
+  for (std::size_t m = 0; m < kept.size(); ++m) {
+    partner_[m] = kept[m].second;
+    history_next_[m] = history_[kept[m].pair];
+    // The spring is the first member's displacement against the second's.
+    if (kept[m].turned) history_next_[m].spring = -history_next_[m].spring;
+    observation_next_[m] = observation_[kept[m].pair];
+  }
+  history_.swap(history_next_);
+  observation_.swap(observation_next_);
+  touching_.assign(kept.size(), 1);
+  std::vector<Vec3> at(n);
+  for (int i = 0; i < n; ++i) at[new_of_old[i]] = built_at_[i];
+  built_at_.swap(at);
+}
+
 bool NeighborList::needs_rebuild(const SphereStore& spheres) const {
   const int n = spheres.size();
   if (static_cast<int>(built_at_.size()) != n) return true;

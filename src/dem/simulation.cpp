@@ -60,6 +60,9 @@ int Simulation::add_body(const BodySpec& spec) {
   bodies_.sphere_count.push_back(static_cast<int>(spec.spheres.size()));
   body_length_.push_back(spec.stiffness_length > 0.0 ? spec.stiffness_length : 2.0 * spec.spheres.front().radius);
   body_watched_.push_back(0);
+  pinned_.push_back(0);
+  index_of_id_.push_back(b);
+  id_of_index_.push_back(b);
   // A centred single sphere with isotropic inertia: its orientation acts on nothing.
   spin_only_.push_back(spec.spheres.size() == 1 && spec.spheres.front().offset.isZero(0.0) &&
                        spec.inertia.x() == spec.inertia.y() && spec.inertia.y() == spec.inertia.z());
@@ -97,10 +100,12 @@ void Simulation::join_running(int b) {
   update_sphere_positions();
 }
 
-int Simulation::add_body_surface(int body, TriangleMesh mesh, int material) {
-  if (body < 0 || body >= bodies_.size()) throw ConfigError("surface " + mesh.name + ": no body " + std::to_string(body));
+int Simulation::add_body_surface(int id, TriangleMesh mesh, int material) {
+  if (id < 0 || id >= bodies_.size()) throw ConfigError("surface " + mesh.name + ": no body " + std::to_string(id));
+  const int body = body_index(id);
   const int w = add_wall(std::move(mesh), material, MeshMotion{}, body);
   spin_only_[body] = 0;   // its surface turns with it
+  pinned_[body] = 1;
   return w;
 }
 
@@ -286,8 +291,10 @@ void Simulation::step() {
     motion_current_ = false;
     moved = neighbors_.needs_rebuild(spheres_);
   }
+  const bool resort = resort_due();
+  if (resort) resort_bodies();
   step_clock_.lap(step_times_.other);
-  if (moved)
+  if (moved || resort)
     rebuild_neighbors();
   else if (wall_set_changed_ || wall_proximity_.outdated(walls_, time_, bodies_))
     update_wall_proximity();

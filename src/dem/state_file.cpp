@@ -17,8 +17,10 @@ constexpr const char* kMagic = "virtual_finishing body states v1";
 std::vector<BodyState> body_states(const Simulation& sim, int first, int count) {
   const BodyStore& b = sim.bodies();
   std::vector<BodyState> out;
-  for (int i = first; i < first + count; ++i)
+  for (int id = first; id < first + count; ++id) {
+    const int i = sim.body_index(id);
     out.push_back({b.position[i], b.orientation[i], b.velocity[i], b.angular_velocity[i]});
+  }
   return out;
 }
 

@@ -114,6 +114,9 @@ std::string fill_cache_key(const MachineSetup& s, const MediaShape& shape, int m
   const bool centred_sphere = shape.spheres.size() == 1 && shape.spheres.front().offset.isZero(0.0) &&
                               moments.x() == moments.y() && moments.y() == moments.z();
   if (settings.sphere_orientation && centred_sphere) physics << "turned spheres ";
+  // Re-sorting the bodies in memory changes the pour by round-off: a fill poured without it (an
+  // earlier engine) is poured again.
+  if (settings.resort_steps > 0) physics << "resort " << settings.resort_steps << ' ';
   physics << "fluid " << settings.fluid.density << ' ' << settings.fluid.viscosity << ' ' << settings.fluid.level << ' '
           << settings.fluid.wet_friction << ' ';
   physics << "pour " << s.settle_time << ' ' << s.layer_clearance << ' ' << s.bowl_radius << ' ' << s.wall_height << ' ';

@@ -89,9 +89,11 @@ virtual_finishing::MediaState media_state(const Simulation& sim, const RunLayout
     const experiments::MediaGroup& group = layout.media[g];
     m.type_names.push_back(group.name);
     m.type_sizes.push_back(group.display_diameter);
-    // While pouring, not all bodies of a group are in yet.
+    // While pouring, not all bodies of a group are in yet. By id: a body keeps its place in the
+    // message while the engine re-sorts it in memory.
     const int end = std::min(group.first_body + group.count, b.size());
-    for (int i = group.first_body; i < end; ++i) {
+    for (int id = group.first_body; id < end; ++id) {
+      const int i = sim.body_index(id);
       m.type.push_back(static_cast<std::uint8_t>(g));
       geometry_msgs::Pose p;
       p.position = to_point(b.position[i]);

@@ -35,6 +35,11 @@ class NeighborList {
   // Rebuilds the pairs (i < j, different bodies, not both fixed, both or neither walls-only)
   // closer than r_i + r_j + skin.
   void build(const SphereStore& spheres, const BodyStore& bodies, double skin);
+  // The spheres were numbered anew (sphere i is now new_of_old[i]): the touching pairs keep their
+  // history under the new numbers, as if the last build had been made with them (a pair whose
+  // members change order has its tangential spring turned round). Call build() next: until then
+  // only the history is valid.
+  void renumber(const std::vector<int>& new_of_old);
   // True when some sphere moved more than half the skin since the last build.
   bool needs_rebuild(const SphereStore& spheres) const;
   // The same test for one sphere s now at p (the list must have been built for this many spheres).

@@ -37,14 +37,25 @@ class Simulation {
  public:
   Simulation(MaterialTable materials, Settings settings);
 
+  // Returns the body's id, its index in bodies() when added. A body of one sphere that is not
+  // watched, constrained, fixed or carrying a surface may later trade places in memory with
+  // others of its kind (settings.resort_steps; only in scenes of kMinParallelItems bodies or
+  // more): body_index(id) says where it is. Every other body stays at its id.
   int add_body(const BodySpec& spec);
+  int body_index(int id) const { return index_of_id_[id]; }
+  int body_id(int index) const { return id_of_index_[index]; }
   int add_wall(TriangleMesh mesh, int material, MeshMotion motion = {});
   // Makes `mesh` (in the body's principal frame, about its centre of mass) the surface that
   // other bodies' spheres touch; the reaction moves the body. Returns the wall id.
   int add_body_surface(int body, TriangleMesh mesh, int material);
-  void add_constraint(const DistanceConstraint& c) { constraints_.push_back(c); }
+  void add_constraint(DistanceConstraint c) {
+    c.body = body_index(c.body);
+    pinned_[c.body] = 1;
+    constraints_.push_back(c);
+  }
   void add_observer(ContactObserver* observer) { observers_.push_back(observer); }
-  void watch_body(int b) {
+  void watch_body(int id) {
+    const int b = body_index(id);
     if (!body_watched_[b]) watched_bodies_.push_back(b);
     body_watched_[b] = 1;
     watching_ = true;
@@ -111,6 +122,10 @@ class Simulation {
   void update_sphere_positions();
   void place_spheres(int body);   // world positions of one body's spheres
   void rebuild_neighbors();
+  // Re-sorting the bodies in memory (body_order.cpp).
+  bool resort_due() const;
+  bool movable_in_memory(int b) const;
+  void resort_bodies();
   void update_wall_proximity();
   void compute_forces();
   void sphere_sphere_forces();
@@ -148,6 +163,9 @@ class Simulation {
   NeighborList neighbors_;
   std::vector<ContactObserver*> observers_;
   std::vector<unsigned char> body_watched_;
+  // Bodies that stay at their id: constrained or carrying a surface (watched and fixed ones stay too).
+  std::vector<unsigned char> pinned_;
+  std::vector<int> index_of_id_, id_of_index_;
   std::vector<int> watched_bodies_;
   std::vector<double> body_length_;   // m, L of a body's surface in k = f_k E L
   // Bodies whose orientation does not act on the dynamics (a centred sphere without a surface):

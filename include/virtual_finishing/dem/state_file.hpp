@@ -16,7 +16,7 @@ struct BodyState {
   Vec3 angular_velocity;  // rad/s, world
 };
 
-// The states of bodies [first, first + count) of a simulation.
+// The states of the bodies with ids [first, first + count) of a simulation, in id order.
 std::vector<BodyState> body_states(const Simulation& sim, int first, int count);
 
 // Text file: a header line with `key` (what the states belong to: media, count, machine) and

@@ -1,0 +1,127 @@
+// The bodies' order in memory. A bed that flows loses the order it was added in: in the machine
+// (10 kg of RS 11 G at 140 min^-1), bodies next to each other in memory were 2 diameters apart
+// when the disc started and 20 after 3 s, and the benchmark case with its spheres in random
+// order took 1.27 times as long per step as in the order of the bed. So every `resort_steps`
+// steps the interchangeable bodies (one sphere; not watched, constrained, fixed or carrying a
+// surface) trade places with others of their kind, in the order of the cells of a grid over
+// their positions. Their ids stay (body_index); every other body keeps its place.
+//
+// The new order depends on the positions alone, and the step at which it is made on the step
+// count, so results do not depend on the skin or the thread count; they differ from a run
+// without re-sorting by round-off (each sphere's forces are summed in index order).
+#include <algorithm>
+#include <map>
+#include <numeric>
+#include <tuple>
+
+#include "virtual_finishing/dem/parallel.hpp"
+#include "virtual_finishing/dem/simulation.hpp"
+
+namespace vf::dem {
+
+namespace {
+
+// Cells of one width over the points' bounding box, numbered x fastest, then y, then z: the
+// neighbour grid's numbering, whose cell order the force loops visit the rows in. Its cells are
+// this wide at the default skin, so there a re-sorted bed's memory order is the rows' order
+// (a bed re-sorted so from random order ran 1.25 times as fast, benchmark case, N = 17,000, 2 threads,
+// where a Z-order curve of cells saved only 1.07 times: the loops write each row's record
+// while they visit the bodies in memory order). The width does not follow the configured skin, so
+// that the order, and with it the results, do not either.
+struct RasterGrid {
+  RasterGrid(const std::vector<Vec3>& points, double width) : inv_width(1.0 / width) {
+    lo = Vec3::Constant(1e300);
+    Vec3 hi = Vec3::Constant(-1e300);
+    for (const Vec3& p : points) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    nx = static_cast<long>((hi.x() - lo.x()) * inv_width) + 1;
+    ny = static_cast<long>((hi.y() - lo.y()) * inv_width) + 1;
+  }
+  long cell(const Vec3& p) const {
+    const Vec3 c = (p - lo) * inv_width;
+    return (static_cast<long>(c.z()) * ny + static_cast<long>(c.y())) * nx + static_cast<long>(c.x());
+  }
+  Vec3 lo;
+  double inv_width;
+  long nx = 1, ny = 1;
+};
+
+// v[i] = old v[old_of[i]].
+template <class T>
+void permute(std::vector<T>& v, const std::vector<int>& old_of) {
+  std::vector<T> old(v);
+  for (std::size_t i = 0; i < old_of.size(); ++i) v[i] = old[old_of[i]];
+}
+
+}  // namespace
+
+bool Simulation::resort_due() const {
+  // Small scenes fit in cache, and keeping their bodies in place keeps them simple to follow.
+  return settings_.resort_steps > 0 && (steps_ + 1) % settings_.resort_steps == 0 &&
+         bodies_.size() >= kMinParallelItems;
+}
+
+bool Simulation::movable_in_memory(int b) const {
+  return bodies_.sphere_count[b] == 1 && !pinned_[b] && !body_watched_[b] && !bodies_.is_fixed(b);
+}
+
+void Simulation::resort_bodies() {
+  const int nb = bodies_.size();
+  // Bodies of one kind (material, mass, radius) are alike to everything that groups bodies.
+  std::map<std::tuple<int, double, double>, std::vector<int>> kinds;
+  for (int b = 0; b < nb; ++b)
+    if (movable_in_memory(b))
+      kinds[{bodies_.material[b], bodies_.mass[b], spheres_.radius[bodies_.first_sphere[b]]}].push_back(b);
+  const RasterGrid grid(spheres_.position, (1.0 + Settings{}.skin) * max_radius_);
+  std::vector<int> old_body(nb);
+  std::iota(old_body.begin(), old_body.end(), 0);
+  bool changed = false;
+  for (const auto& [kind, places] : kinds) {
+    std::vector<long> cell(places.size());
+    for (std::size_t k = 0; k < places.size(); ++k) cell[k] = grid.cell(bodies_.position[places[k]]);
+    std::vector<int> order(places.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return cell[x] < cell[y]; });
+    for (std::size_t k = 0; k < places.size(); ++k) {
+      old_body[places[k]] = places[order[k]];
+      changed |= order[k] != static_cast<int>(k);
+    }
+  }
+  if (!changed) return;
+  // A movable body has one sphere, so its sphere moves to the sphere slot of its new place.
+  std::vector<int> old_sphere(spheres_.size());
+  std::iota(old_sphere.begin(), old_sphere.end(), 0);
+  for (int b = 0; b < nb; ++b) old_sphere[bodies_.first_sphere[b]] = bodies_.first_sphere[old_body[b]];
+
+  for (auto* v : {&bodies_.position, &bodies_.velocity, &bodies_.angular_velocity, &bodies_.force, &bodies_.torque,
+                  &bodies_.inertia, &bodies_.inv_inertia})
+    permute(*v, old_body);
+  permute(bodies_.orientation, old_body);
+  permute(bodies_.mass, old_body);
+  permute(bodies_.inv_mass, old_body);
+  permute(bodies_.material, old_body);
+  permute(body_length_, old_body);
+  permute(spin_only_, old_body);
+  permute(id_of_index_, old_body);
+  for (int b = 0; b < nb; ++b) index_of_id_[id_of_index_[b]] = b;
+
+  for (auto* v : {&spheres_.offset, &spheres_.position, &spheres_.force, &spheres_.torque}) permute(*v, old_sphere);
+  permute(spheres_.radius, old_sphere);
+  permute(spheres_.material, old_sphere);
+  permute(spheres_.stiffness_length, old_sphere);
+  permute(spheres_.walls_only, old_sphere);
+  permute(wall_count_, old_sphere);
+  const std::vector<WallContact> old_slots(wall_slots_);
+  for (std::size_t s = 0; s < old_sphere.size(); ++s)
+    for (int k = 0; k < wall_count_[s]; ++k)
+      wall_slots_[s * kMaxWallContacts + k] = old_slots[static_cast<std::size_t>(old_sphere[s]) * kMaxWallContacts + k];
+
+  std::vector<int> new_sphere(old_sphere.size());
+  for (std::size_t s = 0; s < old_sphere.size(); ++s) new_sphere[old_sphere[s]] = static_cast<int>(s);
+  neighbors_.renumber(new_sphere);
+  motion_current_ = false;  // the records name spheres by their old numbers
+}
+
+}  // namespace vf::dem
