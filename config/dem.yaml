@@ -15,7 +15,8 @@ sphere_orientation: false    # true/false, default false: turn centred spheres a
 resort_steps: 2000           # -, whole number >= 0, default 2000: steps between re-sorts of the media in memory (0: never).
                              #   A flowing bed loses the order it was added in (neighbours in memory 2 media diameters
                              #   apart at the disc's start, 20 after 3 s), which costs up to 1.27 times the time per step;
-                             #   results differ from a run without re-sorting by round-off only, and not with skin or threads
+                             #   results differ from a run without re-sorting by round-off (growing as in any DEM run), not
+                             #   with the skin or the thread count
 fluid:                       # the process fluid as a still pool (issue 5's viscous drag; SPEC 1: the study's DEM leaves it out)
   density: 0.0               # kg/m^3, [0, 5000], default 0: no fluid; 1000 for the study's 1 % water solution.
                              #   Bodies below `level` are buoyed (rho V_submerged g) and slowed by the drag of

@@ -339,7 +339,16 @@ TEST(Determinism, TangentialHistorySurvivesNeighbourListRebuilds) {
   sim.initialize();
   const int rebuilds0 = sim.neighbors().rebuild_count();
   const int n_steps = 3000;
-  for (int i = 0; i < n_steps; ++i) sim.step();
+  for (int i = 0; i < n_steps; ++i) {
+    // A body joining the run renumbers nothing: the contact keeps its spring (a join used to
+    // drop every contact's history).
+    if (i == n_steps / 2) {
+      BodySpec far = b;  // as heavy as B, so the timestep stays
+      far.position = Vec3(0.5, 0.5, 0.5);
+      sim.add_body(far);
+    }
+    sim.step();
+  }
   EXPECT_EQ(log.missing, 0);
   ASSERT_EQ(static_cast<int>(log.steps.size()), n_steps);
   EXPECT_GE(sim.neighbors().rebuild_count() - rebuilds0, 20);

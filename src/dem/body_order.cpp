@@ -8,7 +8,8 @@
 //
 // The new order depends on the positions alone, and the step at which it is made on the step
 // count, so results do not depend on the skin or the thread count; they differ from a run
-// without re-sorting by round-off (each sphere's forces are summed in index order).
+// without re-sorting by round-off from the first re-sort on (each sphere's forces are summed in
+// index order), which then grows as round-off does in any DEM run.
 #include <algorithm>
 #include <map>
 #include <numeric>

@@ -117,7 +117,8 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
 
   // Rows in spatial order: row r is sphere cell_items_[r]'s.
   const std::vector<int>& order = cell_items_;
-  const bool had_rows = static_cast<int>(row_of_.size()) == n;
+  // The last build's spheres keep their numbers when bodies join the run (theirs come after).
+  const int old_n = static_cast<int>(row_of_.size()) <= n ? static_cast<int>(row_of_.size()) : 0;
   old_row_of_.swap(row_of_);
   row_of_.resize(n);
   std::vector<int>& new_start = row_start_next_;
@@ -143,8 +144,8 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
 #pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
   for (int r = 0; r < n; ++r) {
     const int i = order[r];
-    int k_old = had_rows ? row_start_[old_row_of_[i]] : 0;
-    const int k_old_end = had_rows ? row_start_[old_row_of_[i] + 1] : 0;
+    int k_old = i < old_n ? row_start_[old_row_of_[i]] : 0;
+    const int k_old_end = i < old_n ? row_start_[old_row_of_[i] + 1] : 0;
     for (int m = 0; m < static_cast<int>(rows[r].size()); ++m) {
       const int k = new_start[r] + m;
       const int j = rows[r][m];

@@ -240,6 +240,7 @@ void Simulation::initialize() {
 
 void Simulation::rebuild_neighbors() {
   neighbors_.build(spheres_, bodies_, settings_.skin * 2.0 * max_radius_);
+  motion_current_ = false;  // the records are by row, and the rows are numbered anew
   // The slots are numbered anew: none has a reaction until the pair loop finds its pair touching.
   const int n_pairs = neighbors_.pairs(), zero_reaction = n_pairs;
   pair_reaction_.resize(n_pairs + 1);
@@ -337,7 +338,7 @@ void Simulation::check_stability(int bad) {
   std::ostringstream s;
   s << "unstable run at t = " << time_ << " s (step " << steps_ << "): ";
   if (bad < nb) {
-    s << "body " << bad << " at (" << bodies_.position[bad].transpose() << ") m has speed "
+    s << "body " << body_id(bad) << " at (" << bodies_.position[bad].transpose() << ") m has speed "
       << bodies_.velocity[bad].norm() << " m/s (limit dem.max_speed = " << settings_.max_speed << " m/s)";
   } else {
     s << "an overlap reached " << 100.0 * worst_overlap_ratio_ << " % of the body size L (limit "
@@ -354,7 +355,7 @@ void Simulation::check_stability(int bad) {
       if (ratio > deepest) {
         deepest = ratio;
         body = spheres_.body[a];
-        other = "body " + std::to_string(spheres_.body[b]);
+        other = "body " + std::to_string(body_id(spheres_.body[b]));
       }
     }
     for (int sp = 0; sp < spheres_.size(); ++sp)
@@ -368,7 +369,7 @@ void Simulation::check_stability(int bad) {
         }
       }
     if (body >= 0)
-      s << " between body " << body << " at (" << bodies_.position[body].transpose() << ") m and " << other;
+      s << " between body " << body_id(body) << " at (" << bodies_.position[body].transpose() << ") m and " << other;
   }
   s << ". Likely cause: the timestep " << dt_ << " s is too large for the stiffness (critical " << limit_.timestep
     << " s, set by " << limit_.pair << "), the stiffness factor f_k = " << settings_.stiffness_factor

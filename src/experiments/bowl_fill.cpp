@@ -137,10 +137,10 @@ ExperimentResult run_bowl_fill(const ExperimentInput& in) {
     const std::string state = in.output_dir + "/final_state.csv";
     std::ofstream out(state);
     out << "body,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s\n";
-    for (int i = 0; i < sim.bodies().size(); ++i) {
-      const Vec3& x = sim.bodies().position[i];
-      const Vec3& v = sim.bodies().velocity[i];
-      out << i << ',' << x.x() << ',' << x.y() << ',' << x.z() << ',' << v.x() << ',' << v.y() << ',' << v.z() << '\n';
+    for (int id = 0; id < sim.bodies().size(); ++id) {
+      const Vec3& x = sim.bodies().position[sim.body_index(id)];
+      const Vec3& v = sim.bodies().velocity[sim.body_index(id)];
+      out << id << ',' << x.x() << ',' << x.y() << ',' << x.z() << ',' << v.x() << ',' << v.y() << ',' << v.z() << '\n';
     }
     r.files.push_back(state);
   }

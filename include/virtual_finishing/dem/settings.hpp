@@ -22,8 +22,9 @@ struct Settings {
   // the orientation they were added with, as spheres do in LIGGGHTS; the dynamics are the same
   // to the bit either way.
   bool sphere_orientation = false;
-  // Steps between re-sorts of the interchangeable bodies in memory along a space-filling curve
-  // (Simulation::body_index; 0: never): a flowing bed loses the order it was added in.
+  // Steps between re-sorts of the interchangeable bodies in memory into the neighbour grid's
+  // cell order (body_order.cpp, Simulation::body_index; 0: never): a flowing bed loses the
+  // order it was added in.
   int resort_steps = 2000;
   ProcessFluid fluid;                 // none by default (density 0)
 };
