@@ -9,7 +9,9 @@ namespace vf::dem {
 
 // The state of one contact in the current step: between spheres of two bodies (mesh = -1),
 // or between a sphere and a triangle of a wall (mesh >= 0; body_b = -1 for a machine wall, or
-// the body whose surface the wall is).
+// the body whose surface the wall is). Bodies and spheres are named by this step's indices:
+// media may be re-sorted in memory between steps (Simulation::body_id gives a body's id, and a
+// pair's members may change order), watched bodies and body surfaces keep theirs.
 struct ContactState {
   int body_a = -1, sphere_a = -1;
   int body_b = -1, sphere_b = -1;
