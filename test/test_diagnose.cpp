@@ -821,10 +821,11 @@ TEST(Generator, TheSignalDoesNotCountTheConcealment) {
             << ")\n";
   ASSERT_GT(std::abs(std::log(concealed.params.stiffness_scale)), std::log(1.2)) << "no retuning to count";
   EXPECT_EQ(open.params.stiffness_scale, 1.0);
-  // Not the same truth (one has f_k half as high again), so not the same signal: within a factor
-  // of 1.5 (measured 36 and 28). Counting the retuning, the concealed one showed thousands.
-  EXPECT_LT(concealed.signal_chi2, 1.5 * open.signal_chi2);
-  EXPECT_GT(concealed.signal_chi2, open.signal_chi2 / 1.5);
+  // Not the same truth (one has f_k a third higher again), so not the same signal: within a factor
+  // of 2 (measured 36 and 28; 44 and 26 on the DEM realisation after the workpieces' drop stopped
+  // resetting the bed's contact springs). Counting the retuning, the concealed one showed thousands.
+  EXPECT_LT(concealed.signal_chi2, 2.0 * open.signal_chi2);
+  EXPECT_GT(concealed.signal_chi2, open.signal_chi2 / 2.0);
   // And small: what the wear leaves (measured 36), not what the retuning of f_k would add (the
   // bench's wear of 1 %/h, with f_k retuned by 10 %, read 234 when the retuning counted).
   EXPECT_LT(concealed.signal_chi2, 100.0);
