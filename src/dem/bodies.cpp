@@ -13,4 +13,9 @@ BodySpec solid_sphere(double radius, double density, int material, const Vec3& p
   return b;
 }
 
+bool orientation_acts_on_nothing(const std::vector<SphereSpec>& spheres, const Vec3& principal_moments) {
+  const Vec3& m = principal_moments;
+  return spheres.size() == 1 && spheres.front().offset.isZero(0.0) && m.x() == m.y() && m.y() == m.z();
+}
+
 }  // namespace vf::dem

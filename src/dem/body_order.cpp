@@ -15,39 +15,13 @@
 #include <numeric>
 #include <tuple>
 
+#include "virtual_finishing/dem/cell_grid.hpp"
 #include "virtual_finishing/dem/parallel.hpp"
 #include "virtual_finishing/dem/simulation.hpp"
 
 namespace vf::dem {
 
 namespace {
-
-// Cells of one width over the points' bounding box, numbered x fastest, then y, then z: the
-// neighbour grid's numbering, whose cell order the force loops visit the rows in. Its cells are
-// this wide at the default skin, so there a re-sorted bed's memory order is the rows' order
-// (a bed re-sorted so from random order ran 1.25 times as fast, benchmark case, N = 17,000, 2 threads,
-// where a Z-order curve of cells saved only 1.07 times: the loops write each row's record
-// while they visit the bodies in memory order). The width does not follow the configured skin, so
-// that the order, and with it the results, do not either.
-struct RasterGrid {
-  RasterGrid(const std::vector<Vec3>& points, double width) : inv_width(1.0 / width) {
-    lo = Vec3::Constant(1e300);
-    Vec3 hi = Vec3::Constant(-1e300);
-    for (const Vec3& p : points) {
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
-    }
-    nx = static_cast<long>((hi.x() - lo.x()) * inv_width) + 1;
-    ny = static_cast<long>((hi.y() - lo.y()) * inv_width) + 1;
-  }
-  long cell(const Vec3& p) const {
-    const Vec3 c = (p - lo) * inv_width;
-    return (static_cast<long>(c.z()) * ny + static_cast<long>(c.y())) * nx + static_cast<long>(c.x());
-  }
-  Vec3 lo;
-  double inv_width;
-  long nx = 1, ny = 1;
-};
 
 // v[i] = old v[old_of[i]].
 template <class T>
@@ -75,13 +49,19 @@ void Simulation::resort_bodies() {
   for (int b = 0; b < nb; ++b)
     if (movable_in_memory(b))
       kinds[{bodies_.material[b], bodies_.mass[b], spheres_.radius[bodies_.first_sphere[b]]}].push_back(b);
-  const RasterGrid grid(spheres_.position, (1.0 + Settings{}.skin) * max_radius_);
+  // The neighbour grid's numbering, with its cells as wide as at the default skin: there a
+  // re-sorted bed's memory order is the rows' order (from random order the benchmark case, N =
+  // 17,000, 2 threads, ran 1.25 times as fast; a Z-order curve of the cells gained only 1.07
+  // times: the first half step writes each row's record while it visits the bodies in memory
+  // order). The width does not follow the configured skin, so neither do the order and the results.
+  const auto [lo, hi] = bounding_box(spheres_.position);
+  const CellGrid grid(lo, hi, (1.0 + Settings{}.skin) * max_radius_);
   std::vector<int> old_body(nb);
   std::iota(old_body.begin(), old_body.end(), 0);
   bool changed = false;
   for (const auto& [kind, places] : kinds) {
     std::vector<long> cell(places.size());
-    for (std::size_t k = 0; k < places.size(); ++k) cell[k] = grid.cell(bodies_.position[places[k]]);
+    for (std::size_t k = 0; k < places.size(); ++k) cell[k] = grid.index(grid.coords(bodies_.position[places[k]]));
     std::vector<int> order(places.size());
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return cell[x] < cell[y]; });

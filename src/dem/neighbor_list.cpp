@@ -1,3 +1,4 @@
+#include "virtual_finishing/dem/cell_grid.hpp"
 #include "virtual_finishing/dem/parallel.hpp"
 #include "virtual_finishing/dem/neighbor_list.hpp"
 
@@ -19,37 +20,25 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
   // searched hold 1.7 times fewer candidates than the 27 cells of cutoff width (a clump bed has
   // hundreds of sub-spheres in those).
   double r_max = 0.0;
-  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
-  for (int i = 0; i < n; ++i) {
-    r_max = std::max(r_max, spheres.radius[i]);
-    lo = lo.cwiseMin(spheres.position[i]);
-    hi = hi.cwiseMax(spheres.position[i]);
-  }
+  for (int i = 0; i < n; ++i) r_max = std::max(r_max, spheres.radius[i]);
+  const std::pair<Vec3, Vec3> box = bounding_box(spheres.position);
+  const Vec3 &lo = box.first, &hi = box.second;  // (lambdas below capture them)
   const double cutoff = 2.0 * r_max + skin;
-  if (n == 0) lo = hi = Vec3::Zero();
   // A few far-flung spheres must not blow up the grid: at most ~8 cells per sphere. Where half
   // cells would be more, cutoff-wide ones (27 searched) beat coarser half cells (125 searched).
   auto too_many_cells = [&](double width) { return ((hi - lo) / width + Vec3::Ones()).prod() > 8.0 * n + 64.0; };
   double h = 0.5 * cutoff;
   if (too_many_cells(h)) h = cutoff;
   while (too_many_cells(h)) h *= 1.5;
-  const double inv_h = 1.0 / h;
   int reach = 1;  // cells to search on each side of a sphere's own
   while (reach * h < cutoff) ++reach;
-  const int nx = static_cast<int>((hi.x() - lo.x()) * inv_h) + 1;
-  const int ny = static_cast<int>((hi.y() - lo.y()) * inv_h) + 1;
-  const int nz = static_cast<int>((hi.z() - lo.z()) * inv_h) + 1;
-  auto cell_coords = [&](const Vec3& p) {
-    return Eigen::Vector3i(std::min(nx - 1, static_cast<int>((p.x() - lo.x()) * inv_h)),
-                           std::min(ny - 1, static_cast<int>((p.y() - lo.y()) * inv_h)),
-                           std::min(nz - 1, static_cast<int>((p.z() - lo.z()) * inv_h)));
-  };
-  const long n_cells = static_cast<long>(nx) * ny * nz;
+  const CellGrid grid(lo, hi, h);
+  const int nx = grid.nx, ny = grid.ny, nz = grid.nz;
+  const long n_cells = grid.cells();
   cell_of_.resize(n);
   cell_start_.assign(n_cells + 1, 0);
   for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3i c = cell_coords(spheres.position[i]);
-    cell_of_[i] = static_cast<int>((static_cast<long>(c.z()) * ny + c.y()) * nx + c.x());
+    cell_of_[i] = static_cast<int>(grid.index(grid.coords(spheres.position[i])));
     ++cell_start_[cell_of_[i] + 1];
   }
   for (long c = 0; c < n_cells; ++c) cell_start_[c + 1] += cell_start_[c];
@@ -81,7 +70,7 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
     for (int r = 0; r < n; ++r) {
       const CellSphere& a = cell_spheres_[r];
       const int i = a.index;
-      const Eigen::Vector3i c = cell_coords(a.position);
+      const Eigen::Vector3i c = grid.coords(a.position);
       std::vector<int>& row = rows[r];
       // The cells along x of each (y, z) are consecutive in cell order: one run of candidates.
       const int x0 = std::max(0, c.x() - reach), x1 = std::min(nx - 1, c.x() + reach);
@@ -90,7 +79,7 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
       int candidates = 0;
       for (int z = z0; z <= z1; ++z)
         for (int y = y0; y <= y1; ++y) {
-          const long line = (static_cast<long>(z) * ny + y) * nx;
+          const long line = grid.line(y, z);
           candidates += cell_start_[line + x1 + 1] - cell_start_[line + x0];
         }
       if (static_cast<int>(kept_candidates.size()) < candidates) kept_candidates.resize(candidates);
@@ -99,7 +88,7 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
       int kept = 0;
       for (int z = z0; z <= z1; ++z)
         for (int y = y0; y <= y1; ++y) {
-          const long line = (static_cast<long>(z) * ny + y) * nx;
+          const long line = grid.line(y, z);
           for (int k = cell_start_[line + x0]; k < cell_start_[line + x1 + 1]; ++k) {
             const CellSphere& b = cell_spheres_[k];
             const double cut = a.radius + b.radius + skin;

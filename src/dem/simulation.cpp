@@ -63,9 +63,7 @@ int Simulation::add_body(const BodySpec& spec) {
   pinned_.push_back(0);
   index_of_id_.push_back(b);
   id_of_index_.push_back(b);
-  // A centred single sphere with isotropic inertia: its orientation acts on nothing.
-  spin_only_.push_back(spec.spheres.size() == 1 && spec.spheres.front().offset.isZero(0.0) &&
-                       spec.inertia.x() == spec.inertia.y() && spec.inertia.y() == spec.inertia.z());
+  spin_only_.push_back(orientation_acts_on_nothing(spec.spheres, spec.inertia));
   for (const SphereSpec& s : spec.spheres) {
     if (!(s.radius > 0.0)) throw ConfigError(what + ": sphere radius must be > 0");
     spheres_.body.push_back(b);

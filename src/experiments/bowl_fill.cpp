@@ -138,8 +138,9 @@ ExperimentResult run_bowl_fill(const ExperimentInput& in) {
     std::ofstream out(state);
     out << "body,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s\n";
     for (int id = 0; id < sim.bodies().size(); ++id) {
-      const Vec3& x = sim.bodies().position[sim.body_index(id)];
-      const Vec3& v = sim.bodies().velocity[sim.body_index(id)];
+      const int b = sim.body_index(id);
+      const Vec3& x = sim.bodies().position[b];
+      const Vec3& v = sim.bodies().velocity[b];
       out << id << ',' << x.x() << ',' << x.y() << ',' << x.z() << ',' << v.x() << ',' << v.y() << ',' << v.z() << '\n';
     }
     r.files.push_back(state);

@@ -110,10 +110,8 @@ std::string fill_cache_key(const MachineSetup& s, const MediaShape& shape, int m
   // Turned spheres end the pour at other orientations (the dynamics are the same); the flag is
   // written only when set, so that the keys of fills poured without it stay as they were, and
   // only for media of one centred sphere: a clump turns whatever the flag says.
-  const Vec3& moments = shape.mass.principal_moments;
-  const bool centred_sphere = shape.spheres.size() == 1 && shape.spheres.front().offset.isZero(0.0) &&
-                              moments.x() == moments.y() && moments.y() == moments.z();
-  if (settings.sphere_orientation && centred_sphere) physics << "turned spheres ";
+  if (settings.sphere_orientation && orientation_acts_on_nothing(shape.spheres, shape.mass.principal_moments))
+    physics << "turned spheres ";
   // Re-sorting the bodies in memory changes the pour by round-off: a fill poured without it (an
   // earlier engine) is poured again.
   if (settings.resort_steps > 0) physics << "resort " << settings.resort_steps << ' ';

@@ -36,6 +36,10 @@ struct BodySpec {
 // Solid sphere body of one material: mass and inertia from the density.
 BodySpec solid_sphere(double radius, double density, int material, const Vec3& position);
 
+// A body of these spheres and principal moments whose orientation acts on nothing: one centred
+// sphere with isotropic inertia.
+bool orientation_acts_on_nothing(const std::vector<SphereSpec>& spheres, const Vec3& principal_moments);
+
 struct BodyStore {
   std::vector<Vec3> position;          // m, centre of mass, world
   std::vector<Vec3> velocity;          // m/s
