@@ -33,6 +33,7 @@ struct State {
   int rebuilds = 0;
   int wall_contacts = 0;
   int moved_in_memory = 0;    // bodies whose index is not their id
+  int moved_clumps = 0;       // of them, bodies of more than one sphere
   StepTimes times;            // the engine's own account of the steps, part by part
   double loop_seconds = 0.0;  // s, wall clock of the steps, timed around the loop
 };
@@ -59,8 +60,30 @@ constexpr int kSpheres = kLayers * kPerRow * kPerRow;
 // Enough spheres that the engine's loops really run in parallel.
 static_assert(kSpheres >= kMinParallelItems, "the scene must be large enough for the parallel loops");
 
-// The box's bodies trade places in memory every 500 steps unless told otherwise (0: never).
-State run_box(int threads, int steps, bool sphere_orientation = false, int resort_steps = 500) {
+struct BoxOptions {
+  bool sphere_orientation = false;
+  int resort_steps = 500;  // the bodies trade places in memory every 500 steps (0: never)
+  // Every other body a dumbbell of two spheres of 3.5 mm, 3 mm apart, turned at random: clumps
+  // and spheres interleaved in memory, two kinds of sphere count 2 and 1.
+  bool dumbbells = false;
+};
+
+// A dumbbell (BoxOptions::dumbbells) of ceramic at `position`, its axis along `orientation`'s x.
+BodySpec dumbbell(int material, const Vec3& position, const Quat& orientation) {
+  const double r = 0.0035, d = 0.0015;  // m: radius, centre's distance from the middle
+  const double m_sphere = kDensity * 4.0 / 3.0 * M_PI * r * r * r;
+  BodySpec b;
+  b.spheres = {{Vec3(-d, 0, 0), r}, {Vec3(d, 0, 0), r}};
+  b.material = material;
+  b.mass = 2.0 * m_sphere;
+  const double own = 0.4 * m_sphere * r * r;
+  b.inertia = Vec3(2.0 * own, 2.0 * (own + m_sphere * d * d), 2.0 * (own + m_sphere * d * d));
+  b.position = position;
+  b.orientation = orientation;
+  return b;
+}
+
+State run_box(int threads, int steps, const BoxOptions& box = {}) {
   MaterialTable t;
   const int c = t.add({"ceramic", kDensity, 77e9, 0.19});
   const int pu = t.add({"polyurethane", 1250, 0.1e9, 0.45});
@@ -69,8 +92,8 @@ State run_box(int threads, int steps, bool sphere_orientation = false, int resor
   t.set_pair(pu, pu, {0.9, 0.7, 0.0, 0.0});
   Settings s;
   s.threads = threads;
-  s.sphere_orientation = sphere_orientation;
-  s.resort_steps = resort_steps;
+  s.sphere_orientation = box.sphere_orientation;
+  s.resort_steps = box.resort_steps;
   Simulation sim(t, s);
   std::mt19937 rng(12345u);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -80,7 +103,10 @@ State run_box(int threads, int steps, bool sphere_orientation = false, int resor
       for (int i = 0; i < kPerRow; ++i) {
         const double x = -half + pitch * (i + 0.7) + 0.0002 * u(rng);
         const double y = -half + pitch * (j + 0.7) + 0.0002 * u(rng);
-        BodySpec b = solid_sphere(kRadius, kDensity, c, Vec3(x, y, 0.0056 + pitch * k));
+        const Vec3 at(x, y, 0.0056 + pitch * k);
+        BodySpec b = solid_sphere(kRadius, kDensity, c, at);
+        if (box.dumbbells && (i + j + k) % 2 == 1)
+          b = dumbbell(c, at, Quat(u(rng), u(rng), u(rng), u(rng)).normalized());
         const double vx = 0.5 * u(rng), vy = 0.5 * u(rng), vz = -0.5 + 0.5 * u(rng);
         b.velocity = Vec3(vx, vy, vz);
         sim.add_body(b);
@@ -106,6 +132,7 @@ State run_box(int threads, int steps, bool sphere_orientation = false, int resor
     st.angular_velocity.push_back(sim.bodies().angular_velocity[b]);
     st.orientation.push_back(sim.bodies().orientation[b]);
     st.moved_in_memory += b != id;
+    st.moved_clumps += b != id && sim.bodies().sphere_count[b] > 1;
   }
   st.contacts = sim.sphere_contact_count();
   st.rebuilds = sim.neighbors().rebuild_count();
@@ -173,8 +200,10 @@ TEST(Determinism, ThreeThreadsGiveBitIdenticalResults) {
 // behind, moves bodies by micrometres within a few steps.
 TEST(Determinism, ResortedBodiesKeepTheirIdsAndTheirContactsHistory) {
   const int steps = 1050;  // re-sorted at steps 500 and 1000, when most spheres touch
-  const State kept = run_box(2, steps, false, 0);
-  const State resorted = run_box(2, steps, false, 500);
+  BoxOptions never;
+  never.resort_steps = 0;
+  const State kept = run_box(2, steps, never);
+  const State resorted = run_box(2, steps);
   EXPECT_EQ(kept.moved_in_memory, 0);
   EXPECT_GT(resorted.moved_in_memory, kSpheres / 2);
   EXPECT_EQ(resorted.contacts, kept.contacts);
@@ -192,12 +221,48 @@ TEST(Determinism, ResortedBodiesKeepTheirIdsAndTheirContactsHistory) {
               resorted.moved_in_memory, worst_position, worst_velocity);
 }
 
+// Clumps trade places too, their spheres as a block: a box of spheres and dumbbells interleaved
+// (sphere blocks of two sizes) agrees with the same box never re-sorted to round-off, in where
+// the bodies are and how they are turned; with one thread too, to the bit.
+TEST(Determinism, ResortedClumpsKeepTheirIdsTheirSpheresAndTheirContactsHistory) {
+  const int steps = 1050;  // re-sorted at steps 500 and 1000 (later, round-off has grown chaotically)
+  BoxOptions never, resort;
+  never.dumbbells = resort.dumbbells = true;
+  never.resort_steps = 0;
+  const State kept = run_box(2, steps, never);
+  const State resorted = run_box(2, steps, resort);
+  EXPECT_GT(resorted.moved_clumps, kSpheres / 4);
+  EXPECT_GT(resorted.moved_in_memory - resorted.moved_clumps, kSpheres / 4);
+  EXPECT_EQ(resorted.contacts, kept.contacts);
+  EXPECT_EQ(resorted.wall_contacts, kept.wall_contacts);
+  EXPECT_GT(kept.contacts, 15);
+  EXPECT_GT(kept.wall_contacts, 50);
+  double worst_position = 0.0, worst_velocity = 0.0, worst_turn = 0.0, worst_spin = 0.0;
+  for (int id = 0; id < kSpheres; ++id) {
+    worst_position = std::max(worst_position, (resorted.position[id] - kept.position[id]).norm());
+    worst_velocity = std::max(worst_velocity, (resorted.velocity[id] - kept.velocity[id]).norm());
+    worst_turn = std::max(worst_turn, resorted.orientation[id].angularDistance(kept.orientation[id]));
+    worst_spin = std::max(worst_spin, (resorted.angular_velocity[id] - kept.angular_velocity[id]).norm());
+  }
+  EXPECT_LT(worst_position, 1e-12);  // m
+  EXPECT_LT(worst_velocity, 1e-9);   // m/s
+  EXPECT_LT(worst_turn, 1e-9);       // rad
+  EXPECT_LT(worst_spin, 1e-6);       // rad/s
+  std::printf("clumps re-sorted against kept: %d bodies (%d clumps) moved in memory, %d contacts, %d wall "
+              "contacts, largest differences %.3g m, %.3g m/s, %.3g rad, %.3g rad/s\n", resorted.moved_in_memory,
+              resorted.moved_clumps, kept.contacts, kept.wall_contacts, worst_position, worst_velocity, worst_turn,
+              worst_spin);
+  expect_identical(run_box(1, steps, resort), resorted);
+}
+
 // A centred sphere's orientation acts on nothing: turning it (dem.sphere_orientation) changes
 // no position, velocity or contact to the bit; left off, every sphere keeps the orientation it
 // was added with, while turned ones have really turned.
 TEST(Determinism, TurningTheSpheresChangesNothingButTheirOrientation) {
   const State& still = reference();
-  const State turned = run_box(2, kSteps, true);
+  BoxOptions turning;
+  turning.sphere_orientation = true;
+  const State turned = run_box(2, kSteps, turning);
   EXPECT_TRUE(same_bits(still.position, turned.position));
   EXPECT_TRUE(same_bits(still.velocity, turned.velocity));
   EXPECT_TRUE(same_bits(still.angular_velocity, turned.angular_velocity));
