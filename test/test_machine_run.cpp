@@ -128,6 +128,10 @@ TEST(MachineRun, FillKeyChangesWithEveryInputThatShapesTheBed) {
   const int sphere_mat = materials.id(spheres.material);
   EXPECT_NE(fill_cache_key(setup, spheres.shape, sphere_mat, materials, settings, 1000),
             fill_cache_key(setup, spheres.shape, sphere_mat, materials, turned, 1000));
+  // Re-sorting the bodies in memory changes the pour by round-off.
+  Settings unsorted = settings;
+  unsorted.resort_steps = 0;
+  EXPECT_NE(base, fill_cache_key(setup, media.shape, mat, materials, unsorted, 1000));
   EXPECT_NE(base, fill_cache_key(setup_with({"machine.settle_time=0.6"}), media.shape, mat, materials, settings, 1000));
   EXPECT_NE(base, fill_cache_key(setup_with({"machine.seed=2"}), media.shape, mat, materials, settings, 1000));
   EXPECT_NE(base, fill_cache_key(setup, media.shape, mat, materials, settings, 1001));

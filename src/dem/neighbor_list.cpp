@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <omp.h>
 
@@ -180,13 +181,16 @@ void NeighborList::build(const SphereStore& spheres, const BodyStore& bodies, do
 
 void NeighborList::renumber(const std::vector<int>& new_of_old) {
   const int n = static_cast<int>(new_of_old.size());
-  if (static_cast<int>(row_of_.size()) != n) return;  // never built for these spheres: no history
+  // Bodies that joined the run since the last build (a layer of a pour, a workpiece dropped in)
+  // come after its spheres; the re-sort may move them, and the old spheres' pairs must follow.
+  const int old_n = static_cast<int>(row_of_.size());
+  if (old_n == 0 || old_n > n) return;  // never built, or for spheres since removed: no history
   struct Kept {
     int first, second, pair;
     bool turned;  // the members changed order
   };
   std::vector<Kept> kept;
-  for (int i = 0; i < n; ++i)
+  for (int i = 0; i < old_n; ++i)
     for (int k = row_start_[row_of_[i]]; k < row_start_[row_of_[i] + 1]; ++k) {
       if (!touching_[k]) continue;
       const int a = new_of_old[i], b = new_of_old[partner_[k]];
@@ -195,6 +199,7 @@ void NeighborList::renumber(const std::vector<int>& new_of_old) {
   std::sort(kept.begin(), kept.end(),
             [](const Kept& x, const Kept& y) { return x.first != y.first ? x.first < y.first : x.second < y.second; });
   // Row r is sphere r's and holds only its touching pairs, sorted by partner: what build() reads.
+  row_of_.resize(n);
   for (int i = 0; i < n; ++i) row_of_[i] = i;
   row_start_.assign(n + 1, 0);
   for (const Kept& k : kept) ++row_start_[k.first + 1];
@@ -212,8 +217,9 @@ void NeighborList::renumber(const std::vector<int>& new_of_old) {
   history_.swap(history_next_);
   observation_.swap(observation_next_);
   touching_.assign(kept.size(), 1);
-  std::vector<Vec3> at(n);
-  for (int i = 0; i < n; ++i) at[new_of_old[i]] = built_at_[i];
+  // A joined sphere was never placed in a build: it has moved too far until the next one.
+  std::vector<Vec3> at(n, Vec3::Constant(std::numeric_limits<double>::infinity()));
+  for (int i = 0; i < old_n; ++i) at[new_of_old[i]] = built_at_[i];
   built_at_.swap(at);
 }
 

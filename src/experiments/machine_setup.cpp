@@ -113,8 +113,11 @@ std::string fill_cache_key(const MachineSetup& s, const MediaShape& shape, int m
   if (settings.sphere_orientation && orientation_acts_on_nothing(shape.spheres, shape.mass.principal_moments))
     physics << "turned spheres ";
   // Re-sorting the bodies in memory changes the pour by round-off: a fill poured without it (an
-  // earlier engine) is poured again.
-  if (settings.resort_steps > 0) physics << "resort " << settings.resort_steps << ' ';
+  // earlier engine, or one that re-sorted spheres only) is poured again.
+  if (settings.resort_steps > 0) {
+    physics << "resort " << settings.resort_steps << ' ';
+    if (shape.spheres.size() > 1) physics << "clumps too ";
+  }
   physics << "fluid " << settings.fluid.density << ' ' << settings.fluid.viscosity << ' ' << settings.fluid.level << ' '
           << settings.fluid.wet_friction << ' ';
   physics << "pour " << s.settle_time << ' ' << s.layer_clearance << ' ' << s.bowl_radius << ' ' << s.wall_height << ' ';

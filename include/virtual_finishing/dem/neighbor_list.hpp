@@ -37,8 +37,9 @@ class NeighborList {
   void build(const SphereStore& spheres, const BodyStore& bodies, double skin);
   // The spheres were numbered anew (sphere i is now new_of_old[i]): the touching pairs keep their
   // history under the new numbers, as if the last build had been made with them (a pair whose
-  // members change order has its tangential spring turned round). Call build() next: until then
-  // only the history is valid.
+  // members change order has its tangential spring turned round). Spheres that joined since the
+  // last build (numbers from its count on) have no pairs yet. Call build() next: until then only
+  // the history is valid.
   void renumber(const std::vector<int>& new_of_old);
   // True when some sphere moved more than half the skin since the last build.
   bool needs_rebuild(const SphereStore& spheres) const;
