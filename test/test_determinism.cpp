@@ -33,7 +33,6 @@ struct State {
   int rebuilds = 0;
   int wall_contacts = 0;
   int moved_in_memory = 0;    // bodies whose index is not their id
-  int moved_clumps = 0;       // of them, bodies of more than one sphere
   StepTimes times;            // the engine's own account of the steps, part by part
   double loop_seconds = 0.0;  // s, wall clock of the steps, timed around the loop
 };
@@ -53,9 +52,8 @@ TriangleMesh side_wall(const std::string& name, const Vec3& centre, const Vec3& 
   return make_mesh(name, p, {{0, 1, 2}, {0, 2, 3}});
 }
 
-// 1100 spheres (10 x 10 x 11, random offsets and velocities; or bodies, see BoxOptions) rain into
-// a 110 mm box with a polyurethane floor and walls (SPEC 4 parameters); `steps` steps with
-// `threads` OpenMP threads.
+// 1100 spheres (10 x 10 x 11, random offsets and velocities) rain into a 110 mm box with a
+// polyurethane floor and walls (SPEC 4 parameters); `steps` steps with `threads` OpenMP threads.
 constexpr int kLayers = 11, kPerRow = 10;
 constexpr int kSpheres = kLayers * kPerRow * kPerRow;
 // Enough spheres that the engine's loops really run in parallel.
@@ -64,48 +62,8 @@ static_assert(kSpheres >= kMinParallelItems, "the scene must be large enough for
 struct BoxOptions {
   bool sphere_orientation = false;
   int resort_steps = 500;  // the bodies trade places in memory every 500 steps (0: never)
-  bool dumbbells = false;  // every other sphere a smaller body, mostly clumps (box_body)
   int join_at_step = -1;  // before this step a sphere is dropped in from above the box (-1: none)
 };
-
-// A rigid body of whole spheres on its x axis (centre x and radius r of each, m) weighing `mass`,
-// shared by the spheres' volumes; the centre of mass and the principal moments follow. A test
-// body: the overlap counts twice, as mass and inertia need only agree with each other.
-BodySpec spheres_on_an_axis(const std::vector<std::pair<double, double>>& x_r, double mass, int material) {
-  double volume = 0.0, moment = 0.0;
-  for (const auto& [x, r] : x_r) {
-    volume += r * r * r;
-    moment += r * r * r * x;
-  }
-  const double centre = moment / volume;
-  BodySpec b;
-  b.material = material;
-  b.mass = mass;
-  for (const auto& [x, r] : x_r) {
-    const double m = mass * r * r * r / volume;
-    b.spheres.push_back({Vec3(x - centre, 0, 0), r});
-    b.inertia += Vec3(0.4 * m * r * r, 0.4 * m * r * r, 0.4 * m * r * r) +
-                 m * (x - centre) * (x - centre) * Vec3(0, 1, 1);
-  }
-  return b;
-}
-
-// Body `place` of a box with BoxOptions::dumbbells: a sphere of 5 mm in every other place and
-// between them in turn a dumbbell (two spheres of 3.5 mm, 3 mm apart), a lopsided one (3.5 and
-// 3 mm, 3.5 mm apart) and a sphere of 3.5 mm. The last three weigh the same, so the two dumbbells
-// are one kind to the re-sort although they differ in every per-sphere and per-body array, and
-// the small sphere differs from them in its sphere count alone.
-BodySpec box_body(int place, int material, const Vec3& position, const Quat& orientation) {
-  const double r = 0.0035;
-  const double mass = 2.0 * kDensity * 4.0 / 3.0 * M_PI * r * r * r;  // kg, the dumbbell's whole spheres
-  BodySpec b = solid_sphere(kRadius, kDensity, material, position);
-  if (place % 6 == 1) b = spheres_on_an_axis({{-0.0015, r}, {0.0015, r}}, mass, material);
-  if (place % 6 == 3) b = spheres_on_an_axis({{-0.00175, r}, {0.00175, 0.003}}, mass, material);
-  if (place % 6 == 5) b = spheres_on_an_axis({{0.0, r}}, mass, material);
-  b.position = position;
-  b.orientation = orientation;
-  return b;
-}
 
 State run_box(int threads, int steps, const BoxOptions& box = {}) {
   MaterialTable t;
@@ -127,12 +85,7 @@ State run_box(int threads, int steps, const BoxOptions& box = {}) {
       for (int i = 0; i < kPerRow; ++i) {
         const double x = -half + pitch * (i + 0.7) + 0.0002 * u(rng);
         const double y = -half + pitch * (j + 0.7) + 0.0002 * u(rng);
-        const Vec3 at(x, y, 0.0056 + pitch * k);
-        BodySpec b = solid_sphere(kRadius, kDensity, c, at);
-        if (box.dumbbells) {
-          const double w = u(rng), qx = u(rng), qy = u(rng), qz = u(rng);
-          b = box_body(i + kPerRow * (j + kPerRow * k), c, at, Quat(w, qx, qy, qz).normalized());
-        }
+        BodySpec b = solid_sphere(kRadius, kDensity, c, Vec3(x, y, 0.0056 + pitch * k));
         const double vx = 0.5 * u(rng), vy = 0.5 * u(rng), vz = -0.5 + 0.5 * u(rng);
         b.velocity = Vec3(vx, vy, vz);
         sim.add_body(b);
@@ -161,7 +114,6 @@ State run_box(int threads, int steps, const BoxOptions& box = {}) {
     st.angular_velocity.push_back(sim.bodies().angular_velocity[b]);
     st.orientation.push_back(sim.bodies().orientation[b]);
     st.moved_in_memory += b != id;
-    st.moved_clumps += b != id && sim.bodies().sphere_count[b] > 1;
   }
   st.contacts = sim.sphere_contact_count();
   st.rebuilds = sim.neighbors().rebuild_count();
@@ -250,41 +202,6 @@ TEST(Determinism, ResortedBodiesKeepTheirIdsAndTheirContactsHistory) {
               resorted.moved_in_memory, worst_position, worst_velocity);
 }
 
-// Clumps trade places too, their spheres as a block: a box of spheres and clumps interleaved
-// (sphere blocks of two sizes, a kind of two shapes; box_body) agrees with the same box never
-// re-sorted to round-off, in where the bodies are and how they are turned; with one thread too,
-// to the bit.
-TEST(Determinism, ResortedClumpsKeepTheirIdsTheirSpheresAndTheirContactsHistory) {
-  const int steps = 1050;  // re-sorted at steps 500 and 1000 (later, round-off has grown chaotically)
-  BoxOptions never, resort;
-  never.dumbbells = resort.dumbbells = true;
-  never.resort_steps = 0;
-  const State kept = run_box(2, steps, never);
-  const State resorted = run_box(2, steps, resort);
-  EXPECT_GT(resorted.moved_clumps, kSpheres / 4);
-  EXPECT_GT(resorted.moved_in_memory - resorted.moved_clumps, kSpheres / 4);
-  EXPECT_EQ(resorted.contacts, kept.contacts);
-  EXPECT_EQ(resorted.wall_contacts, kept.wall_contacts);
-  EXPECT_GT(kept.contacts, 15);
-  EXPECT_GT(kept.wall_contacts, 50);
-  double worst_position = 0.0, worst_velocity = 0.0, worst_turn = 0.0, worst_spin = 0.0;
-  for (int id = 0; id < kSpheres; ++id) {
-    worst_position = std::max(worst_position, (resorted.position[id] - kept.position[id]).norm());
-    worst_velocity = std::max(worst_velocity, (resorted.velocity[id] - kept.velocity[id]).norm());
-    worst_turn = std::max(worst_turn, resorted.orientation[id].angularDistance(kept.orientation[id]));
-    worst_spin = std::max(worst_spin, (resorted.angular_velocity[id] - kept.angular_velocity[id]).norm());
-  }
-  EXPECT_LT(worst_position, 1e-12);  // m
-  EXPECT_LT(worst_velocity, 1e-9);   // m/s
-  EXPECT_LT(worst_turn, 1e-9);       // rad
-  EXPECT_LT(worst_spin, 1e-6);       // rad/s
-  std::printf("clumps re-sorted against kept: %d bodies (%d clumps) moved in memory, %d contacts, %d wall "
-              "contacts, largest differences %.3g m, %.3g m/s, %.3g rad, %.3g rad/s\n", resorted.moved_in_memory,
-              resorted.moved_clumps, kept.contacts, kept.wall_contacts, worst_position, worst_velocity, worst_turn,
-              worst_spin);
-  expect_identical(run_box(1, steps, resort), resorted);
-}
-
 // A body that joins the run (a layer of a pour, a workpiece dropped in) waits for the next step's
 // neighbour list; when that step re-sorts, the pairs of the spheres already there still keep
 // their history under their new numbers. It used to be handed to the pairs that took over the
@@ -298,7 +215,7 @@ TEST(Determinism, ABodyJoiningJustBeforeAResortLeavesEveryContactItsHistory) {
   const State resorted = run_box(2, steps, resort);
   ASSERT_EQ(static_cast<int>(resorted.position.size()), kSpheres + 1);
   EXPECT_GT(resorted.moved_in_memory, kSpheres / 2);
-  EXPECT_GT(kept.contacts, 15);
+  EXPECT_GT(kept.contacts, 50);
   EXPECT_EQ(resorted.contacts, kept.contacts);
   EXPECT_EQ(resorted.wall_contacts, kept.wall_contacts);
   double worst_position = 0.0, worst_velocity = 0.0;

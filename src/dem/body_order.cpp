@@ -2,10 +2,11 @@
 // (10 kg of RS 11 G at 140 min^-1), bodies next to each other in memory were 2 diameters apart
 // when the disc started and 20 after 3 s, and the benchmark case with its spheres in random
 // order took 1.27 times as long per step as in the order of the bed. So every `resort_steps`
-// steps the interchangeable bodies (media: not watched, constrained, fixed or carrying a
+// steps the interchangeable bodies (one sphere; not watched, constrained, fixed or carrying a
 // surface) trade places with others of their kind, in the order of the cells of a grid over
-// their positions. A kind has one sphere count, so a body's spheres move as a block into the
-// sphere slots of its new place. Ids stay (body_index); every other body keeps its place.
+// their positions. Their ids stay (body_index); every other body keeps its place. Clumps keep
+// theirs too: re-sorted the same way, in blocks of their spheres, a 3 kg bed of RS 07/15 ZS
+// (20,620 sub-spheres, 140 min^-1) ran no faster over 6 s (1.00 times, the last 3 s 1.004).
 //
 // The new order depends on the positions alone, and the step at which it is made on the step
 // count, so results do not depend on the skin or the thread count; they differ from a run
@@ -40,18 +41,16 @@ bool Simulation::resort_due() const {
 }
 
 bool Simulation::movable_in_memory(int b) const {
-  return !pinned_[b] && !body_watched_[b] && !bodies_.is_fixed(b);
+  return bodies_.sphere_count[b] == 1 && !pinned_[b] && !body_watched_[b] && !bodies_.is_fixed(b);
 }
 
 void Simulation::resort_bodies() {
   const int nb = bodies_.size();
-  // Bodies of one kind (material, mass, sphere count, first sphere's radius) are alike to
-  // everything that groups bodies, and their sphere blocks are of one size.
-  std::map<std::tuple<int, double, int, double>, std::vector<int>> kinds;
+  // Bodies of one kind (material, mass, radius) are alike to everything that groups bodies.
+  std::map<std::tuple<int, double, double>, std::vector<int>> kinds;
   for (int b = 0; b < nb; ++b)
     if (movable_in_memory(b))
-      kinds[{bodies_.material[b], bodies_.mass[b], bodies_.sphere_count[b], spheres_.radius[bodies_.first_sphere[b]]}]
-          .push_back(b);
+      kinds[{bodies_.material[b], bodies_.mass[b], spheres_.radius[bodies_.first_sphere[b]]}].push_back(b);
   // The neighbour grid's numbering, with its cells as wide as at the default skin: there a
   // re-sorted bed's memory order is the rows' order (from random order the benchmark case, N =
   // 17,000, 2 threads, ran 1.25 times as fast; a Z-order curve of the cells gained only 1.07
@@ -74,12 +73,10 @@ void Simulation::resort_bodies() {
     }
   }
   if (!changed) return;
-  // A body's spheres move, in their order, to the sphere slots of its new place.
+  // A movable body has one sphere, so its sphere moves to the sphere slot of its new place.
   std::vector<int> old_sphere(spheres_.size());
   std::iota(old_sphere.begin(), old_sphere.end(), 0);
-  for (int b = 0; b < nb; ++b)
-    for (int k = 0; k < bodies_.sphere_count[b]; ++k)
-      old_sphere[bodies_.first_sphere[b] + k] = bodies_.first_sphere[old_body[b]] + k;
+  for (int b = 0; b < nb; ++b) old_sphere[bodies_.first_sphere[b]] = bodies_.first_sphere[old_body[b]];
 
   for (auto* v : {&bodies_.position, &bodies_.velocity, &bodies_.angular_velocity, &bodies_.force, &bodies_.torque,
                   &bodies_.inertia, &bodies_.inv_inertia})

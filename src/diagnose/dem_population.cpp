@@ -141,7 +141,8 @@ std::string mesh_text(const PopulationRequest& r) {
 
 std::string population_cache_name(const PopulationRequest& r) {
   std::stringstream text;
-  // The number changes when the engine's results do (7: clump media re-sorted in memory).
+  // The number changes when the engine's results do (7: a re-sort on the step after the
+  // workpieces joined the run misplaced the bed's pair history).
   text << "population 7|" << baseline_text(r.baseline_experiment) << mesh_text(r) << '|' << r.media << '|'
        << dem::number_text(r.disc_speed_rpm) << '|' << dem::number_text(run_stiffness_factor(r)) << '|' << r.seed;
   for (const std::string& o : r.overrides) text << '|' << o;

@@ -113,10 +113,11 @@ std::string fill_cache_key(const MachineSetup& s, const MediaShape& shape, int m
   if (settings.sphere_orientation && orientation_acts_on_nothing(shape.spheres, shape.mass.principal_moments))
     physics << "turned spheres ";
   // Re-sorting the bodies in memory changes the pour by round-off: a fill poured without it (an
-  // earlier engine, or one that re-sorted spheres only) is poured again.
+  // earlier engine) is poured again, as is one of spheres poured while a re-sort on the step
+  // after a layer joined misplaced the bed's pair history (before the thirty-sixth session).
   if (settings.resort_steps > 0) {
     physics << "resort " << settings.resort_steps << ' ';
-    if (shape.spheres.size() > 1) physics << "clumps too ";
+    if (shape.spheres.size() == 1) physics << "after joins ";
   }
   physics << "fluid " << settings.fluid.density << ' ' << settings.fluid.viscosity << ' ' << settings.fluid.level << ' '
           << settings.fluid.wet_friction << ' ';

@@ -37,9 +37,9 @@ class Simulation {
  public:
   Simulation(MaterialTable materials, Settings settings);
 
-  // Returns the body's id, its index in bodies() when added. A body that is not watched,
-  // constrained, fixed or carrying a surface may later trade places in memory, with its
-  // spheres, with others of its kind (settings.resort_steps; only in scenes of kMinParallelItems bodies or
+  // Returns the body's id, its index in bodies() when added. A body of one sphere that is not
+  // watched, constrained, fixed or carrying a surface may later trade places in memory with
+  // others of its kind (settings.resort_steps; only in scenes of kMinParallelItems bodies or
   // more): body_index(id) says where it is, and the indices in contact states are this step's.
   // A body watched, constrained or given a surface before the first step stays at its id.
   int add_body(const BodySpec& spec);
