@@ -5,8 +5,9 @@
 # the first run (long: minutes for the spheres, about 75 minutes for each clump type on 2 cores), reused
 # afterwards. --mass KG runs a smaller fill of every media type (same bowl, disc and protocol),
 # for the cost of a clump body against a sphere body when the 30 kg clump fills are not poured.
-# --seconds S runs S simulated seconds from the disc's start (default 0.3: 0.1 of spin-up and
-# 0.2 measured; the study's workload is --seconds 15, 35 minutes for RS 11 G on 2 cores).
+# --seconds S runs S simulated seconds from the disc's start, all of them in the figure (default
+# 0.3: 0.1 of spin-up and 0.2 after it; the study's workload is --seconds 15, 35 minutes for
+# RS 11 G on 2 cores).
 #   bench/bench_media.sh [--mass KG] [--seconds S] [MEDIA ...]      e.g. bench/bench_media.sh "RS 11 G"
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -15,12 +16,12 @@ mass=30.0
 seconds=0.3
 while [ $# -gt 0 ]; do
   case "$1" in
-    --mass) mass=$2; shift 2 ;;
-    --seconds) seconds=$2; shift 2 ;;
+    --mass) mass=${2:?"--mass needs a value (kg)"}; shift 2 ;;
+    --seconds) seconds=${2:?"--seconds needs a value (s)"}; shift 2 ;;
     *) break ;;
   esac
 done
-duration=$(awk -v s="$seconds" 'BEGIN {if (s + 0 <= 0.1) exit 1; print s - 0.1}') ||
+[[ $seconds =~ ^[0-9]+([.][0-9]+)?$ ]] && duration=$(awk -v s="$seconds" 'BEGIN {if (s <= 0.1) exit 1; print s - 0.1}') ||
   { echo "bench_media.sh: --seconds needs a number above 0.1 (the spin-up), got '$seconds'" >&2; exit 2; }
 ./scripts/build.sh vf_run > /dev/null
 media=("$@")

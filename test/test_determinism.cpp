@@ -33,6 +33,7 @@ struct State {
   int rebuilds = 0;
   int wall_contacts = 0;
   int moved_in_memory = 0;    // bodies whose index is not their id
+  int joined_at_index = -1;   // index of the body that joined the run (BoxOptions::join_at_step)
   StepTimes times;            // the engine's own account of the steps, part by part
   double loop_seconds = 0.0;  // s, wall clock of the steps, timed around the loop
 };
@@ -62,7 +63,9 @@ static_assert(kSpheres >= kMinParallelItems, "the scene must be large enough for
 struct BoxOptions {
   bool sphere_orientation = false;
   int resort_steps = 500;  // the bodies trade places in memory every 500 steps (0: never)
-  int join_at_step = -1;  // before this step a sphere is dropped in from above the box (-1: none)
+  // Before this step a sphere joins the run (-1: none), low beside the box, so that the re-sort
+  // moves it in among the others: outside the walls' reach, it falls without touching anything.
+  int join_at_step = -1;
 };
 
 State run_box(int threads, int steps, const BoxOptions& box = {}) {
@@ -96,7 +99,7 @@ State run_box(int threads, int steps, const BoxOptions& box = {}) {
   sim.initialize();
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < steps; ++i) {
-    if (i == box.join_at_step) sim.add_body(solid_sphere(kRadius, kDensity, c, Vec3(0.0, 0.0, 0.19)));
+    if (i == box.join_at_step) sim.add_body(solid_sphere(kRadius, kDensity, c, Vec3(0.085, 0.0, 0.006)));
     sim.step();
   }
   const double loop_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -115,6 +118,7 @@ State run_box(int threads, int steps, const BoxOptions& box = {}) {
     st.orientation.push_back(sim.bodies().orientation[b]);
     st.moved_in_memory += b != id;
   }
+  if (box.join_at_step >= 0) st.joined_at_index = sim.body_index(kSpheres);
   st.contacts = sim.sphere_contact_count();
   st.rebuilds = sim.neighbors().rebuild_count();
   for (int sp = 0; sp < sim.spheres().size(); ++sp) st.wall_contacts += sim.wall_contact_count(sp);
@@ -215,6 +219,7 @@ TEST(Determinism, ABodyJoiningJustBeforeAResortLeavesEveryContactItsHistory) {
   const State resorted = run_box(2, steps, resort);
   ASSERT_EQ(static_cast<int>(resorted.position.size()), kSpheres + 1);
   EXPECT_GT(resorted.moved_in_memory, kSpheres / 2);
+  EXPECT_LT(resorted.joined_at_index, kSpheres / 2) << "the joined sphere stayed at the end";
   EXPECT_GT(kept.contacts, 50);
   EXPECT_EQ(resorted.contacts, kept.contacts);
   EXPECT_EQ(resorted.wall_contacts, kept.wall_contacts);
