@@ -137,6 +137,16 @@ void expect_identical(const State& a, const State& b) {
   EXPECT_EQ(a.wall_contacts, b.wall_contacts);
 }
 
+// The largest differences between two runs' bodies, by id (m, m/s).
+std::pair<double, double> largest_differences(const State& a, const State& b) {
+  double position = 0.0, velocity = 0.0;
+  for (std::size_t id = 0; id < std::min(a.position.size(), b.position.size()); ++id) {
+    position = std::max(position, (a.position[id] - b.position[id]).norm());
+    velocity = std::max(velocity, (a.velocity[id] - b.velocity[id]).norm());
+  }
+  return {position, velocity};
+}
+
 constexpr int kSteps = 2000;  // 26 ms: spheres collide in flight and the lowest layer lands
 
 // The reference run with 2 threads, shared by the tests below.
@@ -195,11 +205,7 @@ TEST(Determinism, ResortedBodiesKeepTheirIdsAndTheirContactsHistory) {
   EXPECT_EQ(resorted.wall_contacts, kept.wall_contacts);
   EXPECT_GT(kept.contacts, 50);
   EXPECT_GT(kept.wall_contacts, 50);
-  double worst_position = 0.0, worst_velocity = 0.0;
-  for (int id = 0; id < kSpheres; ++id) {
-    worst_position = std::max(worst_position, (resorted.position[id] - kept.position[id]).norm());
-    worst_velocity = std::max(worst_velocity, (resorted.velocity[id] - kept.velocity[id]).norm());
-  }
+  const auto [worst_position, worst_velocity] = largest_differences(resorted, kept);
   EXPECT_LT(worst_position, 1e-12);  // m
   EXPECT_LT(worst_velocity, 1e-9);   // m/s
   std::printf("re-sorted against kept: %d bodies moved in memory, largest differences %.3g m, %.3g m/s\n",
@@ -223,11 +229,7 @@ TEST(Determinism, ABodyJoiningJustBeforeAResortLeavesEveryContactItsHistory) {
   EXPECT_GT(kept.contacts, 50);
   EXPECT_EQ(resorted.contacts, kept.contacts);
   EXPECT_EQ(resorted.wall_contacts, kept.wall_contacts);
-  double worst_position = 0.0, worst_velocity = 0.0;
-  for (int id = 0; id <= kSpheres; ++id) {
-    worst_position = std::max(worst_position, (resorted.position[id] - kept.position[id]).norm());
-    worst_velocity = std::max(worst_velocity, (resorted.velocity[id] - kept.velocity[id]).norm());
-  }
+  const auto [worst_position, worst_velocity] = largest_differences(resorted, kept);
   EXPECT_LT(worst_position, 1e-12);  // m
   EXPECT_LT(worst_velocity, 1e-9);   // m/s
   std::printf("joined and re-sorted against kept: %d contacts, largest differences %.3g m, %.3g m/s\n", kept.contacts,
@@ -488,13 +490,13 @@ class PairAudit : public ContactObserver {
     previous_ = now;
   }
   void on_contact_ended(const ContactRecord& r) override { ++ended_[key(r.last.sphere_a, r.last.sphere_b)]; }
-  // By the bodies' ids (each body is one sphere): the unwatched ones are re-sorted in memory.
   // How often each pair's contact ended so far: (told, seen here).
   using Ends = std::map<std::pair<int, int>, int>;
   std::pair<Ends, Ends> ends() const { return {ended_, expected_ended_}; }
   std::size_t most_active = 0;
 
  private:
+  // By the bodies' ids (each body is one sphere): the unwatched ones are re-sorted in memory.
   std::pair<int, int> key(int sphere_a, int sphere_b) const {
     const int a = sim_.body_id(sim_.spheres().body[sphere_a]), b = sim_.body_id(sim_.spheres().body[sphere_b]);
     return {std::min(a, b), std::max(a, b)};

@@ -63,7 +63,8 @@ void Simulation::resort_bodies() {
   bool changed = false;
   for (const auto& [kind, places] : kinds) {
     std::vector<long> cell(places.size());
-    for (std::size_t k = 0; k < places.size(); ++k) cell[k] = grid.index(grid.coords(bodies_.position[places[k]]));
+    for (std::size_t k = 0; k < places.size(); ++k)
+      cell[k] = grid.index(grid.coords(spheres_.position[bodies_.first_sphere[places[k]]]));
     std::vector<int> order(places.size());
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return cell[x] < cell[y]; });
