@@ -1,12 +1,14 @@
 // Speed benchmark of the DEM core on the case "cdf-spheres" (/work/shared/bench/CASE.md):
 // monodisperse spheres in a cylindrical wall on a flat disc that turns at 140 min^-1.
 //
-//   vf_bench_spheres [--n N ...] [--threads T ...] [--meshes DIR] [--scale S] [--same-depth]
+//   vf_bench_spheres [--n N ...] [--threads T ...] [--meshes DIR] [--scale S] [--seed K] [--same-depth]
 //
 // For every N (default 5000 and 17000) and every thread count (default 1 and 2): fill, settle
 // 14,000 steps with the disc at rest, spin up 28,000 steps, then time 20,000 steps and report
 // particle-steps per second = N x steps / wall time of the timed phase, plus the physics check
-// quantities of CASE.md. --scale S multiplies all three step counts (0.05 for a smoke run).
+// quantities of CASE.md, sampled through the timed phase and averaged over its last half.
+// --scale S multiplies all three step counts (0.05 for a smoke run). --seed K fills from
+// another jitter: another realisation of the case.
 // --same-depth leaves the case for the flat-cost question (issue 6: cost per particle-step
 // flat from N = 5,000 to 100,000): wall, disc and fill radius are widened across by
 // sqrt(N / 17,000), so that every N has the bed of N = 17,000 in the case's bowl (same depth),
@@ -63,7 +65,7 @@ constexpr double kDiscRadius = 0.199;         // m
 constexpr long kSettleSteps = 14000;
 constexpr long kSpinSteps = 28000;
 constexpr long kTimedSteps = 20000;
-constexpr std::uint64_t kSeed = 20261213;
+constexpr std::uint64_t kSeed = 20261213;       // of the jitter and the velocities; --seed changes it
 constexpr int kSameDepthN = 17000;            // --same-depth: the bed every N copies
 
 // LIGGGHTS 3.8 on the 2-core development machine, measured 2026-12-13 (CASE.md).
@@ -71,7 +73,11 @@ struct SpeedRef { int n; int ranks; double median; double best; };
 constexpr SpeedRef kSpeedRef[] = {
     {5000, 1, 3.4e6, 3.7e6}, {5000, 2, 6.1e6, 7.2e6}, {17000, 1, 3.5e6, 4.0e6}, {17000, 2, 5.7e6, 6.8e6}};
 // Flow state at the end of the timed phase (LIGGGHTS, 2 ranks); rotational KE known for 17,000 only.
-struct FlowRef { int n; double mean_speed, mean_vt, ke, ke_rot, z_max; };
+// The kinetic energy is LIGGGHTS's `compute ke`, which is translational only: CASE.md counts
+// the rotational 0.368 J as part of the 0.739 J, but the LIGGGHTS runs of bench/compare_liggghts.py
+// (thirty-seventh session, N = 17,000, 2 ranks) read ke + erotate/sphere = 1.10-1.17 J with
+// 0.36-0.39 J rotational, as this engine does. CASE.md's runs had no `limitForce on` (see there).
+struct FlowRef { int n; double mean_speed, mean_vt, ke_translational, ke_rot, z_max; };
 constexpr FlowRef kFlowRef[] = {{17000, 0.118, 0.105, 0.739, 0.368, 0.170}, {5000, 0.876, 0.863, 3.66, -1.0, 0.084}};
 
 const SpeedRef* speed_ref(int n, int threads) {
@@ -186,6 +192,19 @@ vf::dem::TriangleMesh widened(vf::dem::TriangleMesh mesh, double lateral) {
 }
 
 // ---- One run ----
+// The flow state that the physics check compares (CASE.md, protocol step 4).
+struct FlowState {
+  double mean_speed = 0.0, mean_vt = 0.0, ke = 0.0, ke_rot = 0.0, z_max = 0.0, z_com = 0.0;
+};
+
+// The timed phase is sampled at its start, at its end, and at every step count (from the start
+// of the run) that is a multiple of n_timed / kStateIntervals, as LIGGGHTS's thermo output samples
+// it; the check compares the mean of the samples in its last kAveragedFraction. One snapshot is
+// not enough: the bed's flow fluctuates from one moment to the next, and at N = 17,000 the end
+// states of realisations of the same code spread by 10 % and more.
+constexpr int kStateIntervals = 20;
+constexpr double kAveragedFraction = 0.5;
+
 struct Result {
   int n = 0;
   int threads = 0;
@@ -195,7 +214,9 @@ struct Result {
   double settle_s = 0.0, spin_s = 0.0, timed_s = 0.0;
   double rate = 0.0;            // particle-steps/s, timed phase
   int rebuilds_timed = 0;       // neighbour-list rebuilds in the timed phase
-  double mean_speed = 0.0, mean_vt = 0.0, ke = 0.0, ke_rot = 0.0, z_max = 0.0, z_com = 0.0;
+  FlowState averaged;           // mean of the samples from timed step averaged_from on
+  long averaged_from = 0;
+  int averaged_samples = 0;
   double z_min = 0.0, r_max = 0.0;            // sphere centres
   double wall_overlap_max = 0.0, disc_overlap_max = 0.0;  // m
   int below_disc = 0, outside_wall = 0;       // spheres that got through a mesh
@@ -208,6 +229,7 @@ struct Options {
   std::string meshes;
   double scale = 1.0;
   bool same_depth = false;
+  std::uint64_t seed = kSeed;
 };
 
 // The 1-minute load average: on a 2-core machine other jobs spoil the 2-thread figures.
@@ -220,14 +242,12 @@ std::string load_average() {
 
 long scaled(long steps, double scale) { return std::max(1L, std::lround(steps * scale)); }
 
-void measure_state(const vf::dem::Simulation& sim, int disc, int wall, double wall_radius, Result& r) {
+FlowState flow_state(const vf::dem::Simulation& sim) {
   const auto& b = sim.bodies();
-  const auto& s = sim.spheres();
   const int nb = b.size();
-  double sum_v = 0.0, sum_vt = 0.0, ke_rot = 0.0, sum_mz = 0.0, sum_m = 0.0;
-  r.z_max = -1e300;
-  r.z_min = 1e300;
-  r.r_max = 0.0;
+  FlowState f;
+  double sum_v = 0.0, sum_vt = 0.0, sum_mz = 0.0, sum_m = 0.0;
+  f.z_max = -1e300;
   for (int i = 0; i < nb; ++i) {
     const Vec3& x = b.position[i];
     const Vec3& v = b.velocity[i];
@@ -235,21 +255,47 @@ void measure_state(const vf::dem::Simulation& sim, int disc, int wall, double wa
     const double rho = std::hypot(x.x(), x.y());
     // Azimuthal velocity, positive in the sense the disc turns (+z, right hand).
     if (rho > 0.0) sum_vt += (-x.y() * v.x() + x.x() * v.y()) / rho;
-    const Vec3& w = b.angular_velocity[i];
-    ke_rot += 0.5 * b.inertia[i].x() * w.squaredNorm();  // spheres: isotropic inertia
+    f.ke_rot += 0.5 * b.inertia[i].x() * b.angular_velocity[i].squaredNorm();  // spheres: isotropic inertia
     sum_mz += b.mass[i] * x.z();
     sum_m += b.mass[i];
-    r.z_max = std::max(r.z_max, x.z());
+    f.z_max = std::max(f.z_max, x.z());
+  }
+  f.mean_speed = sum_v / nb;
+  f.mean_vt = sum_vt / nb;
+  f.ke = sim.kinetic_energy();
+  f.z_com = sum_mz / sum_m;
+  return f;
+}
+
+FlowState mean_of(const std::vector<FlowState>& samples) {
+  FlowState m;
+  for (const FlowState& f : samples) {
+    m.mean_speed += f.mean_speed;
+    m.mean_vt += f.mean_vt;
+    m.ke += f.ke;
+    m.ke_rot += f.ke_rot;
+    m.z_max += f.z_max;
+    m.z_com += f.z_com;
+  }
+  const double k = 1.0 / samples.size();
+  m.mean_speed *= k; m.mean_vt *= k; m.ke *= k; m.ke_rot *= k; m.z_max *= k; m.z_com *= k;
+  return m;
+}
+
+// Whether spheres got through a mesh, and how deep they sink into it.
+void measure_sanity(const vf::dem::Simulation& sim, int disc, int wall, double wall_radius, Result& r) {
+  const auto& b = sim.bodies();
+  const auto& s = sim.spheres();
+  r.z_min = 1e300;
+  r.r_max = 0.0;
+  for (int i = 0; i < b.size(); ++i) {
+    const Vec3& x = b.position[i];
+    const double rho = std::hypot(x.x(), x.y());
     r.z_min = std::min(r.z_min, x.z());
     r.r_max = std::max(r.r_max, rho);
     if (x.z() < 0.0) ++r.below_disc;
     if (rho > wall_radius) ++r.outside_wall;
   }
-  r.mean_speed = sum_v / nb;
-  r.mean_vt = sum_vt / nb;
-  r.ke = sim.kinetic_energy();
-  r.ke_rot = ke_rot;
-  r.z_com = sum_mz / sum_m;
   for (int i = 0; i < s.size(); ++i)
     for (int k = 0; k < sim.wall_contact_count(i); ++k) {
       const auto& c = sim.wall_contact(i, k);
@@ -259,7 +305,9 @@ void measure_state(const vf::dem::Simulation& sim, int disc, int wall, double wa
   r.sphere_contacts = sim.sphere_contact_count();
 }
 
-Result run_case(int n, int threads, const fs::path& mesh_dir, double scale, bool same_depth) {
+Result run_case(int n, int threads, const fs::path& mesh_dir, const Options& opt) {
+  const double scale = opt.scale;
+  const bool same_depth = opt.same_depth;
   Result r;
   const double lateral = lateral_scale(n, same_depth);
   r.n = n;
@@ -286,7 +334,7 @@ Result run_case(int n, int threads, const fs::path& mesh_dir, double scale, bool
 
     vf::dem::Simulation sim(materials, settings);
 
-    vf::dem::Random rng(kSeed);
+    vf::dem::Random rng(opt.seed);
     const std::vector<Vec3> sites = lattice_sites(n, kFillRadius * lateral);
     for (const Vec3& site : sites) {
       const Vec3 jitter(rng.uniform(-kJitter, kJitter), rng.uniform(-kJitter, kJitter), rng.uniform(-kJitter, kJitter));
@@ -337,10 +385,30 @@ Result run_case(int n, int threads, const fs::path& mesh_dir, double scale, bool
 
     const int rebuilds0 = sim.neighbors().rebuild_count();
     sim.reset_step_times();
-    t0 = clock::now();
-    for (long k = 0; k < n_timed; ++k) sim.step();
-    t1 = clock::now();
-    r.timed_s = seconds(t0, t1);
+    // The state is sampled between steps, off the clock (LIGGGHTS samples by thermo output).
+    const long every = std::max(1L, n_timed / kStateIntervals);
+    r.averaged_from = std::lround((1.0 - kAveragedFraction) * n_timed);
+    std::vector<FlowState> window;
+    auto sample = [&](long step) {
+      const FlowState f = flow_state(sim);
+      std::printf("    STATE   timed step %6ld: mean speed %.4f m/s, mean tangential %.4f m/s, KE %.4g J (rot %.4g J), "
+                  "z_max %.4f m, z_com %.4f m\n",
+                  step, f.mean_speed, f.mean_vt, f.ke, f.ke_rot, f.z_max, f.z_com);
+      if (step >= r.averaged_from) window.push_back(f);
+    };
+    sample(0);
+    const long before = n_settle + n_spin;  // steps of the run before the timed phase
+    for (long k = 0; k < n_timed;) {
+      const long chunk = std::min(every - (before + k) % every, n_timed - k);
+      t0 = clock::now();
+      for (long j = 0; j < chunk; ++j) sim.step();
+      t1 = clock::now();
+      r.timed_s += seconds(t0, t1);
+      k += chunk;
+      sample(k);
+    }
+    r.averaged = mean_of(window);
+    r.averaged_samples = static_cast<int>(window.size());
     r.rebuilds_timed = sim.neighbors().rebuild_count() - rebuilds0;
     r.rate = n * double(n_timed) / r.timed_s;
     std::printf("    TIMED   %6ld steps  %8.2f s  -> %.3g particle-steps/s (%d neighbour rebuilds, every %.1f steps; "
@@ -356,10 +424,11 @@ Result run_case(int n, int threads, const fs::path& mesh_dir, double scale, bool
                 parts.pair * per, parts.neighbor * per, parts.wall * per, parts.other * per, parts.total() * per,
                 r.timed_s * per);
 
-    measure_state(sim, disc, wall, kWallRadius * lateral, r);
-    std::printf("    state at t = %.4f s: mean speed %.4f m/s, mean tangential %.4f m/s, KE %.4g J (rot %.4g J), "
-                "z_max %.4f m, z_com %.4f m\n",
-                sim.time(), r.mean_speed, r.mean_vt, r.ke, r.ke_rot, r.z_max, r.z_com);
+    measure_sanity(sim, disc, wall, kWallRadius * lateral, r);
+    const FlowState& a = r.averaged;
+    std::printf("    state averaged over timed steps %ld-%ld (%d samples): mean speed %.4f m/s, mean tangential %.4f m/s, "
+                "KE %.4g J (rot %.4g J), z_max %.4f m, z_com %.4f m\n",
+                r.averaged_from, n_timed, r.averaged_samples, a.mean_speed, a.mean_vt, a.ke, a.ke_rot, a.z_max, a.z_com);
     std::printf("    sanity: centre z_min %.4f m, centre r_max %.4f m (+ radius = %.4f m; wall at %.3f m, disc edge %.3f m), "
                 "below disc %d, outside wall %d, max overlap disc %.3f mm / wall %.3f mm, %d sphere contacts\n",
                 r.z_min, r.r_max, r.r_max + kRadius, kWallRadius * lateral, kDiscRadius * lateral, r.below_disc, r.outside_wall,
@@ -382,15 +451,17 @@ Result run_case(int n, int threads, const fs::path& mesh_dir, double scale, bool
 
 [[noreturn]] void usage(int code) {
   std::printf(
-      "usage: vf_bench_spheres [--n N ...] [--threads T ...] [--meshes DIR] [--scale S] [--same-depth]\n"
+      "usage: vf_bench_spheres [--n N ...] [--threads T ...] [--meshes DIR] [--scale S] [--seed K] [--same-depth]\n"
       "  --n N        sphere count (repeatable, or a comma list; default 5000 17000)\n"
       "  --threads T  OpenMP threads (repeatable, or a comma list; default 1 2)\n"
       "  --meshes DIR directory with wall.stl and disc.stl\n"
       "               (default: ../shared/bench/meshes relative to the repository root)\n"
       "  --scale S    multiplies the settle/spin-up/timed step counts 14000/28000/20000 (default 1)\n"
+      "  --seed K     seed of the fill's jitter and velocities: another realisation of the case (default %llu)\n"
       "  --same-depth widens wall, disc and fill across by sqrt(N / 17000) and slows the disc by as much:\n"
       "               every N gets the bed depth and rim speed of N = 17000 (for the cost per\n"
-      "               particle-step against N; not the case any more)\n");
+      "               particle-step against N; not the case any more)\n",
+      static_cast<unsigned long long>(kSeed));
   std::exit(code);
 }
 
@@ -437,6 +508,14 @@ Options parse(int argc, char** argv) {
         std::fprintf(stderr, "vf_bench_spheres: --scale needs a number > 0, got '%s'\n", argv[i]);
         std::exit(2);
       }
+    } else if (a == "--seed") {
+      if (i + 1 >= argc) usage(2);
+      const std::string text = argv[++i];
+      if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos || text.size() > 19) {
+        std::fprintf(stderr, "vf_bench_spheres: --seed needs a non-negative integer below 1e19, got '%s'\n", argv[i]);
+        std::exit(2);
+      }
+      o.seed = std::strtoull(text.c_str(), nullptr, 10);
     } else if (a == "--same-depth") {
       o.same_depth = true;
     } else if (a == "-h" || a == "--help") {
@@ -482,7 +561,8 @@ int main(int argc, char** argv) {
   std::printf("vf_bench_spheres: case cdf-spheres (CASE.md), meshes %s\n", mesh_dir.string().c_str());
   std::printf("  d = %.0f mm, rho = %.0f kg/m^3, dt = %.3g s, disc %.0f min^-1, skin %.2f d; %d lattice sites per layer\n",
               kDiameter * 1e3, kDensity, kTimestep, kDiscRpm, kSkin, per_layer);
-  std::printf("  steps: settle %ld, spin-up %ld, timed %ld (scale %g)%s\n", n_settle, n_spin, n_timed, opt.scale,
+  std::printf("  steps: settle %ld, spin-up %ld, timed %ld (scale %g); seed %llu%s\n", n_settle, n_spin, n_timed, opt.scale,
+              static_cast<unsigned long long>(opt.seed),
               opt.scale == 1.0 ? "" : "  -- NOT the full protocol: flow state not comparable to the reference");
   std::printf("  cores online: %d, omp_get_num_procs %d\n\n", static_cast<int>(std::thread::hardware_concurrency()),
               omp_get_num_procs());
@@ -490,7 +570,7 @@ int main(int argc, char** argv) {
 
   std::vector<Result> results;
   for (int n : opt.n)
-    for (int t : opt.threads) results.push_back(run_case(n, t, mesh_dir, opt.scale, opt.same_depth));
+    for (int t : opt.threads) results.push_back(run_case(n, t, mesh_dir, opt));
 
   std::printf("\n=== vf_bench_spheres summary (timed phase: %ld steps; scale %g) ===\n", n_timed, opt.scale);
   std::printf("%7s %3s %9s %12s | %12s %8s | %7s %7s %8s %8s %7s %7s | %7s %7s\n", "N", "thr", "wall_s",
@@ -504,25 +584,31 @@ int main(int argc, char** argv) {
     const SpeedRef* ref = speed_ref(r.n, r.threads);
     std::printf("%7d %3d %9.2f %12.3e | %12s %8s | %7.4f %7.4f %8.4f %8.4f %7.4f %7.4f | %7.4f %7.4f\n", r.n, r.threads,
                 r.timed_s, r.rate, ref ? fmt("%.2e", ref->median).c_str() : "-",
-                ref ? fmt("%.3f", r.rate / ref->median).c_str() : "-", r.mean_speed, r.mean_vt, r.ke, r.ke_rot,
-                r.z_max, r.z_com, r.z_min, r.r_max);
+                ref ? fmt("%.3f", r.rate / ref->median).c_str() : "-", r.averaged.mean_speed, r.averaged.mean_vt,
+                r.averaged.ke, r.averaged.ke_rot, r.averaged.z_max, r.averaged.z_com, r.z_min, r.r_max);
   }
   std::printf("  ratio = this run / LIGGGHTS 3.8 median measured on ANOTHER DAY (2026-12-13, CASE.md), not in this run;\n"
               "  the LIGGGHTS loop times on this shared 2-core machine spread up to 40 %%. LIGGGHTS medians (best):\n");
   for (const SpeedRef& s : kSpeedRef)
     std::printf("    N = %5d, %d rank(s): %.2e (%.2e) particle-steps/s\n", s.n, s.ranks, s.median, s.best);
-  std::printf("  LIGGGHTS flow state at the end of the timed phase (2 ranks; full protocol only; check: within 10 %%):\n");
+  std::printf("  LIGGGHTS flow state at the end of the timed phase (2 ranks, one snapshot; full protocol only), and this\n"
+              "  run's flow state averaged over the last %.0f %% of its timed phase (v_mean ... z_com above):\n",
+              100.0 * kAveragedFraction);
   for (const FlowRef& f : kFlowRef) {
-    std::printf("    N = %5d: v_mean %.3f, v_tang %.3f m/s, KE %.3f J", f.n, f.mean_speed, f.mean_vt, f.ke);
+    std::printf("    N = %5d: v_mean %.3f, v_tang %.3f m/s, translational KE %.3f J", f.n, f.mean_speed, f.mean_vt,
+                f.ke_translational);
     if (f.ke_rot >= 0.0) std::printf(" (rot %.3f J)", f.ke_rot);
     std::printf(", z_max %.3f m\n", f.z_max);
   }
   for (const Result& r : results) {
     const FlowRef* f = flow_ref(r.n);
     if (!r.ok || !f) continue;
-    std::printf("    this run N = %5d, %d thr: v_mean %.3f, v_tang %.3f, KE %.3f, z_max %.3f  (/ LIGGGHTS: %.2f %.2f %.2f %.2f)%s\n",
-                r.n, r.threads, r.mean_speed, r.mean_vt, r.ke, r.z_max, r.mean_speed / f->mean_speed,
-                r.mean_vt / f->mean_vt, r.ke / f->ke, r.z_max / f->z_max,
+    const double ke_translational = r.averaged.ke - r.averaged.ke_rot;
+    std::printf("    this run N = %5d, %d thr: v_mean %.3f, v_tang %.3f, translational KE %.3f, z_max %.3f  "
+                "(/ LIGGGHTS: %.2f %.2f %.2f %.2f)%s\n",
+                r.n, r.threads, r.averaged.mean_speed, r.averaged.mean_vt, ke_translational, r.averaged.z_max,
+                r.averaged.mean_speed / f->mean_speed, r.averaged.mean_vt / f->mean_vt, ke_translational / f->ke_translational,
+                r.averaged.z_max / f->z_max,
                 opt.scale == 1.0 ? "" : "  [scaled run: not comparable]");
   }
   std::printf("  z_max, z_com, z_min, r_max: sphere centres (m); wall r = %.3f m, disc r = %.3f m, sphere r = %.4f m\n",
