@@ -159,8 +159,8 @@ def run_liggghts(folder, cores, averaged_from):
     if not rows:
         raise RuntimeError("LIGGGHTS's log in %s has no thermo rows for the timed run" % folder)
     first = rows[0][0]
-    window = [row for row in rows if row[0] - first >= averaged_from]
-    step, atoms, v, vt, ke, rke, zmax = (sum(col) / len(window) for col in zip(*window))
+    window = [row[2:] for row in rows if row[0] - first >= averaged_from]  # without step and atoms
+    v, vt, ke, rke, zmax = (sum(col) / len(window) for col in zip(*window))
     # The timed run's breakdown, from its block after the last "Loop time" (a timer of an earlier
     # run is not added in): Pair, Neigh, and the rest (Comm, Outpt, Modfy where `modify_timing on`
     # splits the fixes out, and Other, which holds the mesh walls, the integration and the other
@@ -175,8 +175,7 @@ def run_liggghts(folder, cores, averaged_from):
         raise RuntimeError("LIGGGHTS's log in %s has no Pair or Neigh time" % folder)
     parts = {"pair": part["Pair"], "neighbour list": part["Neigh"],
              "walls and the rest": sum(t for name, t in part.items() if name not in ("Pair", "Neigh"))}
-    return loop, {"speed": v, "tangential": vt, "ke": ke, "rot_ke": rke, "z_max": zmax, "atoms": int(rows[-1][1]),
-                  "samples": len(window)}, parts
+    return loop, {"speed": v, "tangential": vt, "ke": ke, "rot_ke": rke, "z_max": zmax, "samples": len(window)}, parts
 
 
 def run_engine(folder, n, threads, scale, meshes, seed):
