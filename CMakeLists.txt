@@ -47,6 +47,7 @@ add_library(vf_dem
   src/dem/fingerprint.cpp
   src/dem/fluid_forces.cpp
   src/dem/integrator.cpp
+  src/dem/lost_bodies.cpp
   src/dem/mass_properties.cpp
   src/dem/materials.cpp
   src/dem/media_config.cpp
@@ -162,6 +163,7 @@ if(CATKIN_ENABLE_TESTING)
     test_timestep_and_stability
     test_determinism
     test_wall_lists
+    test_wall_escape
     test_machine_run
     test_calibration
   )

@@ -315,7 +315,8 @@ void Simulation::sphere_wall_forces() {
         if (candidates.begin == candidates.end) continue;
         WallHit hits[kMaxWallContacts];
         const int n_hits =
-            find_wall_hits(walls_[w], wall_poses_[w], c, r, cos_merge, candidates, hits, kMaxWallContacts - n_new);
+            find_wall_hits(walls_[w], wall_poses_[w], c, r, cos_merge, candidates, HeldContacts{old, n_old, w}, hits,
+                           kMaxWallContacts - n_new);
         for (int h = 0; h < n_hits; ++h) {
           const WallHit& hit = hits[h];
           // The same surface patch as a contact of the last step keeps that contact's history.

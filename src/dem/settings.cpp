@@ -6,7 +6,8 @@ namespace vf::dem {
 
 Settings parse_settings(const YamlReader& r, Settings s) {
   r.only_keys({"stiffness_factor", "timestep", "timestep_fraction", "gravity", "skin", "max_speed",
-               "max_overlap_fraction", "mesh_merge_angle_deg", "threads", "sphere_orientation", "resort_steps", "fluid"});
+               "max_overlap_fraction", "mesh_merge_angle_deg", "threads", "sphere_orientation", "resort_steps", "loss_depth",
+               "fluid"});
   s.stiffness_factor = r.positive("stiffness_factor", s.stiffness_factor);
   s.timestep = r.in_range("timestep", 0.0, 1.0, s.timestep);
   s.timestep_fraction = r.in_range("timestep_fraction", 1e-3, 1.0, s.timestep_fraction);
@@ -18,6 +19,7 @@ Settings parse_settings(const YamlReader& r, Settings s) {
   s.threads = static_cast<int>(r.in_range("threads", 0, 256, s.threads));
   s.sphere_orientation = r.flag("sphere_orientation", s.sphere_orientation);
   s.resort_steps = r.whole("resort_steps", 0, 1000000000, s.resort_steps);
+  s.loss_depth = r.in_range("loss_depth", 0.0, 100.0, s.loss_depth);
   if (r.has("fluid")) {
     const YamlReader f = r.child("fluid");
     f.only_keys({"density", "viscosity", "level", "wet_friction"});

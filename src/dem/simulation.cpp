@@ -126,6 +126,7 @@ int Simulation::add_wall(TriangleMesh mesh, int material, MeshMotion motion, int
     w.build_lookup(max_radius_);
     wall_poses_.emplace_back();
   }
+  if (body < 0) note_machine_wall(w.mesh);
   walls_.push_back(std::move(w));
   wall_set_changed_ = true;
   if (initialized_) choose_timestep(false);
@@ -237,6 +238,7 @@ void Simulation::initialize() {
 }
 
 void Simulation::rebuild_neighbors() {
+  freeze_lost_bodies();
   neighbors_.build(spheres_, bodies_, settings_.skin * 2.0 * max_radius_);
   motion_current_ = false;  // the records are by row, and the rows are numbered anew
   // The slots are numbered anew: none has a reaction until the pair loop finds its pair touching.

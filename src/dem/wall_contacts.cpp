@@ -13,8 +13,9 @@ constexpr int kMaxCandidates = 32;
 
 // A sphere touches a triangle when the closest point is nearer than r. Face contacts use the
 // signed distance to the triangle's plane so that a sphere pressed deeper than its radius is
-// still pushed back to the front side (the walls are one-sided and must not be tunnelled);
-// edge and vertex contacts count only for a centre in front of the plane.
+// still pushed back to the front side (the walls are one-sided and must not be tunnelled): such
+// a hit has an overlap of r or more, and find_wall_hits keeps it only for a sphere that was
+// pressed in there. Edge and vertex contacts count only for a centre in front of the plane.
 bool touch(const Vec3& c, double r, const PackedTriangle& t, WallHit& hit) {
   const Vec3& a = t.a;
   const Vec3& n = t.normal;
@@ -89,8 +90,14 @@ WallPose WallPose::of_body(const Vec3& position, const Quat& orientation, const 
   return pose;
 }
 
+bool HeldContacts::pressed_along(const Vec3& normal, double cos_merge) const {
+  for (int k = 0; k < count; ++k)
+    if (contacts[k].mesh == mesh && contacts[k].normal.dot(normal) > cos_merge) return true;
+  return false;
+}
+
 int find_wall_hits(const Wall& wall, const WallPose& pose, const Vec3& c, double r, double cos_merge,
-                   MeshGrid::Range candidates, WallHit* hits, int max_hits) {
+                   MeshGrid::Range candidates, const HeldContacts& held, WallHit* hits, int max_hits) {
   const Vec3 c_ref = pose.to_reference(c);
 
   WallHit found[kMaxCandidates];
@@ -99,6 +106,10 @@ int find_wall_hits(const Wall& wall, const WallPose& pose, const Vec3& c, double
     const int tri = *it;
     WallHit h;
     if (touch(c_ref, r, wall.packed[tri], h)) {
+      // A centre behind the face that no contact pressed there: the sphere came from the far
+      // side (over the top of the bowl wall), which a one-sided wall does not stop.
+      if (h.overlap >= r && !held.pressed_along(pose.moved ? Vec3(pose.rotation * h.normal) : h.normal, cos_merge))
+        continue;
       h.triangle = tri;
       found[n_found++] = h;
     }

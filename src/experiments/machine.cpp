@@ -351,6 +351,7 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   r.figures.push_back({"stopped_on_request", stopped ? 1.0 : 0.0});
   if (stopped) r.notes.push_back(stop_note(sim.time(), sim_start, t_drop, setup, flow));
   r.figures.push_back({"spheres", static_cast<double>(sim.spheres().size())});
+  r.figures.push_back({"bodies_lost", static_cast<double>(sim.lost_bodies())});
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);   // ru_maxrss: KiB on Linux
   r.figures.push_back({"peak_resident_memory_MB", usage.ru_maxrss / 1024.0});

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -104,6 +105,9 @@ class Simulation {
   // Largest sphere-sphere overlap this step as a share of the smaller body size L.
   double largest_sphere_overlap() const;
 
+  // Bodies that fell dem.loss_depth below the machine walls and were frozen there (lost_bodies.cpp).
+  int lost_bodies() const { return lost_bodies_; }
+
   // Kinetic energy (J): translational + rotational.
   double kinetic_energy() const;
   // Elastic energy (J) stored in normal and tangential springs.
@@ -123,6 +127,9 @@ class Simulation {
   void update_sphere_positions();
   void place_spheres(int body);   // world positions of one body's spheres
   void rebuild_neighbors();
+  // Lost bodies (lost_bodies.cpp): the machine walls' lowest point, and freezing those below it.
+  void note_machine_wall(const TriangleMesh& mesh);
+  void freeze_lost_bodies();
   // Re-sorting the bodies in memory (body_order.cpp).
   bool resort_due() const;
   bool movable_in_memory(int b) const;
@@ -259,6 +266,8 @@ class Simulation {
   double time_ = 0.0;
   long steps_ = 0;
   double max_radius_ = 0.0;
+  double lowest_wall_z_ = std::numeric_limits<double>::infinity();  // m, of the machine walls' reference meshes
+  int lost_bodies_ = 0;
   bool initialized_ = false;
 };
 

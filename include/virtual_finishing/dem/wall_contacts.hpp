@@ -86,13 +86,23 @@ struct WallHit {
   double overlap;  // m
 };
 
+// The contacts a sphere held at the last step (with any wall), and the wall being searched.
+struct HeldContacts {
+  const WallContact* contacts = nullptr;
+  int count = 0;
+  int mesh = -1;  // the wall (index in the simulation's walls) being searched
+  // Some contact with that wall had about this normal (world; within the merge angle).
+  bool pressed_along(const Vec3& normal, double cos_merge) const;
+};
+
 // Finds the contacts of a sphere (centre c, radius r, world) with one wall in its pose among the
 // candidate triangles (those near c, from the wall's grid or the sphere's wall list), one per
 // surface patch: hits are taken deepest first, and a hit is dropped when its normal is within
 // the merge angle of an accepted one or its point does not stand out of an accepted contact's
 // tangent plane (a ghost contact at an edge or vertex of a flat or gently curved surface).
-// Writes at most `max_hits` hits and returns their number.
+// A centre behind a face's plane is pushed back only by a face that `held` was pressed into;
+// a new contact needs a centre in front. Writes at most `max_hits` hits and returns their number.
 int find_wall_hits(const Wall& wall, const WallPose& pose, const Vec3& c, double r, double cos_merge,
-                   MeshGrid::Range candidates, WallHit* hits, int max_hits);
+                   MeshGrid::Range candidates, const HeldContacts& held, WallHit* hits, int max_hits);
 
 }  // namespace vf::dem

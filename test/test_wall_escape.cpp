@@ -1,0 +1,155 @@
+// Media thrown over the top of a one-sided wall: behind it, no face pushes them back through
+// (only one that a contact was pressed into does), and once they have fallen dem.loss_depth
+// below the machine they are frozen and counted as lost instead of falling for ever.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "virtual_finishing/dem/materials.hpp"
+#include "virtual_finishing/dem/mesh.hpp"
+#include "virtual_finishing/dem/scene.hpp"
+#include "virtual_finishing/dem/simulation.hpp"
+#include "virtual_finishing/dem/wall_contacts.hpp"
+
+using namespace vf::dem;
+
+namespace {
+
+constexpr double kRadius = 0.005;    // m, 10 mm ceramic sphere
+constexpr double kDensity = 2520.0;  // kg/m^3
+constexpr double kG = 9.81;
+constexpr double kWallHeight = 0.1;  // m; the wall spans z = 0 .. kWallHeight at x = 0
+
+struct Table {
+  MaterialTable t;
+  int ceramic, wall;
+};
+
+Table make_table() {
+  Table m;
+  m.ceramic = m.t.add({"ceramic", kDensity, 77e9, 0.19});
+  m.wall = m.t.add({"polyurethane", 1250, 0.1e9, 0.45});
+  // The spheres here are not to meet each other: a soft ceramic-ceramic override keeps that pair's
+  // critical timestep from setting the step (as in test_mesh_contact).
+  m.t.set_pair(m.ceramic, m.ceramic, {0.41, 0.72, 0.0, 100.0});
+  m.t.set_pair(m.ceramic, m.wall, {0.93, 0.76, 0.0, 0.0});
+  return m;
+}
+
+// A vertical wall in the plane x = 0 whose front faces -x (the machine's inside is x < 0).
+TriangleMesh wall_mesh() {
+  const double h = 0.05;
+  return make_mesh("wall", {{0, -h, 0}, {0, h, 0}, {0, h, kWallHeight}, {0, -h, kWallHeight}}, {{0, 2, 1}, {0, 3, 2}});
+}
+
+// A sphere whose centre is behind the wall (x > 0) by less than its radius, released at height z.
+BodySpec behind_the_wall(int material, double z) {
+  return solid_sphere(kRadius, kDensity, material, Vec3(0.4 * kRadius, 0.001, z));
+}
+
+}  // namespace
+
+TEST(WallHits, ACentreBehindTheFaceIsPushedBackOnlyWhereAContactWasPressedIn) {
+  const Table m = make_table();
+  Wall wall;
+  wall.mesh = wall_mesh();
+  wall.material = m.wall;
+  wall.build_lookup(kRadius);
+  const std::vector<int> all = {0, 1};
+  const MeshGrid::Range candidates{all.data(), all.data() + all.size()};
+  const Vec3 behind(0.3 * kRadius, 0.001, 0.05);  // 0.3 r behind the plane, over a face's interior
+  WallHit hits[Simulation::kMaxWallContacts];
+
+  EXPECT_EQ(find_wall_hits(wall, WallPose{}, behind, kRadius, 0.97, candidates, HeldContacts{}, hits, 6), 0)
+      << "a new contact from behind the wall";
+
+  WallContact pressed{};
+  pressed.mesh = 0;
+  pressed.normal = Vec3(-1, 0, 0);
+  ASSERT_EQ(find_wall_hits(wall, WallPose{}, behind, kRadius, 0.97, candidates, HeldContacts{&pressed, 1, 0}, hits, 6), 1)
+      << "a contact pressed past the plane";
+  EXPECT_NEAR(hits[0].overlap, 1.3 * kRadius, 1e-12);
+  EXPECT_NEAR(hits[0].normal.x(), -1.0, 1e-12);
+
+  EXPECT_EQ(find_wall_hits(wall, WallPose{}, behind, kRadius, 0.97, candidates, HeldContacts{&pressed, 1, 1}, hits, 6), 0)
+      << "a contact held with another wall";
+  WallContact sideways = pressed;
+  sideways.normal = Vec3(0, 0, 1);
+  EXPECT_EQ(find_wall_hits(wall, WallPose{}, behind, kRadius, 0.97, candidates, HeldContacts{&sideways, 1, 0}, hits, 6), 0)
+      << "a contact with this wall along another normal";
+
+  // In front, a new contact is found as always.
+  const Vec3 front(-0.3 * kRadius, 0.001, 0.05);
+  ASSERT_EQ(find_wall_hits(wall, WallPose{}, front, kRadius, 0.97, candidates, HeldContacts{}, hits, 6), 1);
+  EXPECT_NEAR(hits[0].overlap, 0.7 * kRadius, 1e-12);
+}
+
+TEST(WallEscape, ASphereBehindTheWallFallsFreelyAndIsFrozenBelowTheMachine) {
+  const Table m = make_table();
+  Settings s;
+  s.threads = 1;
+  s.loss_depth = 0.05;
+  Simulation sim(m.t, s);
+  std::vector<std::string> log;
+  sim.set_logger([&](const std::string& line) { log.push_back(line); });
+  const double z0 = 0.05;
+  sim.add_body(behind_the_wall(m.ceramic, z0));
+  sim.add_wall(wall_mesh(), m.wall);
+  sim.initialize();
+
+  // Alongside the wall, behind it: free fall, untouched (overlap 1.4 r before the fix stopped the run).
+  sim.run_until(0.08);
+  const double t = sim.time();
+  EXPECT_EQ(sim.wall_contact_count(0), 0);
+  EXPECT_NEAR(sim.bodies().position[0].z(), z0 - 0.5 * kG * t * t, 1e-9);
+  EXPECT_EQ(sim.bodies().position[0].x(), 0.4 * kRadius);
+  EXPECT_EQ(sim.lost_bodies(), 0);
+
+  // 0.05 m below the wall's foot (z = 0) it is frozen where it fell to.
+  sim.run_until(0.2);
+  ASSERT_EQ(sim.lost_bodies(), 1);
+  const Vec3 frozen = sim.bodies().position[0];
+  EXPECT_LT(frozen.z(), -0.05);
+  EXPECT_GT(frozen.z(), -0.05 - 0.5 * kRadius);  // caught within a neighbour-list skin of the level
+  EXPECT_EQ(sim.bodies().velocity[0].norm(), 0.0);
+  sim.run_until(0.3);
+  EXPECT_EQ(sim.bodies().position[0], frozen);
+  EXPECT_EQ(sim.lost_bodies(), 1);
+  bool logged = false;
+  for (const std::string& line : log) logged |= line.find("left the machine") != std::string::npos &&
+                                                line.find("dem.loss_depth") != std::string::npos;
+  EXPECT_TRUE(logged) << "the log names the body lost and the key";
+}
+
+TEST(WallEscape, MediaLostAfterOthersDoNotPileUpOnThem) {
+  const Table m = make_table();
+  Settings s;
+  s.threads = 1;
+  s.loss_depth = 0.05;
+  Simulation sim(m.t, s);
+  sim.add_body(behind_the_wall(m.ceramic, 0.05));
+  sim.add_body(behind_the_wall(m.ceramic, 0.2));  // comes down on the same line 0.08 s later
+  sim.add_wall(wall_mesh(), m.wall);
+  sim.initialize();
+  sim.run_until(0.4);
+  ASSERT_EQ(sim.lost_bodies(), 2);
+  // Had the second met the first, it would rest on it, 2 r higher, above the level, in the run.
+  EXPECT_LT(std::abs(sim.bodies().position[1].z() - sim.bodies().position[0].z()), 0.5 * kRadius);
+}
+
+TEST(WallEscape, WithoutALossDepthABodyFallsOn) {
+  const Table m = make_table();
+  Settings s;
+  s.threads = 1;
+  s.loss_depth = 0.0;
+  Simulation sim(m.t, s);
+  const double z0 = 0.05;
+  sim.add_body(behind_the_wall(m.ceramic, z0));
+  sim.add_wall(wall_mesh(), m.wall);
+  sim.initialize();
+  sim.run_until(0.3);
+  const double t = sim.time();
+  EXPECT_EQ(sim.lost_bodies(), 0);
+  EXPECT_NEAR(sim.bodies().position[0].z(), z0 - 0.5 * kG * t * t, 1e-9);
+}
