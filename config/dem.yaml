@@ -17,9 +17,10 @@ resort_steps: 2000           # -, whole number >= 0, default 2000: steps between
                              #   apart at the disc's start, 20 after 3 s), which costs up to 1.27 times the time per step;
                              #   results differ from a run without re-sorting by round-off (growing as in any DEM run), not
                              #   with the skin or the thread count
-loss_depth: 0.1              # m, [0, 100], default 0.1 (ours): a body whose centre falls this far below the lowest point
-                             #   of the machine walls has left the machine (thrown over the bowl's rim). It is frozen where it
-                             #   is, meets no media, and is counted as lost (figure bodies_lost); 0 = never (it falls on)
+loss_depth: 0.1              # m, [0, 100], default 0.1 (ours): a body that falls all of it this far below the lowest point
+                             #   of the machine walls (world z) has left the machine (thrown over the bowl's rim). It is frozen
+                             #   where it is, meets no media and no wall, and is counted as lost (figure bodies_lost);
+                             #   0 = never (it falls on)
 fluid:                       # the process fluid as a still pool (issue 5's viscous drag; SPEC 1: the study's DEM leaves it out)
   density: 0.0               # kg/m^3, [0, 5000], default 0: no fluid; 1000 for the study's 1 % water solution.
                              #   Bodies below `level` are buoyed (rho V_submerged g) and slowed by the drag of

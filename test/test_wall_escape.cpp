@@ -64,9 +64,11 @@ TEST(WallHits, ACentreBehindTheFaceIsPushedBackOnlyWhereAContactWasPressedIn) {
   EXPECT_EQ(find_wall_hits(wall, WallPose{}, behind, kRadius, 0.97, candidates, HeldContacts{}, hits, 6), 0)
       << "a new contact from behind the wall";
 
+  // Last step's contact there: its point in the middle of the overlap, 0.1 r behind the face.
   WallContact pressed{};
   pressed.mesh = 0;
   pressed.normal = Vec3(-1, 0, 0);
+  pressed.point = Vec3(0.1 * kRadius, 0.001, 0.05);
   ASSERT_EQ(find_wall_hits(wall, WallPose{}, behind, kRadius, 0.97, candidates, HeldContacts{&pressed, 1, 0}, hits, 6), 1)
       << "a contact pressed past the plane";
   EXPECT_NEAR(hits[0].overlap, 1.3 * kRadius, 1e-12);
@@ -78,11 +80,45 @@ TEST(WallHits, ACentreBehindTheFaceIsPushedBackOnlyWhereAContactWasPressedIn) {
   sideways.normal = Vec3(0, 0, 1);
   EXPECT_EQ(find_wall_hits(wall, WallPose{}, behind, kRadius, 0.97, candidates, HeldContacts{&sideways, 1, 0}, hits, 6), 0)
       << "a contact with this wall along another normal";
+  WallContact elsewhere = pressed;
+  elsewhere.point.y() += 2.5 * kRadius;
+  EXPECT_EQ(find_wall_hits(wall, WallPose{}, behind, kRadius, 0.97, candidates, HeldContacts{&elsewhere, 1, 0}, hits, 6), 0)
+      << "a contact with this wall elsewhere (over 2 r away)";
+
+  // A body's surface is closed: a centre behind its face is inside the body and pushed out.
+  Wall surface = wall;
+  surface.body = 0;
+  EXPECT_EQ(find_wall_hits(surface, WallPose{}, behind, kRadius, 0.97, candidates, HeldContacts{}, hits, 6), 1);
 
   // In front, a new contact is found as always.
   const Vec3 front(-0.3 * kRadius, 0.001, 0.05);
   ASSERT_EQ(find_wall_hits(wall, WallPose{}, front, kRadius, 0.97, candidates, HeldContacts{}, hits, 6), 1);
   EXPECT_NEAR(hits[0].overlap, 0.7 * kRadius, 1e-12);
+}
+
+// The other side of the rule: a sphere driven into the wall so hard that its centre passes the
+// face's plane is still pushed back out (the wall is not tunnelled), because it was pressed in.
+TEST(WallEscape, ASphereDrivenPastTheWallPlaneIsPushedBackOut) {
+  const Table m = make_table();
+  Settings s;
+  s.threads = 1;
+  s.timestep = 1e-5;               // fine steps: the centre passes the plane while the contact lasts
+  s.max_overlap_fraction = 1.0;    // the overlap reaches beyond half the size L on purpose
+  s.gravity = Vec3::Zero();
+  Simulation sim(m.t, s);
+  BodySpec ball = solid_sphere(kRadius, kDensity, m.ceramic, Vec3(-0.99 * kRadius, 0.001, 0.05));
+  ball.velocity = Vec3(6.5, 0, 0);  // into the wall: k_n ~ 1 kN/m stops it about 1.5 r deep
+  sim.add_body(ball);
+  sim.add_wall(wall_mesh(), m.wall);
+  sim.initialize();
+  double deepest = -1.0;
+  while (sim.time() < 0.02) {
+    sim.step();
+    deepest = std::max(deepest, sim.bodies().position[0].x());
+  }
+  EXPECT_GT(deepest, 0.1 * kRadius) << "the centre passed the plane";
+  EXPECT_LT(sim.bodies().position[0].x(), -kRadius) << "back out in front, off the wall";
+  EXPECT_LT(sim.bodies().velocity[0].x(), 0.0) << "rebounding";
 }
 
 TEST(WallEscape, ASphereBehindTheWallFallsFreelyAndIsFrozenBelowTheMachine) {
@@ -106,12 +142,12 @@ TEST(WallEscape, ASphereBehindTheWallFallsFreelyAndIsFrozenBelowTheMachine) {
   EXPECT_EQ(sim.bodies().position[0].x(), 0.4 * kRadius);
   EXPECT_EQ(sim.lost_bodies(), 0);
 
-  // 0.05 m below the wall's foot (z = 0) it is frozen where it fell to.
+  // All of it 0.05 m below the wall's foot (z = 0): frozen where it fell to.
   sim.run_until(0.2);
   ASSERT_EQ(sim.lost_bodies(), 1);
   const Vec3 frozen = sim.bodies().position[0];
-  EXPECT_LT(frozen.z(), -0.05);
-  EXPECT_GT(frozen.z(), -0.05 - 0.5 * kRadius);  // caught within a neighbour-list skin of the level
+  EXPECT_LT(frozen.z() + kRadius, -0.05);
+  EXPECT_GT(frozen.z() + kRadius, -0.05 - 0.5 * kRadius);  // caught within a neighbour-list skin of the level
   EXPECT_EQ(sim.bodies().velocity[0].norm(), 0.0);
   sim.run_until(0.3);
   EXPECT_EQ(sim.bodies().position[0], frozen);

@@ -302,9 +302,10 @@ void Simulation::sphere_wall_forces() {
       int n_new = 0;
       Vec3 f_sum = Vec3::Zero(), t_sum = Vec3::Zero();
       for (int w = 0; w < static_cast<int>(walls_.size()) && n_new < kMaxWallContacts; ++w) {
-        // A body's collision spheres meet machine walls only; nobody touches its own surface.
+        // A body's collision spheres meet machine walls only; nobody touches its own surface, nor
+        // that of a body lost from the machine.
         const int wall_body = walls_[w].body;
-        if (wall_body == b || (wall_body >= 0 && spheres_.walls_only[s])) continue;
+        if (wall_body == b || (wall_body >= 0 && (spheres_.walls_only[s] || walls_[w].lost))) continue;
         if (wall_body >= 0) {
           const double reach = wall_proximity_.surface_radius(w) + r;
           if ((c - bodies_.position[wall_body]).squaredNorm() >= reach * reach) continue;

@@ -14,8 +14,8 @@ constexpr int kMaxCandidates = 32;
 // A sphere touches a triangle when the closest point is nearer than r. Face contacts use the
 // signed distance to the triangle's plane so that a sphere pressed deeper than its radius is
 // still pushed back to the front side (the walls are one-sided and must not be tunnelled): such
-// a hit has an overlap of r or more, and find_wall_hits keeps it only for a sphere that was
-// pressed in there. Edge and vertex contacts count only for a centre in front of the plane.
+// a hit has an overlap of r or more, and find_wall_hits decides whether it stands. Edge and
+// vertex contacts count only for a centre in front of the plane.
 bool touch(const Vec3& c, double r, const PackedTriangle& t, WallHit& hit) {
   const Vec3& a = t.a;
   const Vec3& n = t.normal;
@@ -90,9 +90,16 @@ WallPose WallPose::of_body(const Vec3& position, const Quat& orientation, const 
   return pose;
 }
 
-bool HeldContacts::pressed_along(const Vec3& normal, double cos_merge) const {
-  for (int k = 0; k < count; ++k)
-    if (contacts[k].mesh == mesh && contacts[k].normal.dot(normal) > cos_merge) return true;
+bool HeldContacts::pressed_here(const Vec3& point, const Vec3& normal, double reach) const {
+  // Within 45 degrees: wider than the merge angle, so that a sphere pressed over a coarse facet's
+  // edge still counts; narrower than a sphere grazing the wall's top edge on its way over it,
+  // whose edge contact points up while the face's normal is horizontal.
+  constexpr double kCosPressed = 0.7071;
+  for (int k = 0; k < count; ++k) {
+    const WallContact& c = contacts[k];
+    if (c.mesh == mesh && c.normal.dot(normal) > kCosPressed && (c.point - point).squaredNorm() < reach * reach)
+      return true;
+  }
   return false;
 }
 
@@ -106,9 +113,12 @@ int find_wall_hits(const Wall& wall, const WallPose& pose, const Vec3& c, double
     const int tri = *it;
     WallHit h;
     if (touch(c_ref, r, wall.packed[tri], h)) {
-      // A centre behind the face that no contact pressed there: the sphere came from the far
-      // side (over the top of the bowl wall), which a one-sided wall does not stop.
-      if (h.overlap >= r && !held.pressed_along(pose.moved ? Vec3(pose.rotation * h.normal) : h.normal, cos_merge))
+      // A centre behind a machine wall's face that no contact of the last step pressed there (a
+      // contact's point is the middle of its overlap, less than r from the face's closest point):
+      // the sphere came from the far side (over the top of the bowl wall), which an open,
+      // one-sided wall does not stop. A body's surface is closed: behind a face is inside it.
+      if (h.overlap >= r && !wall.is_body_surface() &&
+          !held.pressed_here(pose.to_world(h.point), pose.moved ? Vec3(pose.rotation * h.normal) : h.normal, 2.0 * r))
         continue;
       h.triangle = tri;
       found[n_found++] = h;

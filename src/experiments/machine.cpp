@@ -63,6 +63,7 @@ void accumulate_flow(const Simulation& sim, int media_count, double bowl_radius,
   const int bins = static_cast<int>(f.count.size());
   const BodyStore& b = sim.bodies();
   for (int i = 0; i < media_count; ++i) {
+    if (b.is_fixed(i)) continue;  // lost from the machine (media are never fixed otherwise)
     const Vec3& x = b.position[i];
     const double r = x.head<2>().norm();
     const int k = std::min(bins - 1, static_cast<int>(r / bowl_radius * bins));

@@ -119,6 +119,8 @@ std::string fill_cache_key(const MachineSetup& s, const MediaShape& shape, int m
     physics << "resort " << settings.resort_steps << ' ';
     if (shape.spheres.size() == 1) physics << "after joins ";
   }
+  // Bodies lost over the wall are frozen instead of falling on (the thirty-eighth session).
+  physics << "loss " << settings.loss_depth << ' ';
   physics << "fluid " << settings.fluid.density << ' ' << settings.fluid.viscosity << ' ' << settings.fluid.level << ' '
           << settings.fluid.wet_friction << ' ';
   physics << "pour " << s.settle_time << ' ' << s.layer_clearance << ' ' << s.bowl_radius << ' ' << s.wall_height << ' ';

@@ -130,6 +130,7 @@ class Simulation {
   // Lost bodies (lost_bodies.cpp): the machine walls' lowest point, and freezing those below it.
   void note_machine_wall(const TriangleMesh& mesh);
   void freeze_lost_bodies();
+  bool constrained(int b) const;
   // Re-sorting the bodies in memory (body_order.cpp).
   bool resort_due() const;
   bool movable_in_memory(int b) const;

@@ -29,6 +29,7 @@ struct Wall {
   MeshMotion motion;
   int body = -1;                 // the free body whose surface this is, or -1
   bool watched = false;          // contacts with it go to the observers
+  bool lost = false;             // the surface of a body that left the machine: touched by nothing
 
   // A body surface moves with its body and is searched on its own grid; a machine wall is
   // searched through the wall lists (WallProximity).
@@ -91,8 +92,9 @@ struct HeldContacts {
   const WallContact* contacts = nullptr;
   int count = 0;
   int mesh = -1;  // the wall (index in the simulation's walls) being searched
-  // Some contact with that wall had about this normal (world; within the merge angle).
-  bool pressed_along(const Vec3& normal, double cos_merge) const;
+  // Some contact with that wall lay within `reach` of this point, its normal within 45 degrees
+  // of this one (world).
+  bool pressed_here(const Vec3& point, const Vec3& normal, double reach) const;
 };
 
 // Finds the contacts of a sphere (centre c, radius r, world) with one wall in its pose among the
@@ -100,8 +102,10 @@ struct HeldContacts {
 // surface patch: hits are taken deepest first, and a hit is dropped when its normal is within
 // the merge angle of an accepted one or its point does not stand out of an accepted contact's
 // tangent plane (a ghost contact at an edge or vertex of a flat or gently curved surface).
-// A centre behind a face's plane is pushed back only by a face that `held` was pressed into;
-// a new contact needs a centre in front. Writes at most `max_hits` hits and returns their number.
+// A centre behind a face's plane (closer than r) is pushed back by a body's surface, and by a
+// machine wall only where one of `held` lay within 2 r of the face's closest point with about
+// the face's normal (pressed_here): a new contact with a machine wall needs a centre in front.
+// Writes at most `max_hits` hits and returns their number.
 int find_wall_hits(const Wall& wall, const WallPose& pose, const Vec3& c, double r, double cos_merge,
                    MeshGrid::Range candidates, const HeldContacts& held, WallHit* hits, int max_hits);
 
