@@ -3,6 +3,8 @@
 // below the machine they are frozen and counted as lost instead of falling for ever.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -43,9 +45,16 @@ TriangleMesh wall_mesh() {
   return make_mesh("wall", {{0, -h, 0}, {0, h, 0}, {0, h, kWallHeight}, {0, -h, kWallHeight}}, {{0, 2, 1}, {0, 3, 2}});
 }
 
-// A sphere whose centre is behind the wall (x > 0) by less than its radius, released at height z.
-BodySpec behind_the_wall(int material, double z) {
-  return solid_sphere(kRadius, kDensity, material, Vec3(0.4 * kRadius, 0.001, z));
+// The wall, and spheres released at these heights with their centres behind it (x > 0) by
+// less than their radius, on one line; started, on one thread.
+std::unique_ptr<Simulation> behind_the_wall(const Table& m, double loss_depth, const std::vector<double>& heights) {
+  Settings s;
+  s.threads = 1;
+  s.loss_depth = loss_depth;
+  auto sim = std::make_unique<Simulation>(m.t, s);
+  for (double z : heights) sim->add_body(solid_sphere(kRadius, kDensity, m.ceramic, Vec3(0.4 * kRadius, 0.001, z)));
+  sim->add_wall(wall_mesh(), m.wall);
+  return sim;
 }
 
 }  // namespace
@@ -122,36 +131,30 @@ TEST(WallEscape, ASphereDrivenPastTheWallPlaneIsPushedBackOut) {
 }
 
 TEST(WallEscape, ASphereBehindTheWallFallsFreelyAndIsFrozenBelowTheMachine) {
-  const Table m = make_table();
-  Settings s;
-  s.threads = 1;
-  s.loss_depth = 0.05;
-  Simulation sim(m.t, s);
-  std::vector<std::string> log;
-  sim.set_logger([&](const std::string& line) { log.push_back(line); });
   const double z0 = 0.05;
-  sim.add_body(behind_the_wall(m.ceramic, z0));
-  sim.add_wall(wall_mesh(), m.wall);
-  sim.initialize();
+  const auto sim = behind_the_wall(make_table(), 0.05, {z0});
+  std::vector<std::string> log;
+  sim->set_logger([&](const std::string& line) { log.push_back(line); });
+  sim->initialize();
 
   // Alongside the wall, behind it: free fall, untouched (overlap 1.4 r before the fix stopped the run).
-  sim.run_until(0.08);
-  const double t = sim.time();
-  EXPECT_EQ(sim.wall_contact_count(0), 0);
-  EXPECT_NEAR(sim.bodies().position[0].z(), z0 - 0.5 * kG * t * t, 1e-9);
-  EXPECT_EQ(sim.bodies().position[0].x(), 0.4 * kRadius);
-  EXPECT_EQ(sim.lost_bodies(), 0);
+  sim->run_until(0.08);
+  const double t = sim->time();
+  EXPECT_EQ(sim->wall_contact_count(0), 0);
+  EXPECT_NEAR(sim->bodies().position[0].z(), z0 - 0.5 * kG * t * t, 1e-9);
+  EXPECT_EQ(sim->bodies().position[0].x(), 0.4 * kRadius);
+  EXPECT_EQ(sim->lost_bodies(), 0);
 
   // All of it 0.05 m below the wall's foot (z = 0): frozen where it fell to.
-  sim.run_until(0.2);
-  ASSERT_EQ(sim.lost_bodies(), 1);
-  const Vec3 frozen = sim.bodies().position[0];
+  sim->run_until(0.2);
+  ASSERT_EQ(sim->lost_bodies(), 1);
+  const Vec3 frozen = sim->bodies().position[0];
   EXPECT_LT(frozen.z() + kRadius, -0.05);
   EXPECT_GT(frozen.z() + kRadius, -0.05 - 0.5 * kRadius);  // caught within a neighbour-list skin of the level
-  EXPECT_EQ(sim.bodies().velocity[0].norm(), 0.0);
-  sim.run_until(0.3);
-  EXPECT_EQ(sim.bodies().position[0], frozen);
-  EXPECT_EQ(sim.lost_bodies(), 1);
+  EXPECT_EQ(sim->bodies().velocity[0].norm(), 0.0);
+  sim->run_until(0.3);
+  EXPECT_EQ(sim->bodies().position[0], frozen);
+  EXPECT_EQ(sim->lost_bodies(), 1);
   bool logged = false;
   for (const std::string& line : log) logged |= line.find("left the machine") != std::string::npos &&
                                                 line.find("dem.loss_depth") != std::string::npos;
@@ -159,33 +162,21 @@ TEST(WallEscape, ASphereBehindTheWallFallsFreelyAndIsFrozenBelowTheMachine) {
 }
 
 TEST(WallEscape, MediaLostAfterOthersDoNotPileUpOnThem) {
-  const Table m = make_table();
-  Settings s;
-  s.threads = 1;
-  s.loss_depth = 0.05;
-  Simulation sim(m.t, s);
-  sim.add_body(behind_the_wall(m.ceramic, 0.05));
-  sim.add_body(behind_the_wall(m.ceramic, 0.2));  // comes down on the same line 0.08 s later
-  sim.add_wall(wall_mesh(), m.wall);
-  sim.initialize();
-  sim.run_until(0.4);
-  ASSERT_EQ(sim.lost_bodies(), 2);
+  // The second comes down on the same line 0.08 s after the first.
+  const auto sim = behind_the_wall(make_table(), 0.05, {0.05, 0.2});
+  sim->initialize();
+  sim->run_until(0.4);
+  ASSERT_EQ(sim->lost_bodies(), 2);
   // Had the second met the first, it would rest on it, 2 r higher, above the level, in the run.
-  EXPECT_LT(std::abs(sim.bodies().position[1].z() - sim.bodies().position[0].z()), 0.5 * kRadius);
+  EXPECT_LT(std::abs(sim->bodies().position[1].z() - sim->bodies().position[0].z()), 0.5 * kRadius);
 }
 
 TEST(WallEscape, WithoutALossDepthABodyFallsOn) {
-  const Table m = make_table();
-  Settings s;
-  s.threads = 1;
-  s.loss_depth = 0.0;
-  Simulation sim(m.t, s);
   const double z0 = 0.05;
-  sim.add_body(behind_the_wall(m.ceramic, z0));
-  sim.add_wall(wall_mesh(), m.wall);
-  sim.initialize();
-  sim.run_until(0.3);
-  const double t = sim.time();
-  EXPECT_EQ(sim.lost_bodies(), 0);
-  EXPECT_NEAR(sim.bodies().position[0].z(), z0 - 0.5 * kG * t * t, 1e-9);
+  const auto sim = behind_the_wall(make_table(), 0.0, {z0});
+  sim->initialize();
+  sim->run_until(0.3);
+  const double t = sim->time();
+  EXPECT_EQ(sim->lost_bodies(), 0);
+  EXPECT_NEAR(sim->bodies().position[0].z(), z0 - 0.5 * kG * t * t, 1e-9);
 }
