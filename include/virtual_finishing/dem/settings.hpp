@@ -26,9 +26,9 @@ struct Settings {
   // cell order (body_order.cpp, Simulation::body_index; 0: never): a flowing bed loses the
   // order it was added in.
   int resort_steps = 2000;
-  // A body whose centre falls this far below the lowest point of the machine walls has left the
-  // machine (thrown over the bowl's rim): it is frozen there and counted as lost (lost_bodies.cpp).
-  // 0: never.
+  // A body that falls, all of it, this far below the lowest point of the machine walls has left
+  // the machine (thrown over the bowl's rim): it is frozen there and counted as lost
+  // (lost_bodies.cpp). 0: never.
   double loss_depth = 0.1;            // m
   ProcessFluid fluid;                 // none by default (density 0)
 };

@@ -105,7 +105,8 @@ class Simulation {
   // Largest sphere-sphere overlap this step as a share of the smaller body size L.
   double largest_sphere_overlap() const;
 
-  // Bodies that fell dem.loss_depth below the machine walls and were frozen there (lost_bodies.cpp).
+  // Bodies that fell, all of them, dem.loss_depth below the machine walls and were frozen there
+  // (lost_bodies.cpp).
   int lost_bodies() const { return lost_bodies_; }
 
   // Kinetic energy (J): translational + rotational.
