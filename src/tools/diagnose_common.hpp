@@ -15,7 +15,8 @@
 namespace vf::tools {
 
 // `runs` DEM runs per setting with machine seeds first_seed, first_seed + 1, ..., telling which
-// run starts and which population comes from the cache; `overrides` change the machine (a flow
+// run starts, which population comes from the cache, and which media a run lost over the bowl's
+// wall (the engine's other lines are left out); `overrides` change the machine (a flow
 // mechanism's, diagnose::flow_overrides).
 inline std::vector<diagnose::SettingRuns> runs_of(const diagnose::DiagnoseConfig& c,
                                                  const std::vector<diagnose::RecordedSetting>& settings,
@@ -24,7 +25,9 @@ inline std::vector<diagnose::SettingRuns> runs_of(const diagnose::DiagnoseConfig
   return diagnose::setting_runs(
       c, settings, first_seed, runs,
       [](const std::string& line) {
-        if (line.rfind("DEM run", 0) == 0 || line.rfind("population", 0) == 0) std::cerr << line << '\n';
+        if (line.rfind("DEM run", 0) == 0 || line.rfind("population", 0) == 0 ||
+            line.find("left the machine") != std::string::npos)
+          std::cerr << line << '\n';
       },
       overrides);
 }
