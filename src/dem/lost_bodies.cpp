@@ -35,12 +35,11 @@ void Simulation::freeze_lost_bodies() {
     double top = -std::numeric_limits<double>::infinity();
     for (int s = s0; s < s1; ++s) top = std::max(top, spheres_.position[s].z() + spheres_.radius[s]);
     for (const Wall& w : walls_)
-      if (w.body == b)
-        for (const Vec3& v : w.mesh.vertices) top = std::max(top, bodies_.position[b].z() + v.norm());
+      if (w.body == b) top = std::max(top, bodies_.position[b].z() + farthest_vertex_distance(w.mesh));
     if (!(top < level) || constrained(b)) continue;
     if (log_) {
       std::ostringstream s;
-      s << "body " << body_id(b) << " left the machine: at t = " << time_ << " s, centre at ("
+      s << "body " << body_id(b) << ' ' << kLeftTheMachine << ": at t = " << time_ << " s, centre at ("
         << bodies_.position[b].transpose() << ") m, it is all more than dem.loss_depth = " << settings_.loss_depth
         << " m below the lowest point of the machine walls; frozen there and counted as lost";
       log_(s.str());

@@ -4,6 +4,7 @@
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -20,6 +21,12 @@ bool degenerate(const Vec3& a, const Vec3& b, const Vec3& c, double scale2) {
 }
 
 }  // namespace
+
+double farthest_vertex_distance(const TriangleMesh& mesh) {
+  double d = 0.0;
+  for (const Vec3& v : mesh.vertices) d = std::max(d, v.norm());
+  return d;
+}
 
 TriangleMesh make_mesh(std::string name, std::vector<Vec3> vertices, std::vector<std::array<int, 3>> triangles,
                        std::vector<int> region, std::vector<std::string> region_names) {

@@ -22,8 +22,7 @@ void WallProximity::prepare(const std::vector<Wall>& walls, double r_max, double
     const Wall& wall = walls[w];
     if (wall.is_body_surface()) {
       // The mesh of a body surface is given about the body's centre of mass.
-      for (const Vec3& v : wall.mesh.vertices) surface_radius_[w] = std::max(surface_radius_[w], v.norm());
-      surface_radius_[w] *= 1.0 + 1e-9;
+      surface_radius_[w] = farthest_vertex_distance(wall.mesh) * (1.0 + 1e-9);
       continue;
     }
     if (wall.mesh.size() == 0) continue;

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "virtual_finishing/dem/simulation.hpp"
 #include "virtual_finishing/diagnose/dem_population.hpp"
 #include "virtual_finishing/diagnose/diagnose_config.hpp"
 #include "virtual_finishing/diagnose/forward_model.hpp"
@@ -26,7 +27,7 @@ inline std::vector<diagnose::SettingRuns> runs_of(const diagnose::DiagnoseConfig
       c, settings, first_seed, runs,
       [](const std::string& line) {
         if (line.rfind("DEM run", 0) == 0 || line.rfind("population", 0) == 0 ||
-            line.find("left the machine") != std::string::npos)
+            line.find(dem::Simulation::kLeftTheMachine) != std::string::npos)
           std::cerr << line << '\n';
       },
       overrides);

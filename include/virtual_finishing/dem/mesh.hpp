@@ -38,6 +38,10 @@ TriangleMesh load_stl(const std::string& path, const MeshTransform& transform, i
 TriangleMesh make_mesh(std::string name, std::vector<Vec3> vertices, std::vector<std::array<int, 3>> triangles,
                        std::vector<int> region = {}, std::vector<std::string> region_names = {});
 
+// The distance of the mesh's farthest vertex from its frame's origin (m; 0 for no vertices): for
+// a body's surface, given about its centre of mass, the radius of a ball that holds it.
+double farthest_vertex_distance(const TriangleMesh& mesh);
+
 // Prescribed motion of a wall: at rest, or rotating about an axis.
 struct MeshMotion {
   enum class Kind { Rest, Rotation } kind = Kind::Rest;

@@ -106,8 +106,10 @@ class Simulation {
   double largest_sphere_overlap() const;
 
   // Bodies that fell, all of them, dem.loss_depth below the machine walls and were frozen there
-  // (lost_bodies.cpp).
+  // (lost_bodies.cpp). Each is logged in a line holding kLeftTheMachine, which tools that pass on
+  // only some of the log look for.
   int lost_bodies() const { return lost_bodies_; }
+  static constexpr const char* kLeftTheMachine = "left the machine";
 
   // Kinetic energy (J): translational + rotational.
   double kinetic_energy() const;
