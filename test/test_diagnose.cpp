@@ -525,6 +525,39 @@ TEST(DemStage, RunsSideBySideGiveWhatTheyGiveOneAtATime) {
   EXPECT_NE(one_texts[0], one_texts[1]);  // another seed is another run
 }
 
+// A population says how many media its run lost over the bowl's wall, through its file; merged
+// runs sum it; a file written before the count was kept says nothing (-1), and the report names
+// the runs that lost media.
+TEST(DemStage, APopulationKeepsTheMediaItsRunLost) {
+  const fs::path dir = fs::temp_directory_path() / ("vf_lost_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  ContactPopulation p;
+  p.setting = "RS 11 G 160";
+  p.simulated_time = 1.0;
+  p.face_width = 0.02;
+  p.bodies_lost = 2;
+  const std::string file = (dir / "p.csv").string();
+  write_population(file, p);
+  EXPECT_EQ(read_population(file).bodies_lost, 2);
+
+  std::string text = file_text(file);
+  replace_once(text, "bodies_lost,2\n", "");
+  std::ofstream(file) << text;
+  EXPECT_EQ(read_population(file).bodies_lost, -1);
+
+  ContactPopulation none = p, one = p;
+  none.bodies_lost = 0;
+  one.bodies_lost = 1;
+  EXPECT_EQ(merge_runs({p, none, one}).bodies_lost, 3);
+  EXPECT_EQ(merge_runs({p, read_population(file)}).bodies_lost, -1);
+
+  EXPECT_EQ(lost_media_finding({none, none}), "");
+  const std::string f = lost_media_finding({p, none, one, none});
+  EXPECT_EQ(f.rfind("RS 11 G 160: 2 of the 4 DEM runs lost media", 0), 0u) << f;
+  EXPECT_NE(f.find("3 bodies in all"), std::string::npos) << f;
+  fs::remove_all(dir);
+}
+
 // The DEM's runs are kept while the baseline's values stay: a comment or the layout of a file
 // it names may change, a value may not. Keyed by the text, a comment edit in dem.yaml threw
 // away hours of runs.

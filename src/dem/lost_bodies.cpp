@@ -51,7 +51,7 @@ void Simulation::freeze_lost_bodies() {
     for (int s = s0; s < s1; ++s) spheres_.walls_only[s] = 1;
     for (Wall& w : walls_)
       if (w.body == b) w.lost = true;
-    ++lost_bodies_;
+    lost_ids_.push_back(body_id(b));
   }
 }
 

@@ -26,8 +26,23 @@ ContactPopulation merge_runs(const std::vector<ContactPopulation>& runs) {
     m.simulated_time += p.simulated_time;
     contacts += p.contact_body_rate * p.simulated_time;
   }
+  m.bodies_lost = 0;  // unknown (-1) if any run's is
+  for (const ContactPopulation& p : runs)
+    if (m.bodies_lost >= 0) m.bodies_lost = p.bodies_lost < 0 ? -1 : m.bodies_lost + p.bodies_lost;
   m.contact_body_rate = contacts / m.simulated_time;
   return m;
+}
+
+std::string lost_media_finding(const std::vector<ContactPopulation>& runs) {
+  int losing = 0, lost = 0;
+  for (const ContactPopulation& p : runs)
+    if (p.bodies_lost > 0) ++losing, lost += p.bodies_lost;
+  if (losing == 0) return "";
+  std::ostringstream s;
+  s << runs.front().setting << ": " << losing << " of the " << runs.size() << " DEM runs lost media over the bowl's wall ("
+    << lost << (lost == 1 ? " body" : " bodies") << " in all, frozen below the machine for the rest of the run; "
+    << "dem.loss_depth). Their beds held less media than configured from then on.";
+  return s.str();
 }
 
 namespace {
@@ -38,7 +53,8 @@ void write_population_to(const std::string& path, const ContactPopulation& p) {
   out << std::setprecision(17);
   out << "# vf contact population 3\nsetting," << p.setting << "\nsimulated_time_s," << p.simulated_time
       << "\nface_width_m," << p.face_width << "\nfaces," << p.faces << "\ncontact_body_rate_hz," << p.contact_body_rate
-      << "\nstiffness_rescale," << p.stiffness_rescale << "\nface_length_m," << p.face_length << '\n';
+      << "\nstiffness_rescale," << p.stiffness_rescale << "\nface_length_m," << p.face_length
+      << "\nbodies_lost," << p.bodies_lost << '\n';
   out << "# sensor: on_contact_body,duration_s,peak_force_N,approach_speed_m_s,stiffness_N_m,effective_mass_kg,damping_ratio\n";
   for (const SensorContact& c : p.sensor)
     out << "s," << c.on_contact_body << ',' << c.duration << ',' << c.peak_force << ',' << c.approach_speed << ','
@@ -84,6 +100,7 @@ ContactPopulation read_population(const std::string& path) {
       else if (f[0] == "contact_body_rate_hz" && f.size() == 2) p.contact_body_rate = std::stod(f[1]);
       else if (f[0] == "stiffness_rescale" && f.size() == 2) p.stiffness_rescale = std::stod(f[1]);
       else if (f[0] == "face_length_m" && f.size() == 2) p.face_length = std::stod(f[1]);
+      else if (f[0] == "bodies_lost" && f.size() == 2) p.bodies_lost = std::stoi(f[1]);
       else if (f[0] == "s" && f.size() == 8)
         p.sensor.push_back({f[1] == "1", std::stod(f[2]), std::stod(f[3]), std::stod(f[4]), std::stod(f[5]),
                             std::stod(f[6]), std::stod(f[7])});

@@ -55,11 +55,15 @@ class Collector : public experiments::FrameSink {
     }
   }
   void write(const dem::Simulation&) override { take(); }
-  void on_end(const dem::Simulation&) override { take(); }
+  void on_end(const dem::Simulation& sim) override {
+    take();
+    bodies_lost = sim.lost_bodies();
+  }
 
   std::vector<experiments::PieceContact> contacts;
   experiments::RunLayout layout;
   double contact_body_share = 0;  // contact body area / case area
+  int bodies_lost = 0;            // by the run (not the pour: a body lost there is lost again in the run)
 
  private:
   void take() {
@@ -157,8 +161,13 @@ ContactPopulation dem_population(const PopulationRequest& r, const std::function
   const double fk_run = run_stiffness_factor(r);
   const std::string cached = r.cache_dir.empty() ? "" : (fs::path(r.cache_dir) / population_cache_name(r)).string();
   if (!cached.empty() && fs::exists(cached)) {
-    if (log) log("population of " + r.setting + " (seed " + std::to_string(r.seed) + ") from " + cached);
-    return read_population(cached);
+    ContactPopulation p = read_population(cached);
+    std::string lost;
+    if (p.bodies_lost > 0)
+      lost = " (its run lost " + std::to_string(p.bodies_lost) + (p.bodies_lost == 1 ? " media body" : " media bodies") +
+             " over the bowl's wall)";
+    if (log) log("population of " + r.setting + " (seed " + std::to_string(r.seed) + ") from " + cached + lost);
+    return p;
   }
   const std::vector<std::string> overrides = run_overrides(r);
   std::string changed;
@@ -173,6 +182,7 @@ ContactPopulation dem_population(const PopulationRequest& r, const std::function
   ContactPopulation p;
   p.setting = r.setting;
   p.stiffness_rescale = fk_base / fk_run;
+  p.bodies_lost = collector.bodies_lost;
   const dem::YamlReader root = dem::YamlReader::open(r.baseline_experiment, overrides);
   p.simulated_time = root.child("machine").positive("duration");
   long on_case = 0;

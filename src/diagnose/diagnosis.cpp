@@ -121,6 +121,8 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
   for (const std::string& f : uncompared_findings(r.real, r.before, model.settings().analysis.min_face_contacts))
     r.findings.push_back(f);
   for (const std::string& f : reach_findings(model)) r.findings.push_back(f);
+  for (const SettingRuns& runs : model.runs())
+    if (std::string f = lost_media_finding(runs); !f.empty()) r.findings.push_back(f);
   if (!explain) {
     r.best = "baseline";
     r.after = r.before;

@@ -85,8 +85,10 @@ virtual_finishing::MediaState media_state(const Simulation& sim, const RunLayout
   m.header.stamp = sim_stamp(t);
   m.header.frame_id = "world";
   const BodyStore& b = sim.bodies();
+  std::vector<std::size_t> first_pose;  // per group, where its bodies start in poses
   for (std::size_t g = 0; g < layout.media.size(); ++g) {
     const experiments::MediaGroup& group = layout.media[g];
+    first_pose.push_back(m.poses.size());
     m.type_names.push_back(group.name);
     m.type_sizes.push_back(group.display_diameter);
     // While pouring, not all bodies of a group are in yet. By id: a body keeps its place in the
@@ -101,6 +103,12 @@ virtual_finishing::MediaState media_state(const Simulation& sim, const RunLayout
       m.poses.push_back(p);
     }
   }
+  for (int id : sim.lost_body_ids())
+    for (std::size_t g = 0; g < layout.media.size(); ++g) {
+      const experiments::MediaGroup& group = layout.media[g];
+      if (id >= group.first_body && id < group.first_body + group.count)
+        m.lost.push_back(static_cast<std::uint32_t>(first_pose[g] + (id - group.first_body)));
+    }
   return m;
 }
 

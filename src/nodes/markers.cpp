@@ -70,13 +70,17 @@ visualization_msgs::MarkerArray scene_markers(const virtual_finishing::SceneLayo
 visualization_msgs::MarkerArray media_markers(const virtual_finishing::MediaState& media) {
   static const std_msgs::ColorRGBA colours[] = {rgba(0.9f, 0.9f, 0.85f), rgba(0.55f, 0.75f, 0.9f),
                                                 rgba(0.9f, 0.7f, 0.5f)};
+  // Media thrown out of the machine lie frozen below it, maybe a metre off: not drawn.
+  std::vector<bool> lost(media.poses.size(), false);
+  for (std::uint32_t i : media.lost)
+    if (i < lost.size()) lost[i] = true;
   visualization_msgs::MarkerArray a;
   for (std::size_t t = 0; t < media.type_names.size(); ++t) {
     Marker m = base(media.header.frame_id, media.header.stamp, "media", static_cast<int>(t), Marker::SPHERE_LIST);
     m.scale.x = m.scale.y = m.scale.z = media.type_sizes[t];
     m.color = colours[t % 3];
     for (std::size_t i = 0; i < media.poses.size(); ++i)
-      if (media.type[i] == t) m.points.push_back(media.poses[i].position);
+      if (media.type[i] == t && !lost[i]) m.points.push_back(media.poses[i].position);
     a.markers.push_back(std::move(m));
   }
   return a;

@@ -107,8 +107,10 @@ class Simulation {
 
   // Bodies that fell, all of them, dem.loss_depth below the machine walls and were frozen there
   // (lost_bodies.cpp). Each is logged in a line holding kLeftTheMachine, which tools that pass on
-  // only some of the log look for.
-  int lost_bodies() const { return lost_bodies_; }
+  // only some of the log look for. The ids (body_id) in the order they were lost: a frozen body
+  // stays where it was lost, and outputs that draw the machine leave it out.
+  int lost_bodies() const { return static_cast<int>(lost_ids_.size()); }
+  const std::vector<int>& lost_body_ids() const { return lost_ids_; }
   static constexpr const char* kLeftTheMachine = "left the machine";
 
   // Kinetic energy (J): translational + rotational.
@@ -271,7 +273,7 @@ class Simulation {
   long steps_ = 0;
   double max_radius_ = 0.0;
   double lowest_wall_z_ = std::numeric_limits<double>::infinity();  // m, of the machine walls' reference meshes
-  int lost_bodies_ = 0;
+  std::vector<int> lost_ids_;
   bool initialized_ = false;
 };
 
