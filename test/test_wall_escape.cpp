@@ -10,6 +10,7 @@
 
 #include "virtual_finishing/dem/materials.hpp"
 #include "virtual_finishing/dem/mesh.hpp"
+#include "virtual_finishing/dem/mesh_body.hpp"
 #include "virtual_finishing/dem/scene.hpp"
 #include "virtual_finishing/dem/simulation.hpp"
 #include "virtual_finishing/dem/wall_contacts.hpp"
@@ -169,6 +170,35 @@ TEST(WallEscape, MediaLostAfterOthersDoNotPileUpOnThem) {
   ASSERT_EQ(sim->lost_bodies(), 2);
   // Had the second met the first, it would rest on it, 2 r higher, above the level, in the run.
   EXPECT_LT(std::abs(sim->bodies().position[1].z() - sim->bodies().position[0].z()), 0.5 * kRadius);
+}
+
+// Nor does a workpiece: its collision spheres meet machine walls and each other, not a lost
+// medium. The force sensor's cube comes down with one corner's collision sphere over the lost
+// sphere, and falls on as it fell.
+TEST(WallEscape, AWorkpieceLostAfterAMediumDoesNotLandOnIt) {
+  Table m = make_table();
+  const int steel = m.t.add({"steel", 3610, 200e9, 0.3});
+  m.t.set_pair(steel, m.ceramic, {0.3, 0.5, 0.0, 100.0});
+  m.t.set_pair(steel, m.wall, {0.3, 0.5, 0.0, 100.0});
+  const auto sim = behind_the_wall(m, 0.05, {});
+  const Vec3 medium(0.2, 0.0, 0.05);  // away from the wall: it falls from the start
+  sim->add_body(solid_sphere(kRadius, kDensity, m.ceramic, medium));
+  const TriangleMesh cube = load_stl(std::string(VF_SOURCE_DIR) + "/meshes/force_sensor.stl", {});
+  const double inset = 0.5 * 0.053795 - 0.002;  // the corner collision spheres' centres, from the cube's
+  const double z0 = 0.3;
+  const int piece = add_mesh_body(*sim, make_mesh_body(cube, steel, 3610.0, 0.002, Vec3(0.2 + inset, inset, z0)));
+  sim->initialize();
+  const int b = sim->body_index(piece);
+  const double top = sim->bodies().position[b].z();  // its centre of mass, a little off the cube's centre
+  sim->run_until(0.2);
+  ASSERT_EQ(sim->lost_body_ids(), std::vector<int>{0});
+  // Until its lowest corner is well below the lost sphere's top (frozen at about -0.05 m):
+  while (sim->bodies().position[b].z() - inset > -0.1) sim->step();
+  const double t = sim->time();
+  EXPECT_NEAR(sim->bodies().position[b].z(), top - 0.5 * kG * t * t, 1e-9) << "free fall";
+  EXPECT_EQ(sim->bodies().angular_velocity[b].norm(), 0.0);
+  sim->run_until(t + 0.1);
+  EXPECT_EQ(sim->lost_body_ids(), (std::vector<int>{0, piece}));
 }
 
 TEST(WallEscape, WithoutALossDepthABodyFallsOn) {

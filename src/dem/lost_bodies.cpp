@@ -3,9 +3,10 @@
 // no housing. Falling on, such a body would stretch the neighbour grid without end (its cells
 // coarsen to keep their number, and every search gets slower). So once all of it is
 // dem.loss_depth below the lowest point of the machine walls (world z, the walls as added), it
-// is frozen there: fixed (it moves no more and costs the integrator nothing), walls-only (no
-// media meet it, so those lost after it do not pile up on it and stay in the run; below the
-// walls, no wall meets it either) and its surface, if it has one, touched by nothing. It is
+// is frozen there: fixed (it moves no more and costs the integrator nothing), paired with no
+// sphere (SphereStore::kLost: neither media nor a workpiece lost after it pile up on it and stay
+// in the run), meeting machine walls only (below them, none does) and its surface, if it has
+// one, touched by nothing. It is
 // counted, and the log says so. A constrained body (a pendulum) is left alone.
 #include <algorithm>
 #include <cmath>
@@ -48,7 +49,7 @@ void Simulation::freeze_lost_bodies() {
     bodies_.angular_velocity[b].setZero();
     bodies_.inv_mass[b] = 0.0;
     bodies_.inv_inertia[b].setZero();
-    for (int s = s0; s < s1; ++s) spheres_.walls_only[s] = 1;
+    for (int s = s0; s < s1; ++s) spheres_.walls_only[s] = SphereStore::kLost;
     for (Wall& w : walls_)
       if (w.body == b) w.lost = true;
     lost_ids_.push_back(body_id(b));

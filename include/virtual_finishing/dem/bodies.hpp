@@ -65,7 +65,10 @@ struct SphereStore {
   std::vector<double> radius;          // m
   std::vector<int> material;
   std::vector<double> stiffness_length;  // m, L in k = f_k E L
-  std::vector<unsigned char> walls_only;  // see SphereSpec::walls_only
+  // 1: SphereSpec::walls_only; kLost: a sphere of a body lost from the machine (lost_bodies.cpp),
+  // which pairs with no sphere. Spheres pair only with spheres of their own kind.
+  std::vector<unsigned char> walls_only;
+  static constexpr unsigned char kLost = 2;
   std::vector<Vec3> position;          // m, world, refreshed after every drift
   std::vector<Vec3> force;             // N, contact force on this sphere this step
   std::vector<Vec3> torque;            // N m, about its body's centre of mass

@@ -32,7 +32,7 @@ struct PairObservation {
 
 class NeighborList {
  public:
-  // Rebuilds the pairs (i < j, different bodies, not both fixed, both or neither walls-only)
+  // Rebuilds the pairs (i < j, different bodies, not both fixed, of one kind: SphereStore::walls_only)
   // closer than r_i + r_j + skin.
   void build(const SphereStore& spheres, const BodyStore& bodies, double skin);
   // The spheres were numbered anew (sphere i is now new_of_old[i]): the touching pairs keep their
