@@ -19,7 +19,7 @@ resort_steps: 2000           # -, whole number >= 0, default 2000: steps between
                              #   with the skin or the thread count
 loss_depth: 0.1              # m, [0, 100], default 0.1 (ours): a body that falls all of it this far below the lowest point
                              #   of the machine walls (world z) has left the machine (thrown over the bowl's rim). It is frozen
-                             #   where it is, meets no media and no wall, and is counted as lost (figure bodies_lost);
+                             #   where it is, meets no other body and no wall, and is counted as lost (figure bodies_lost);
                              #   0 = never (it falls on)
 fluid:                       # the process fluid as a still pool (issue 5's viscous drag; SPEC 1: the study's DEM leaves it out)
   density: 0.0               # kg/m^3, [0, 5000], default 0: no fluid; 1000 for the study's 1 % water solution.

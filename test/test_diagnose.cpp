@@ -525,10 +525,9 @@ TEST(DemStage, RunsSideBySideGiveWhatTheyGiveOneAtATime) {
   EXPECT_NE(one_texts[0], one_texts[1]);  // another seed is another run
 }
 
-// A population says how many media its run lost over the bowl's wall, through its file; merged
-// runs sum it; a file written before the count was kept says nothing (-1), and the report names
-// the runs that lost media.
-TEST(DemStage, APopulationKeepsTheMediaItsRunLost) {
+// A population says how many bodies its run lost over the bowl's wall, through its file; merged
+// runs sum it; a file of version 3, written before the count was kept, says nothing (-1).
+TEST(DemStage, APopulationKeepsTheBodiesItsRunLost) {
   const fs::path dir = fs::temp_directory_path() / ("vf_lost_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   ContactPopulation p;
@@ -542,19 +541,21 @@ TEST(DemStage, APopulationKeepsTheMediaItsRunLost) {
 
   std::string text = file_text(file);
   replace_once(text, "bodies_lost,2\n", "");
+  replace_once(text, "# vf contact population 4", "# vf contact population 3");
   std::ofstream(file) << text;
-  EXPECT_EQ(read_population(file).bodies_lost, -1);
+  const ContactPopulation old = read_population(file);
+  EXPECT_EQ(old.bodies_lost, -1);
 
   ContactPopulation none = p, one = p;
   none.bodies_lost = 0;
   one.bodies_lost = 1;
   EXPECT_EQ(merge_runs({p, none, one}).bodies_lost, 3);
-  EXPECT_EQ(merge_runs({p, read_population(file)}).bodies_lost, -1);
+  EXPECT_EQ(merge_runs({p, old}).bodies_lost, -1);
 
-  EXPECT_EQ(lost_media_finding({none, none}), "");
-  const std::string f = lost_media_finding({p, none, one, none});
-  EXPECT_EQ(f.rfind("RS 11 G 160: 2 of the 4 DEM runs lost media", 0), 0u) << f;
-  EXPECT_NE(f.find("3 bodies in all"), std::string::npos) << f;
+  EXPECT_EQ(lost_bodies_finding({none, none}), "");
+  const std::string f = lost_bodies_finding({p, none, one, old});
+  EXPECT_EQ(f.rfind("RS 11 G 160: 2 of the 4 DEM runs lost bodies over the bowl's wall (3 in all", 0), 0u) << f;
+  EXPECT_NE(f.find("1 of the runs, read from cache files written before this was counted, do not say"), std::string::npos) << f;
   fs::remove_all(dir);
 }
 
@@ -935,6 +936,27 @@ SettingRuns slowed_runs(double mu_r, int first_seed = 100) {
 }
 
 }  // namespace
+
+// The report says when DEM runs of a setting lost bodies over the bowl's wall, and only then.
+TEST(Diagnosis, TheFindingsSayWhenDemRunsLostBodies) {
+  const DiagnoseConfig c = load_diagnose_config(kRoot + "/config/diagnose.yaml", {"diagnose.replay.window_s=2"});
+  const auto sensor = vf::sensor::load_sensor_config(c.sensor_config);
+  const auto predictor = vf::predict::load_predictor_config(c.predictor_config);
+  const std::vector<SettingPlan> plans = generator_plans({{"RS 11 G 140", "RS 11 G", 140, {}}}, c, sensor, 0.02);
+  std::vector<SettingRuns> runs = {slowed_runs(0.0)};
+  for (ContactPopulation& p : runs[0]) p.bodies_lost = 0;
+  const ForwardModel kept(runs, plans, sensor, predictor, c.forward);
+  runs[0][1].bodies_lost = 1;
+  const ForwardModel losing(runs, plans, sensor, predictor, c.forward);
+  const std::vector<SettingData> real = kept.simulate(kept.baseline(), 1, true, false, 5);
+  auto says_lost = [](const DiagnosisResult& r) {
+    return std::count_if(r.findings.begin(), r.findings.end(), [](const std::string& f) {
+      return f.rfind("RS 11 G 140: 1 of the 4 DEM runs lost bodies over the bowl's wall", 0) == 0;
+    });
+  };
+  EXPECT_EQ(says_lost(diagnose(kept, real, c, 1, nullptr, false)), 0);
+  EXPECT_EQ(says_lost(diagnose(losing, real, c, 1, nullptr, false)), 1);
+}
 
 // Recordings of a machine with rolling resistance (mu_r = 0.065, concealed by f_k): the baseline
 // cannot match them, the flow candidate's surrogate (DEM runs at 0, 0.05 and 0.1, interpolated)

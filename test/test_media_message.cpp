@@ -17,9 +17,11 @@ namespace {
 constexpr double kRadius = 0.005;    // m
 constexpr double kDensity = 2520.0;  // kg/m^3
 
-// A machine of one floor plate, 0.1 m square at z = 0, and two media groups of two spheres each:
-// in each, the first rests on the plate and the second is released beside it, falls past it and
-// is lost. Group b's is released higher, so it is lost second.
+// A machine of one floor plate, 0.1 m square at z = 0, a sphere on it that is no medium (body 0,
+// so that a medium's place in the message differs from its id) and two media groups: in each,
+// the first rests on the plate and the second is released beside it, falls past it and is
+// lost. Group b's is released higher, so it is lost second; its third body has not joined yet
+// (as while pouring).
 struct PlateRun {
   MaterialTable materials;
   std::unique_ptr<Simulation> sim;
@@ -38,11 +40,12 @@ PlateRun plate_run() {
   r.sim = std::make_unique<Simulation>(r.materials, s);
   const double h = 0.05;
   r.sim->add_wall(make_mesh("plate", {{-h, -h, 0}, {h, -h, 0}, {h, h, 0}, {-h, h, 0}}, {{0, 1, 2}, {0, 2, 3}}), plate);
+  r.sim->add_body(solid_sphere(kRadius, kDensity, ceramic, Vec3(0, 0.03, kRadius)));
   r.sim->add_body(solid_sphere(kRadius, kDensity, ceramic, Vec3(-0.02, 0, kRadius)));
   r.sim->add_body(solid_sphere(kRadius, kDensity, ceramic, Vec3(0.2, 0, 0.05)));
   r.sim->add_body(solid_sphere(kRadius, kDensity, ceramic, Vec3(0.02, 0, kRadius)));
   r.sim->add_body(solid_sphere(kRadius, kDensity, ceramic, Vec3(-0.2, 0, 0.3)));
-  r.layout.media = {{"a", 2 * kRadius, 0, 2}, {"b", 2 * kRadius, 2, 2}};
+  r.layout.media = {{"a", 2 * kRadius, 1, 2}, {"b", 2 * kRadius, 3, 3}};
   r.sim->initialize();
   return r;
 }
@@ -52,7 +55,7 @@ PlateRun plate_run() {
 TEST(MediaMessage, LostMediaAreNamedInTheOrderLostAndLeftOutOfTheMarkers) {
   PlateRun r = plate_run();
   r.sim->run_until(0.5);
-  ASSERT_EQ(r.sim->lost_body_ids(), (std::vector<int>{1, 3}));
+  ASSERT_EQ(r.sim->lost_body_ids(), (std::vector<int>{2, 4}));
 
   const virtual_finishing::MediaState m = vf::nodes::media_state(*r.sim, r.layout, r.sim->time());
   ASSERT_EQ(m.poses.size(), 4u);

@@ -193,8 +193,9 @@ TEST(WallEscape, AWorkpieceLostAfterAMediumDoesNotLandOnIt) {
   sim->run_until(0.2);
   ASSERT_EQ(sim->lost_body_ids(), std::vector<int>{0});
   // Until its lowest corner is well below the lost sphere's top (frozen at about -0.05 m):
-  while (sim->bodies().position[b].z() - inset > -0.1) sim->step();
+  while (sim->bodies().position[b].z() - inset > -0.1 && sim->time() < 1.0) sim->step();
   const double t = sim->time();
+  ASSERT_LT(t, 1.0) << "it came to rest";
   EXPECT_NEAR(sim->bodies().position[b].z(), top - 0.5 * kG * t * t, 1e-9) << "free fall";
   EXPECT_EQ(sim->bodies().angular_velocity[b].norm(), 0.0);
   sim->run_until(t + 0.1);

@@ -17,6 +17,7 @@ ContactPopulation merge_runs(const std::vector<ContactPopulation>& runs) {
   m.sensor.clear();
   m.face.clear();
   m.simulated_time = 0;
+  m.bodies_lost = 0;  // unknown (-1) if any run's is
   double contacts = 0;  // contact-body contacts, rate x time
   for (const ContactPopulation& p : runs) {
     m.sensor.insert(m.sensor.end(), p.sensor.begin(), p.sensor.end());
@@ -25,23 +26,24 @@ ContactPopulation merge_runs(const std::vector<ContactPopulation>& runs) {
     if (p.face_length != m.face_length) throw ConfigError("merge_runs: runs with different strips of the faces");
     m.simulated_time += p.simulated_time;
     contacts += p.contact_body_rate * p.simulated_time;
-  }
-  m.bodies_lost = 0;  // unknown (-1) if any run's is
-  for (const ContactPopulation& p : runs)
     if (m.bodies_lost >= 0) m.bodies_lost = p.bodies_lost < 0 ? -1 : m.bodies_lost + p.bodies_lost;
+  }
   m.contact_body_rate = contacts / m.simulated_time;
   return m;
 }
 
-std::string lost_media_finding(const std::vector<ContactPopulation>& runs) {
-  int losing = 0, lost = 0;
-  for (const ContactPopulation& p : runs)
+std::string lost_bodies_finding(const std::vector<ContactPopulation>& runs) {
+  int losing = 0, lost = 0, unknown = 0;
+  for (const ContactPopulation& p : runs) {
     if (p.bodies_lost > 0) ++losing, lost += p.bodies_lost;
+    unknown += p.bodies_lost < 0 ? 1 : 0;
+  }
   if (losing == 0) return "";
   std::ostringstream s;
-  s << runs.front().setting << ": " << losing << " of the " << runs.size() << " DEM runs lost media over the bowl's wall ("
-    << lost << (lost == 1 ? " body" : " bodies") << " in all, frozen below the machine for the rest of the run; "
-    << "dem.loss_depth). Their beds held less media than configured from then on.";
+  s << runs.front().setting << ": " << losing << " of the " << runs.size() << " DEM runs lost bodies over the bowl's wall ("
+    << lost << " in all, frozen below the machine for the rest of the run, dem.loss_depth; the log names them and their "
+    << "seeds), so from then on their machine held less than was configured.";
+  if (unknown > 0) s << " " << unknown << " of the runs, read from cache files written before this was counted, do not say.";
   return s.str();
 }
 
@@ -51,7 +53,7 @@ void write_population_to(const std::string& path, const ContactPopulation& p) {
   std::ofstream out(path);
   if (!out) throw ConfigError(path + ": cannot be written");
   out << std::setprecision(17);
-  out << "# vf contact population 3\nsetting," << p.setting << "\nsimulated_time_s," << p.simulated_time
+  out << "# vf contact population 4\nsetting," << p.setting << "\nsimulated_time_s," << p.simulated_time
       << "\nface_width_m," << p.face_width << "\nfaces," << p.faces << "\ncontact_body_rate_hz," << p.contact_body_rate
       << "\nstiffness_rescale," << p.stiffness_rescale << "\nface_length_m," << p.face_length
       << "\nbodies_lost," << p.bodies_lost << '\n';
@@ -83,7 +85,8 @@ ContactPopulation read_population(const std::string& path) {
   bool magic = false, has_faces = false;
   while (std::getline(in, line)) {
     ++number;
-    if (line.rfind("# vf contact population 3", 0) == 0) magic = true;
+    // Version 3 is 4 without bodies_lost (unknown: -1).
+    if (line.rfind("# vf contact population 4", 0) == 0 || line.rfind("# vf contact population 3", 0) == 0) magic = true;
     if (line.rfind("# vf contact population 1", 0) == 0 || line.rfind("# vf contact population 2", 0) == 0)
       throw ConfigError(path + ": a population of an older version (its face contacts have no position along the "
                                "face): delete it and the DEM stage runs again");
@@ -111,7 +114,7 @@ ContactPopulation read_population(const std::string& path) {
       throw ConfigError(where + ": not a number in '" + line + "'");
     }
   }
-  if (!magic) throw ConfigError(path + ": not a contact population file (no '# vf contact population 3' line)");
+  if (!magic) throw ConfigError(path + ": not a contact population file (no '# vf contact population 4' line)");
   if (!(p.simulated_time > 0)) throw ConfigError(path + ": simulated_time_s missing or not > 0");
   if (!has_faces || p.faces < 1) throw ConfigError(path + ": faces missing or not >= 1 (a population of an older version)");
   return p;

@@ -122,7 +122,7 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
     r.findings.push_back(f);
   for (const std::string& f : reach_findings(model)) r.findings.push_back(f);
   for (const SettingRuns& runs : model.runs())
-    if (std::string f = lost_media_finding(runs); !f.empty()) r.findings.push_back(f);
+    if (std::string f = lost_bodies_finding(runs); !f.empty()) r.findings.push_back(f);
   if (!explain) {
     r.best = "baseline";
     r.after = r.before;

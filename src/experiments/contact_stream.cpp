@@ -89,7 +89,7 @@ void ContactStream::on_contact_ended(const ContactRecord& record) {
   pc.region = region_of(c);
   const int media_id = sim_->body_id(c.body_a);  // the groups are ranges of ids
   for (const MediaGroup& g : layout_.media)
-    if (media_id >= g.first_body && media_id < g.first_body + g.count) pc.media_type = g.name;
+    if (g.holds(media_id)) pc.media_type = g.name;
   pc.start_time = c.start_time;
   pc.duration = record.duration();
   pc.point = to_piece * (c.point - piece_origin(*sim_, p));

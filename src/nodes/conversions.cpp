@@ -104,11 +104,9 @@ virtual_finishing::MediaState media_state(const Simulation& sim, const RunLayout
     }
   }
   for (int id : sim.lost_body_ids())
-    for (std::size_t g = 0; g < layout.media.size(); ++g) {
-      const experiments::MediaGroup& group = layout.media[g];
-      if (id >= group.first_body && id < group.first_body + group.count)
-        m.lost.push_back(static_cast<std::uint32_t>(first_pose[g] + (id - group.first_body)));
-    }
+    for (std::size_t g = 0; g < layout.media.size(); ++g)
+      if (layout.media[g].holds(id))
+        m.lost.push_back(static_cast<std::uint32_t>(first_pose[g] + (id - layout.media[g].first_body)));
   return m;
 }
 

@@ -70,7 +70,8 @@ visualization_msgs::MarkerArray scene_markers(const virtual_finishing::SceneLayo
 visualization_msgs::MarkerArray media_markers(const virtual_finishing::MediaState& media) {
   static const std_msgs::ColorRGBA colours[] = {rgba(0.9f, 0.9f, 0.85f), rgba(0.55f, 0.75f, 0.9f),
                                                 rgba(0.9f, 0.7f, 0.5f)};
-  // Media thrown out of the machine lie frozen below it, maybe a metre off: not drawn.
+  // Media thrown out of the machine lie frozen below it, outside the bowl: not drawn. (A lost
+  // piece still is, where its tf frame says: it is what the session is about.)
   std::vector<bool> lost(media.poses.size(), false);
   for (std::uint32_t i : media.lost)
     if (i < lost.size()) lost[i] = true;

@@ -107,8 +107,9 @@ class Simulation {
 
   // Bodies that fell, all of them, dem.loss_depth below the machine walls and were frozen there
   // (lost_bodies.cpp). Each is logged in a line holding kLeftTheMachine, which tools that pass on
-  // only some of the log look for. The ids (body_id) in the order they were lost: a frozen body
-  // stays where it was lost, and outputs that draw the machine leave it out.
+  // only some of the log look for. The ids (body_id) in the order they were lost (a body lost
+  // while the fill poured, in memory order at the run's first step): a frozen body stays where it
+  // was lost, and the media markers leave lost media out (MediaState.lost).
   int lost_bodies() const { return static_cast<int>(lost_ids_.size()); }
   const std::vector<int>& lost_body_ids() const { return lost_ids_; }
   static constexpr const char* kLeftTheMachine = "left the machine";

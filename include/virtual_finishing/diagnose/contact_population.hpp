@@ -48,8 +48,8 @@ struct ContactPopulation {
   // of few media would let the sensor sink (f_k 1e-3); arrivals barely depend on f_k, the
   // pulses are replayed at the baseline's stiffness.
   double stiffness_rescale = 1;  // -
-  // Media the run lost over the bowl's wall (dem.loss_depth; the reduced machine's thin bed throws
-  // some out at high speed), summed over merged runs; -1: not recorded (a file written before it was).
+  // Bodies the run lost over the bowl's wall (dem.loss_depth; the reduced machine's thin bed throws
+  // media out at high speed), summed over merged runs; -1: not recorded (a file written before it was).
   int bodies_lost = -1;          // -
 };
 
@@ -57,9 +57,9 @@ struct ContactPopulation {
 // time): the generator's truth stands for a long process, not for one short run.
 ContactPopulation merge_runs(const std::vector<ContactPopulation>& runs);
 
-// A sentence for the report when some of a setting's DEM runs lost media over the bowl's wall
-// ("" when none did): a bed that lost media is not the bed that was configured.
-std::string lost_media_finding(const std::vector<ContactPopulation>& runs);
+// A sentence for the report when some of a setting's DEM runs lost bodies over the bowl's wall
+// ("" when none did): a machine that lost media (or a piece) is not the one that was configured.
+std::string lost_bodies_finding(const std::vector<ContactPopulation>& runs);
 
 // CSV files (one per population) so that the DEM stage is run once per baseline and seed.
 void write_population(const std::string& path, const ContactPopulation& p);

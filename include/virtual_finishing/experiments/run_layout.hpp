@@ -16,6 +16,7 @@ struct MediaGroup {
   double display_diameter = 0;  // m, diameter of the volume-equivalent sphere
   int first_body = 0;
   int count = 0;
+  bool holds(int id) const { return id >= first_body && id < first_body + count; }  // a body id
 };
 
 // A workpiece or the force sensor: a free body with a meshed surface.
