@@ -2,6 +2,7 @@
 // monodisperse spheres in a cylindrical wall on a flat disc that turns at 140 min^-1.
 //
 //   vf_bench_spheres [--n N ...] [--threads T ...] [--meshes DIR] [--scale S] [--seed K] [--same-depth]
+//                    [--disc-rpm R]
 //
 // For every N (default 5000 and 17000) and every thread count (default 1 and 2): fill, settle
 // 14,000 steps with the disc at rest, spin up 28,000 steps, then time 20,000 steps and report
@@ -14,6 +15,8 @@
 // sqrt(N / 17,000), so that every N has the bed of N = 17,000 in the case's bowl (same depth),
 // and the disc turns slower by the same factor, so that its rim moves at the case's speed (at
 // 140 min^-1 a 0.34 m disc throws spheres so hard that they sink half their size into it).
+// --disc-rpm R sets the disc's speed instead (a narrow bowl at the rim speed presses its spheres
+// into the soft wall as hard: 79 m/s^2 at N = 5,000 against 43 in the case).
 //
 // The LIGGGHTS figures printed for comparison were measured on another day (CASE.md), not in
 // this run; the ratios against them are only indicative on a shared machine.
@@ -229,6 +232,7 @@ struct Options {
   std::string meshes;
   double scale = 1.0;
   bool same_depth = false;
+  double disc_rpm = 0.0;  // min^-1; 0: the case's 140, or with --same-depth its rim speed
   std::uint64_t seed = kSeed;
 };
 
@@ -352,15 +356,18 @@ Result run_case(int n, int threads, const fs::path& mesh_dir, const Options& opt
     spin.kind = vf::dem::MeshMotion::Kind::Rotation;
     spin.axis_point = Vec3::Zero();
     spin.axis = Vec3::UnitZ();
-    spin.speed_rpm = kDiscRpm / lateral;
+    spin.speed_rpm = opt.disc_rpm > 0.0 ? opt.disc_rpm : kDiscRpm / lateral;
     spin.start_time = n_settle * kTimestep;  // at rest while settling
     const int disc = sim.add_wall(disc_mesh, pu, spin);
 
     sim.initialize();
+    const std::string changed = (same_depth ? fmt(", bowl widened %.3f times", lateral) : std::string()) +
+                                (opt.disc_rpm > 0.0 ? fmt(", disc at %g min^-1", opt.disc_rpm)
+                                 : same_depth       ? std::string(", disc at the case's rim speed")
+                                                    : std::string());
     std::printf("  N = %d, %d thread(s) (omp max %d)%s: dt = %.4g s (critical %.4g s, %s); %d + %d triangles; "
                 "load average %s\n",
-                n, threads, omp_get_max_threads(),
-                same_depth ? fmt(", bowl widened %.3f times, disc at the case's rim speed", lateral).c_str() : "", sim.timestep(), sim.timestep_limit().timestep,
+                n, threads, omp_get_max_threads(), changed.c_str(), sim.timestep(), sim.timestep_limit().timestep,
                 sim.timestep_limit().pair.c_str(), wall_mesh.size(), disc_mesh.size(), load_average().c_str());
     std::fflush(stdout);
 
@@ -452,6 +459,7 @@ Result run_case(int n, int threads, const fs::path& mesh_dir, const Options& opt
 [[noreturn]] void usage(int code) {
   std::printf(
       "usage: vf_bench_spheres [--n N ...] [--threads T ...] [--meshes DIR] [--scale S] [--seed K] [--same-depth]\n"
+      "                        [--disc-rpm R]\n"
       "  --n N        sphere count (repeatable, or a comma list; default 5000 17000)\n"
       "  --threads T  OpenMP threads (repeatable, or a comma list; default 1 2)\n"
       "  --meshes DIR directory with wall.stl and disc.stl\n"
@@ -460,7 +468,8 @@ Result run_case(int n, int threads, const fs::path& mesh_dir, const Options& opt
       "  --seed K     seed of the fill's jitter and velocities: another realisation of the case (default %llu)\n"
       "  --same-depth widens wall, disc and fill across by sqrt(N / 17000) and slows the disc by as much:\n"
       "               every N gets the bed depth and rim speed of N = 17000 (for the cost per\n"
-      "               particle-step against N; not the case any more)\n",
+      "               particle-step against N; not the case any more)\n"
+      "  --disc-rpm R the disc's speed in min^-1 instead (not the case any more)\n",
       static_cast<unsigned long long>(kSeed));
   std::exit(code);
 }
@@ -518,6 +527,14 @@ Options parse(int argc, char** argv) {
       o.seed = std::strtoull(text.c_str(), nullptr, 10);
     } else if (a == "--same-depth") {
       o.same_depth = true;
+    } else if (a == "--disc-rpm") {
+      if (i + 1 >= argc) usage(2);
+      char* end = nullptr;
+      o.disc_rpm = std::strtod(argv[++i], &end);
+      if (*end != '\0' || !(o.disc_rpm > 0.0)) {
+        std::fprintf(stderr, "vf_bench_spheres: --disc-rpm needs a number > 0, got '%s'\n", argv[i]);
+        std::exit(2);
+      }
     } else if (a == "-h" || a == "--help") {
       usage(0);
     } else {
