@@ -498,6 +498,18 @@ void take_ints(int argc, char** argv, int& i, std::vector<int>& out, const char*
   }
 }
 
+// The number > 0 after a flag.
+double take_positive(int argc, char** argv, int& i, const char* flag) {
+  if (i + 1 >= argc) usage(2);
+  char* end = nullptr;
+  const double v = std::strtod(argv[++i], &end);
+  if (*end != '\0' || !(v > 0.0)) {
+    std::fprintf(stderr, "vf_bench_spheres: %s needs a number > 0, got '%s'\n", flag, argv[i]);
+    std::exit(2);
+  }
+  return v;
+}
+
 Options parse(int argc, char** argv) {
   Options o;
   for (int i = 1; i < argc; ++i) {
@@ -510,13 +522,7 @@ Options parse(int argc, char** argv) {
       if (i + 1 >= argc) usage(2);
       o.meshes = argv[++i];
     } else if (a == "--scale") {
-      if (i + 1 >= argc) usage(2);
-      char* end = nullptr;
-      o.scale = std::strtod(argv[++i], &end);
-      if (*end != '\0' || !(o.scale > 0.0)) {
-        std::fprintf(stderr, "vf_bench_spheres: --scale needs a number > 0, got '%s'\n", argv[i]);
-        std::exit(2);
-      }
+      o.scale = take_positive(argc, argv, i, "--scale");
     } else if (a == "--seed") {
       if (i + 1 >= argc) usage(2);
       const std::string text = argv[++i];
@@ -528,13 +534,7 @@ Options parse(int argc, char** argv) {
     } else if (a == "--same-depth") {
       o.same_depth = true;
     } else if (a == "--disc-rpm") {
-      if (i + 1 >= argc) usage(2);
-      char* end = nullptr;
-      o.disc_rpm = std::strtod(argv[++i], &end);
-      if (*end != '\0' || !(o.disc_rpm > 0.0)) {
-        std::fprintf(stderr, "vf_bench_spheres: --disc-rpm needs a number > 0, got '%s'\n", argv[i]);
-        std::exit(2);
-      }
+      o.disc_rpm = take_positive(argc, argv, i, "--disc-rpm");
     } else if (a == "-h" || a == "--help") {
       usage(0);
     } else {
