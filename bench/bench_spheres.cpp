@@ -15,8 +15,8 @@
 // sqrt(N / 17,000), so that every N has the bed of N = 17,000 in the case's bowl (same depth),
 // and the disc turns slower by the same factor, so that its rim moves at the case's speed (at
 // 140 min^-1 a 0.34 m disc throws spheres so hard that they sink half their size into it).
-// --disc-rpm R sets the disc's speed instead (a narrow bowl at the rim speed presses its spheres
-// into the soft wall as hard: 79 m/s^2 at N = 5,000 against 43 in the case).
+// --disc-rpm R sets the disc's speed instead (a narrow bowl at the rim speed throws its spheres
+// outward harder, 79 m/s^2 at N = 5,000 against 43 in the case, into the soft disc's edge).
 //
 // The LIGGGHTS figures printed for comparison were measured on another day (CASE.md), not in
 // this run; the ratios against them are only indicative on a shared machine.

@@ -20,8 +20,8 @@ constexpr double kDensity = 2520.0;  // kg/m^3
 // A machine of one floor plate, 0.1 m square at z = 0, a sphere on it that is no medium (body 0,
 // so that a medium's place in the message differs from its id) and two media groups: in each,
 // the first rests on the plate and the second is released beside it, falls past it and is
-// lost. Group b's is released higher, so it is lost second; its third body has not joined yet
-// (as while pouring).
+// lost. Group a's is released higher, so it is lost second; group b's third body has not joined
+// yet (as while pouring).
 struct PlateRun {
   MaterialTable materials;
   std::unique_ptr<Simulation> sim;
@@ -42,9 +42,9 @@ PlateRun plate_run() {
   r.sim->add_wall(make_mesh("plate", {{-h, -h, 0}, {h, -h, 0}, {h, h, 0}, {-h, h, 0}}, {{0, 1, 2}, {0, 2, 3}}), plate);
   r.sim->add_body(solid_sphere(kRadius, kDensity, ceramic, Vec3(0, 0.03, kRadius)));
   r.sim->add_body(solid_sphere(kRadius, kDensity, ceramic, Vec3(-0.02, 0, kRadius)));
-  r.sim->add_body(solid_sphere(kRadius, kDensity, ceramic, Vec3(0.2, 0, 0.05)));
+  r.sim->add_body(solid_sphere(kRadius, kDensity, ceramic, Vec3(0.2, 0, 0.3)));
   r.sim->add_body(solid_sphere(kRadius, kDensity, ceramic, Vec3(0.02, 0, kRadius)));
-  r.sim->add_body(solid_sphere(kRadius, kDensity, ceramic, Vec3(-0.2, 0, 0.3)));
+  r.sim->add_body(solid_sphere(kRadius, kDensity, ceramic, Vec3(-0.2, 0, 0.05)));
   r.layout.media = {{"a", 2 * kRadius, 1, 2}, {"b", 2 * kRadius, 3, 3}};
   r.sim->initialize();
   return r;
@@ -55,11 +55,11 @@ PlateRun plate_run() {
 TEST(MediaMessage, LostMediaAreNamedInTheOrderLostAndLeftOutOfTheMarkers) {
   PlateRun r = plate_run();
   r.sim->run_until(0.5);
-  ASSERT_EQ(r.sim->lost_body_ids(), (std::vector<int>{2, 4}));
+  ASSERT_EQ(r.sim->lost_body_ids(), (std::vector<int>{4, 2}));
 
   const virtual_finishing::MediaState m = vf::nodes::media_state(*r.sim, r.layout, r.sim->time());
   ASSERT_EQ(m.poses.size(), 4u);
-  EXPECT_EQ(m.lost, (std::vector<std::uint32_t>{1, 3}));
+  EXPECT_EQ(m.lost, (std::vector<std::uint32_t>{3, 1}));
   EXPECT_LT(m.poses[1].position.z, -0.05);  // their poses are where they were frozen
   EXPECT_LT(m.poses[3].position.z, -0.05);
 
