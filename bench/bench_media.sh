@@ -2,7 +2,7 @@
 # Seconds of computation per simulated second and peak resident memory for 30 kg of each media
 # type at 140 min^-1 (issues 3 and 6), on the threads OpenMP is given (default: all cores).
 # Each media type first needs its settled 30 kg fill: poured and saved under results/fills on
-# the first run (long: minutes for the spheres, about 75 minutes for each clump type on 2 cores), reused
+# the first run (long: minutes for the spheres, half an hour to more than an hour for each clump type on 2 cores), reused
 # afterwards. --mass KG runs a smaller fill of every media type (same bowl, disc and protocol),
 # for the cost of a clump body against a sphere body when the 30 kg clump fills are not poured.
 # --seconds S runs S simulated seconds from the disc's start, all of them in the figure (default
