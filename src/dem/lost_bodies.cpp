@@ -6,8 +6,8 @@
 // is frozen there: fixed (it moves no more and costs the integrator nothing), paired with no
 // sphere (SphereStore::kLost: neither media nor a workpiece lost after it pile up on it and stay
 // in the run), meeting machine walls only (below them, none does) and its surface, if it has
-// one, touched by nothing. It is
-// counted, and the log says so. A constrained body (a pendulum) is left alone.
+// one, touched by nothing. It is counted, and the log says so. A constrained body (a pendulum)
+// is left alone.
 #include <algorithm>
 #include <cmath>
 #include <limits>

@@ -65,8 +65,8 @@ struct SphereStore {
   std::vector<double> radius;          // m
   std::vector<int> material;
   std::vector<double> stiffness_length;  // m, L in k = f_k E L
-  // 1: SphereSpec::walls_only; kLost: a sphere of a body lost from the machine (lost_bodies.cpp),
-  // which pairs with no sphere. Spheres pair only with spheres of their own kind.
+  // 0: a medium's; 1: SphereSpec::walls_only; kLost: a sphere of a body lost from the machine
+  // (lost_bodies.cpp), which pairs with no sphere. Spheres pair only with spheres of their kind.
   std::vector<unsigned char> walls_only;
   static constexpr unsigned char kLost = 2;
   std::vector<Vec3> position;          // m, world, refreshed after every drift
