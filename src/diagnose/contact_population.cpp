@@ -40,10 +40,12 @@ std::string lost_bodies_finding(const std::vector<ContactPopulation>& runs) {
   }
   if (losing == 0) return "";
   std::ostringstream s;
-  s << runs.front().setting << ": " << losing << " of the " << runs.size() << " DEM runs lost bodies over the bowl's wall ("
-    << lost << " in all, frozen below the machine for the rest of the run, dem.loss_depth; the log of the run that made "
-    << "a population names them), so from then on their machine held less than was configured.";
-  if (unknown > 0) s << " " << unknown << " of the runs, read from cache files written before this was counted, do not say.";
+  s << runs.front().setting << ": " << losing << " of the " << runs.size()
+    << " DEM runs lost bodies over the bowl's wall (" << lost
+    << " in all, frozen below the machine for the rest of the run, dem.loss_depth; the log of the run that made"
+    << " a population names them), so from then on their machine held less than was configured.";
+  if (unknown > 0)
+    s << " " << unknown << " of the runs, read from cache files written before this was counted, do not say.";
   return s.str();
 }
 

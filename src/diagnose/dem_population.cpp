@@ -162,7 +162,8 @@ ContactPopulation dem_population(const PopulationRequest& r, const std::function
   const std::string cached = r.cache_dir.empty() ? "" : (fs::path(r.cache_dir) / population_cache_name(r)).string();
   if (!cached.empty() && fs::exists(cached)) {
     ContactPopulation p = read_population(cached);
-    const std::string lost = p.bodies_lost > 0 ? " (bodies its run lost over the bowl's wall: " + std::to_string(p.bodies_lost) + ")" : "";
+    const std::string lost =
+        p.bodies_lost > 0 ? " (bodies its run lost over the bowl's wall: " + std::to_string(p.bodies_lost) + ")" : "";
     if (log) log("population of " + r.setting + " (seed " + std::to_string(r.seed) + ") from " + cached + lost);
     return p;
   }
