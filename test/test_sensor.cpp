@@ -311,6 +311,19 @@ TEST(FrontEnd, AdcClipsAtFullScaleAndAtZero) {
   EXPECT_THROW(fe.convert(bad, 2, out), std::invalid_argument);
 }
 
+TEST(FrontEnd, TheAdcOverABlockCountsAsOneSampleAtATime) {
+  const FrontEnd fe(quiet_config());
+  const double npc = fe.newton_per_count();
+  // Both sides of every rounding edge, of zero and of full scale, and an odd length for the tail.
+  std::vector<double> force = {-1e9, -5.0, -2.3 * npc, -0.5 * npc, -1e-300, 0.0, 1e-300, 25.0, 25.0 + npc, 1e9};
+  for (int count = 0; count <= 1023; count += 31)
+    for (double d : {-1e-12, 0.0, 1e-12}) force.push_back((count + 0.5 + d) * npc);
+  if (force.size() % 2 == 0) force.push_back(0.5 * npc);
+  std::vector<std::uint16_t> block(force.size());
+  fe.quantise(force.data(), force.size(), block.data());
+  for (std::size_t k = 0; k < force.size(); ++k) ASSERT_EQ(block[k], fe.quantise(force[k])) << "force " << force[k];
+}
+
 // ---- Streaming ----
 
 TEST(Streaming, PiecesGiveTheSameCountsAndContactsAsOneCall) {

@@ -21,11 +21,9 @@ bool touch(const Vec3& c, double r, const PackedTriangle& t, WallHit& hit) {
   const Vec3& n = t.normal;
   const double height = (c - a).dot(n);
   if (height >= r || height <= -r) return false;
-  // More than r outside one edge's line (in the plane): every point of the triangle is farther
-  // than r. The margin keeps rounding from rejecting a triangle that is touched.
-  const double outside = -r * (1.0 + 1e-9);
-  if ((c - a).dot(t.in_ab) < outside || (c - t.b).dot(t.in_bc) < outside || (c - t.c).dot(t.in_ca) < outside)
-    return false;
+  // Every point of the triangle farther than r (the margin keeps rounding from rejecting a
+  // triangle that is touched).
+  if (t.distance2_lower_bound(c, height) >= r * r * (1.0 + 1e-6)) return false;
   const ClosestPoint cp = closest_point_on_triangle(c, a, t.b, t.c);
   if (cp.feature == TriangleFeature::Face) {
     hit.point = cp.point;

@@ -76,7 +76,8 @@ void WallProximity::update(const std::vector<Wall>& walls, double time, const Sp
       const int first = static_cast<int>(tris.size());
       for (const int* it = range.begin; it != range.end; ++it) {
         const PackedTriangle& t = walls[w].packed[*it];
-        if (std::abs((p - t.a).dot(t.normal)) >= limit) continue;
+        const double height = (p - t.a).dot(t.normal);
+        if (std::abs(height) >= limit || t.distance2_lower_bound(p, height) >= limit * limit * (1.0 + 1e-6)) continue;
         if ((closest_point_on_triangle(p, t.a, t.b, t.c).point - p).squaredNorm() < limit * limit) tris.push_back(*it);
       }
       if (static_cast<int>(tris.size()) > first) groups.push_back({w, first, static_cast<int>(tris.size())});

@@ -111,14 +111,40 @@ void FrontEnd::run(const double* force_n, const double* oscillation, const doubl
   // might alias it): 12.3 ns a sample against 10.2 (measured, before the clamp lost its branches).
   Resonator r = resonator_;
   const double scale = oscillation_scale_, rms = noise_rms_;
-  for (std::size_t k = 0; k < n; ++k) {
-    double u = force_n[k];
-    if (oscillation) u += scale * oscillation[k];
-    double f = r.step(u);
-    if (electrical) f += rms * electrical[k];
-    out[k] = quantise(f);
+  // Two passes over blocks: the resonance, a chain of dependent operations from sample to sample,
+  // then the ADC, independent per sample. In one loop the ADC's division and conversions held up
+  // the chain: 8.8-9.1 ns a sample against 4.0 (measured, the same counts).
+  constexpr std::size_t kBlock = 512;
+  alignas(16) double reading[kBlock];
+  for (std::size_t k0 = 0; k0 < n; k0 += kBlock) {
+    const std::size_t m = std::min(kBlock, n - k0);
+    for (std::size_t j = 0; j < m; ++j) {
+      double u = force_n[k0 + j];
+      if (oscillation) u += scale * oscillation[k0 + j];
+      double f = r.step(u);
+      if (electrical) f += rms * electrical[k0 + j];
+      reading[j] = f;
+    }
+    quantise(reading, m, out + k0);
   }
   resonator_ = r;
+}
+
+void FrontEnd::quantise(const double* force_n, std::size_t n, std::uint16_t* out) const {
+  std::size_t k = 0;
+#ifdef __SSE2__
+  // Two samples per instruction. Clamping before truncating equals clamp(floor(x + 0.5)): below 0
+  // both give 0, above full scale both give full scale, and between, truncation is floor.
+  const __m128d per_count = _mm_set1_pd(newton_per_count_), half = _mm_set1_pd(0.5), zero = _mm_setzero_pd(),
+                top = _mm_set1_pd(full_scale_);
+  for (; k + 2 <= n; k += 2) {
+    const __m128d c = _mm_add_pd(_mm_div_pd(_mm_loadu_pd(force_n + k), per_count), half);
+    const __m128i counts = _mm_cvttpd_epi32(_mm_min_pd(_mm_max_pd(c, zero), top));
+    out[k] = static_cast<std::uint16_t>(_mm_cvtsi128_si32(counts));
+    out[k + 1] = static_cast<std::uint16_t>(_mm_cvtsi128_si32(_mm_srli_si128(counts, 4)));
+  }
+#endif
+  for (; k < n; ++k) out[k] = quantise(force_n[k]);
 }
 
 }  // namespace vf::sensor

@@ -2,6 +2,7 @@
 // surface patch (no double counting over shared edges and vertices), and their history.
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include "virtual_finishing/dem/mesh.hpp"
@@ -16,6 +17,16 @@ struct PackedTriangle {
   Vec3 a, b, c;
   Vec3 normal;                 // unit
   Vec3 in_ab, in_bc, in_ca;    // unit, in the triangle's plane, normal to each edge, pointing inwards
+
+  // A lower bound of the squared distance from p, `height` over the plane, to the triangle: the
+  // foot of p is at least as far from it as from the edge line it lies farthest outside. A
+  // sphere on a wall has the touched triangle's coplanar neighbours close to their plane but out
+  // of reach: this rejects them with three dot products instead of a closest point (in the wall
+  // lists' builds, 8.2 % of a reduced-machine run before, 5.4 % after, same lists).
+  double distance2_lower_bound(const Vec3& p, double height) const {
+    const double outside = std::min({(p - a).dot(in_ab), (p - b).dot(in_bc), (p - c).dot(in_ca), 0.0});
+    return height * height + outside * outside;
+  }
 };
 
 // A wall as the engine uses it: geometry in its reference frame, grid, material, motion.

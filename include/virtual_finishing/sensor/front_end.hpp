@@ -80,6 +80,8 @@ class FrontEnd {
     const double c = std::floor(force_n / newton_per_count_ + 0.5);
     return static_cast<std::uint16_t>(clamp_count(c, full_scale_));
   }
+  // The ADC over n samples: the same counts, faster.
+  void quantise(const double* force_n, std::size_t n, std::uint16_t* out) const;
 
  private:
   double newton_per_count_;
