@@ -422,6 +422,41 @@ TEST(EventDetector, ThresholdIsAppliedToTheCountsInNewton) {
   EXPECT_DOUBLE_EQ(out[0].duration, 2 / c.sample_rate_hz);
 }
 
+TEST(EventDetector, ALongStreamGivesTheRunsOfTheSamplesAtOrAboveTheThreshold) {
+  SensorConfig c = quiet_config();
+  const double npc = newton_per_count(c);
+  // Contacts of every length at every place among 8 samples (the detector skips counts below the
+  // threshold eight at a time), with the counts next to the threshold, and one at the very end.
+  std::vector<std::uint16_t> s(2000, 0);
+  std::mt19937 gen(11);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  for (std::size_t k = 0; k + 1 < s.size(); ++k) {
+    const double u = uniform(gen);
+    s[k] = u < 0.6 ? 0 : u < 0.75 ? 12 : u < 0.85 ? 13 : static_cast<std::uint16_t>(14 + 1000 * uniform(gen));
+  }
+  s.back() = 40;
+  for (double threshold : {c.threshold_n, 13 * npc, 12.5 * npc, 1023 * npc}) {
+    c.threshold_n = threshold;
+    std::vector<SensorEvent> expected;  // by the definition: runs of counts * npc >= threshold
+    for (std::size_t k = 0; k < s.size();) {
+      if (s[k] * npc < threshold) { ++k; continue; }
+      std::size_t end = k;
+      double peak = 0, sum = 0;
+      for (; end < s.size() && s[end] * npc >= threshold; ++end) peak = std::max(peak, s[end] * npc), sum += s[end] * npc;
+      expected.push_back({k / c.sample_rate_hz, (end - k) / c.sample_rate_hz, peak, sum / c.sample_rate_hz});
+      k = end;
+    }
+    const auto got = detect(c, s, 0.0);
+    ASSERT_EQ(got.size(), expected.size()) << "threshold " << threshold;
+    for (std::size_t e = 0; e < got.size(); ++e) {
+      EXPECT_DOUBLE_EQ(got[e].start_time, expected[e].start_time) << "event " << e;
+      EXPECT_DOUBLE_EQ(got[e].duration, expected[e].duration) << "event " << e;
+      EXPECT_EQ(got[e].peak_force, expected[e].peak_force) << "event " << e;
+      EXPECT_EQ(got[e].impulse, expected[e].impulse) << "event " << e;
+    }
+  }
+}
+
 // ---- Measurement protocol ----
 
 TEST(MeasurementSeries, WindowsGiveMeanForceFrequencyAndScatter) {

@@ -2,11 +2,45 @@
 
 #include <algorithm>
 #include <cmath>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 namespace vf::sensor {
 
+namespace {
+
+// The smallest count c with c * npc >= threshold; 65536 when no count reaches it. The product is
+// monotonic in c, so every count from it on is in contact and every count below it is not.
+std::uint32_t lowest_contact_count(double npc, double threshold) {
+  std::uint32_t c = static_cast<std::uint32_t>(std::clamp(std::floor(threshold / npc), 0.0, 65536.0));
+  while (c > 0 && (c - 1) * npc >= threshold) --c;
+  while (c < 65536 && c * npc < threshold) ++c;
+  return c;
+}
+
+// The first of counts[i, n) at or above `lowest` (n if none). Most of a measurement is out of
+// contact: eight counts a comparison instead of a conversion and a product each.
+std::size_t skip_below(const std::uint16_t* counts, std::size_t i, std::size_t n, std::uint32_t lowest) {
+#ifdef __SSE2__
+  // count >= lowest exactly where count - (lowest - 1), saturated at 0, is not 0.
+  const __m128i below = _mm_set1_epi16(static_cast<short>(std::min<std::uint32_t>(lowest - 1, 65535)));
+  for (; i + 8 <= n; i += 8) {
+    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(counts + i));
+    if (_mm_movemask_epi8(_mm_cmpeq_epi16(_mm_subs_epu16(v, below), _mm_setzero_si128())) != 0xFFFF) break;
+  }
+#endif
+  while (i < n && counts[i] < lowest) ++i;
+  return i;
+}
+
+}  // namespace
+
 EventDetector::EventDetector(const SensorConfig& c)
-    : rate_((validate(c), c.sample_rate_hz)), newton_per_count_(newton_per_count(c)), threshold_(c.threshold_n) {}
+    : rate_((validate(c), c.sample_rate_hz)),
+      newton_per_count_(newton_per_count(c)),
+      threshold_(c.threshold_n),
+      lowest_contact_count_(lowest_contact_count(newton_per_count_, threshold_)) {}
 
 void EventDetector::close(OpenRun& run, std::vector<SensorEvent>& out) const {
   if (run.samples == 0) return;
@@ -27,6 +61,7 @@ void EventDetector::process(double t_first_sample, const std::uint16_t* counts, 
   // reloaded it at every sample.
   OpenRun run = run_;
   for (std::size_t i = 0; i < n; ++i) {
+    if (run.samples == 0 && (i = skip_below(counts, i, n, lowest_contact_count_)) == n) break;
     const double f = counts[i] * newton_per_count_;
     if (f >= threshold_) {
       if (run.samples == 0) run.first = next_ + i;

@@ -48,6 +48,9 @@ class EventDetector {
   void close(OpenRun& run, std::vector<SensorEvent>& out) const;
 
   double rate_, newton_per_count_, threshold_;
+  // The smallest count that reads at or above the threshold (counts * newton_per_count, as a
+  // sample is judged): out of contact, the samples below it are skipped as integers.
+  std::uint32_t lowest_contact_count_;
   bool started_ = false;
   double t0_ = 0.0;           // s, time of sample 0 of the clock
   std::uint64_t next_ = 0;    // index of the next sample expected
