@@ -272,6 +272,12 @@ TEST(FrontEnd, ANoiseTapeGivesTheSameCountsAsDrawingTheNoise) {
   FrontEnd taped(c, tape);
   std::vector<std::uint16_t> counts;
   taped.convert(load.data(), 2000, counts);  // in two pieces, as a stream
+  // A load refused midway (a force not finite) changes nothing: not the counts so far, not the
+  // oscillator, not the place on the tape.
+  std::vector<double> bad(load.begin() + 2000, load.begin() + 2600);
+  bad[550] = std::nan("");
+  EXPECT_THROW(taped.convert(bad.data(), bad.size(), counts), std::invalid_argument);
+  EXPECT_EQ(counts.size(), 2000u);
   taped.convert(load.data() + 2000, load.size() - 2000, counts);
   EXPECT_EQ(counts, drawn);
   EXPECT_THROW(taped.convert(load.data(), 1, counts), std::out_of_range);

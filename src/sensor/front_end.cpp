@@ -73,13 +73,10 @@ NoiseTape draw_noise(const SensorConfig& c, std::size_t samples) {
 }
 
 void FrontEnd::convert(const double* force_n, std::size_t n, std::vector<std::uint16_t>& counts) {
-  // One pass without an early exit (it vectorises), the offending sample looked for only then.
-  bool finite = true;
-  for (std::size_t k = 0; k < n; ++k) finite &= std::abs(force_n[k]) <= std::numeric_limits<double>::max();
-  if (!finite) {
+  const auto not_finite = [&] {
     const std::size_t k = std::find_if(force_n, force_n + n, [](double f) { return !std::isfinite(f); }) - force_n;
-    throw std::invalid_argument("FrontEnd::convert: force sample " + std::to_string(k) + " is not finite");
-  }
+    return std::invalid_argument("FrontEnd::convert: force sample " + std::to_string(k) + " is not finite");
+  };
   const bool oscillating = oscillation_scale_ > 0, noisy = noise_rms_ > 0;
   if (tape_ && ((oscillating && tape_next_ + n > tape_->oscillation.size()) ||
                 (noisy && tape_next_ + n > tape_->electrical.size())))
@@ -88,10 +85,23 @@ void FrontEnd::convert(const double* force_n, std::size_t n, std::vector<std::ui
   counts.resize(at + n);
   std::uint16_t* out = counts.data() + at;
   if (tape_) {
-    run(force_n, oscillating ? tape_->oscillation.data() + tape_next_ : nullptr,
-        noisy ? tape_->electrical.data() + tape_next_ : nullptr, n, out);
+    // Checked as it is converted: a diagnosis converts loads from memory, and a pass of its own
+    // read each once more. Nothing is kept of a load that is refused.
+    if (!run(force_n, oscillating ? tape_->oscillation.data() + tape_next_ : nullptr,
+             noisy ? tape_->electrical.data() + tape_next_ : nullptr, n, out)) {
+      counts.resize(at);
+      throw not_finite();
+    }
     tape_next_ += n;
     return;
+  }
+  // Drawn piece by piece, the random numbers change the state as they go: the load is checked first,
+  // in one pass without an early exit (it vectorises).
+  bool finite = true;
+  for (std::size_t k = 0; k < n; ++k) finite &= std::abs(force_n[k]) <= std::numeric_limits<double>::max();
+  if (!finite) {
+    counts.resize(at);
+    throw not_finite();
   }
   constexpr std::size_t kPiece = 1024;
   double oscillation[kPiece], electrical[kPiece];
@@ -105,21 +115,24 @@ void FrontEnd::convert(const double* force_n, std::size_t n, std::vector<std::ui
   }
 }
 
-void FrontEnd::run(const double* force_n, const double* oscillation, const double* electrical, std::size_t n,
+bool FrontEnd::run(const double* force_n, const double* oscillation, const double* electrical, std::size_t n,
                    std::uint16_t* out) {
   // The state in a local: read through `this` it was reloaded at every sample (a count's store
   // might alias it): 12.3 ns a sample against 10.2 (measured, before the clamp lost its branches).
   Resonator r = resonator_;
   const double scale = oscillation_scale_, rms = noise_rms_;
+  bool finite = true;
   // Two passes over blocks: the resonance, a chain of dependent operations from sample to sample,
   // then the ADC, independent per sample. In one loop the ADC's division and conversions held up
-  // the chain: 8.8-9.1 ns a sample against 4.0 (measured, the same counts).
+  // the chain: 8.6 ns a sample against 3.7, one thread, the noise tapes read from memory (measured,
+  // the same counts).
   constexpr std::size_t kBlock = 512;
   alignas(16) double reading[kBlock];
   for (std::size_t k0 = 0; k0 < n; k0 += kBlock) {
     const std::size_t m = std::min(kBlock, n - k0);
     for (std::size_t j = 0; j < m; ++j) {
       double u = force_n[k0 + j];
+      finite &= std::abs(u) <= std::numeric_limits<double>::max();
       if (oscillation) u += scale * oscillation[k0 + j];
       double f = r.step(u);
       if (electrical) f += rms * electrical[k0 + j];
@@ -127,7 +140,8 @@ void FrontEnd::run(const double* force_n, const double* oscillation, const doubl
     }
     quantise(reading, m, out + k0);
   }
-  resonator_ = r;
+  if (finite) resonator_ = r;
+  return finite;
 }
 
 void FrontEnd::quantise(const double* force_n, std::size_t n, std::uint16_t* out) const {

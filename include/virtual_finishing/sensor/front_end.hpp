@@ -95,7 +95,8 @@ class FrontEnd {
   FrontEnd(const SensorConfig& c, const NoiseTape* tape);  // both public constructors
   void start_stationary(double rms, double z0, double z1);
   // n samples: unit normals of the oscillation and the electrical noise (null: that source is off).
-  void run(const double* force_n, const double* oscillation, const double* electrical, std::size_t n,
+  // Whether every force was finite; if not, the state is left as it was (the counts are not).
+  bool run(const double* force_n, const double* oscillation, const double* electrical, std::size_t n,
            std::uint16_t* out);
 };
 
