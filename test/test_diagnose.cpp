@@ -13,6 +13,7 @@
 #include <iterator>
 #include <map>
 #include <memory>
+#include <stdexcept>
 
 #include "virtual_finishing/dem/config_error.hpp"
 #include "virtual_finishing/dem/materials.hpp"
@@ -958,17 +959,29 @@ TEST(Diagnosis, TheFindingsSayWhenDemRunsLostBodies) {
   EXPECT_EQ(says_lost(diagnose(losing, real, c, 1, nullptr, false)), 1);
 }
 
-// Recordings of a machine with rolling resistance (mu_r = 0.065, concealed by f_k): the baseline
-// cannot match them, the flow candidate's surrogate (DEM runs at 0, 0.05 and 0.1, interpolated)
-// finds the value, and the value it wins at gets DEM runs of its own, on which it is scored against
-// the baseline's machine on its own seeds and on two other sets.
-// Without a way to make DEM runs the flow candidates are listed as not fitted.
-TEST(FlowCandidates, AreFittedOnDemRunsAtTheirValue) {
-  const fs::path dir = fs::temp_directory_path() / ("vf_flow_" + std::to_string(::getpid()));
+// Recordings of a machine with rolling resistance (mu_r = 0.065, concealed by f_k), diagnosed blind
+// with rolling resistance and Hertz in the library. The flow candidate's DEM runs are the test's
+// slowed populations; the baseline's other realisations (k = 0, 1) are slowed by other_mu_r(k) on
+// seeds of their own. `made` gets the values the flow candidate's DEM runs were made at.
+namespace {
+
+struct RollingCase {
+  DiagnoseConfig config;
+  DiagnosisResult result;
+  std::vector<double> made;
+  int dem_sets = 0;
+  std::size_t rolling_values = 0;
+  DiagnosisResult without_dem;  // the same, with fluid drag too, and no way to make DEM runs
+};
+
+RollingCase diagnose_rolling(const std::string& name, const std::function<double(int)>& other_mu_r) {
+  const fs::path dir = fs::temp_directory_path() / ("vf_flow_" + name + std::to_string(::getpid()));
+  RollingCase out;
   const DiagnoseConfig c = load_diagnose_config(kRoot + "/config/diagnose.yaml",
                                                 {"diagnose.replay.window_s=2", "diagnose.rank.fit_replicates=4",
                                                  "diagnose.population.runs=4", "diagnose.rank.uncertainty_replicates=8",
                                                  "diagnose.rank.dem_spread=false"});
+  out.config = c;
   const auto sensor = vf::sensor::load_sensor_config(c.sensor_config);
   const auto predictor = vf::predict::load_predictor_config(c.predictor_config);
   const std::vector<RecordedSetting> settings = {{"RS 11 G 140", "RS 11 G", 140, {}}};
@@ -983,23 +996,45 @@ TEST(FlowCandidates, AreFittedOnDemRunsAtTheirValue) {
   const auto real = load_recordings(rec, sensor);
 
   const ForwardModel tool({slowed_runs(0.0)}, plans_of(rec), sensor, predictor, c.forward);
-  std::vector<double> made;
   FlowModels flow(
       tool,
       [&](const Mechanism& m, double value) {
-        made.push_back(value);
+        out.made.push_back(value);
         EXPECT_EQ(m.name, "rolling_resistance");
         return std::make_unique<ForwardModel>(std::vector<SettingRuns>{slowed_runs(value)}, plans_of(rec), sensor, predictor, c.forward);
       },
       [&](int k) {
-        return std::make_unique<ForwardModel>(std::vector<SettingRuns>{slowed_runs(0.0, 100 + 10 * k)}, plans_of(rec), sensor,
-                                              predictor, c.forward);
+        return std::make_unique<ForwardModel>(std::vector<SettingRuns>{slowed_runs(other_mu_r(k), 100 + 10 * k)}, plans_of(rec),
+                                              sensor, predictor, c.forward);
       },
       2);
   DiagnoseConfig only_rolling = c;
   only_rolling.mechanisms = {find_mechanism(c.mechanisms, "rolling_resistance"), find_mechanism(c.mechanisms, "hertz")};
-  const DiagnosisResult r = diagnose(tool, real, only_rolling, 1, nullptr, true, &flow);
-  std::cout << "flow candidate: " << ranking_summary(r) << '\n';
+  out.result = diagnose(tool, real, only_rolling, 1, nullptr, true, &flow);
+  std::cout << name << ": " << ranking_summary(out.result) << '\n';
+  out.dem_sets = flow.dem_sets();
+  out.rolling_values = flow.values(find_mechanism(c.mechanisms, "rolling_resistance")).size();
+  only_rolling.mechanisms.push_back(find_mechanism(c.mechanisms, "fluid_drag"));
+  out.without_dem = diagnose(tool, real, only_rolling, 1);
+  fs::remove_all(dir);
+  return out;
+}
+
+const Fit& fit_labelled(const DiagnosisResult& r, const std::string& label) {
+  const auto f = std::find_if(r.ranking.begin(), r.ranking.end(), [&](const Fit& x) { return x.label == label; });
+  if (f == r.ranking.end()) throw std::runtime_error("no fit " + label + " in the ranking");
+  return *f;
+}
+
+}  // namespace
+
+// The baseline cannot match the recordings, the flow candidate's surrogate (DEM runs at 0, 0.05 and
+// 0.1, interpolated) finds the value, and the value it wins at gets DEM runs of its own, on which it
+// is scored against the baseline's machine on its own seeds and on two other sets.
+// Without a way to make DEM runs the flow candidates are listed as not fitted.
+TEST(FlowCandidates, AreFittedOnDemRunsAtTheirValue) {
+  const RollingCase k = diagnose_rolling("rolling", [](int) { return 0.0; });
+  const DiagnosisResult& r = k.result;
   EXPECT_GT(r.before.significant, 0) << "nothing located";
   ASSERT_EQ(r.best, "rolling_resistance") << ranking_summary(r);
   const FittedValue mu = fitted(r, "rolling_friction");
@@ -1008,26 +1043,60 @@ TEST(FlowCandidates, AreFittedOnDemRunsAtTheirValue) {
   // interpolation found it, not the nearest value with DEM runs.
   EXPECT_NEAR(mu.value, 0.065, 0.01);
   // The grid's two values, then the fitted one: three sets of DEM runs, and no more.
-  ASSERT_EQ(made.size(), 3u);
-  EXPECT_EQ(made[0], 0.05);
-  EXPECT_EQ(made[1], 0.1);
-  EXPECT_EQ(made[2], mu.value);
-  EXPECT_EQ(flow.values(find_mechanism(c.mechanisms, "rolling_resistance")).size(), 4u);
-  const auto chosen = std::find_if(r.ranking.begin(), r.ranking.end(), [&](const Fit& f) { return f.label == r.best; });
-  EXPECT_GE(chosen->surrogate_chi2, 0.0) << "not scored on the DEM runs at its value";
+  ASSERT_EQ(k.made.size(), 3u);
+  EXPECT_EQ(k.made[0], 0.05);
+  EXPECT_EQ(k.made[1], 0.1);
+  EXPECT_EQ(k.made[2], mu.value);
+  EXPECT_EQ(k.rolling_values, 4u);
+  const Fit& chosen = fit_labelled(r, r.best);
+  EXPECT_GE(chosen.surrogate_chi2, 0.0) << "not scored on the DEM runs at its value";
   // ... and against the best of the baseline's realisations: its own and two on other seeds.
-  ASSERT_EQ(chosen->other_baseline_chi2.size(), 2u);
-  const auto base = std::find_if(r.ranking.begin(), r.ranking.end(), [&](const Fit& f) { return f.label == "baseline"; });
-  const double best_baseline = std::min({base->chi2, chosen->other_baseline_chi2[0], chosen->other_baseline_chi2[1]});
-  EXPECT_NEAR(chosen->delta_bic, best_baseline + (base->bic - base->chi2) - chosen->bic, 1e-9);
-  EXPECT_EQ(flow.dem_sets(), 5);
+  ASSERT_EQ(chosen.other_baseline_chi2.size(), 2u);
+  const Fit& base = fit_labelled(r, "baseline");
+  const std::vector<double> realisations = {base.chi2, chosen.other_baseline_chi2[0], chosen.other_baseline_chi2[1]};
+  const auto [best_baseline, worst_baseline] = std::minmax_element(realisations.begin(), realisations.end());
+  EXPECT_NEAR(chosen.delta_bic, *best_baseline + (base.bic - base.chi2) - chosen.bic, 1e-9);
+  EXPECT_NEAR(chosen.baseline_range, *worst_baseline - *best_baseline, 1e-9);
+  EXPECT_EQ(k.dem_sets, 5);
   EXPECT_LT(r.after.chi2, 0.2 * r.before.chi2);
   EXPECT_LT(r.after.significant, r.before.significant);
 
   // No DEM runs to be had: the flow candidates are not fitted, and the report says so.
-  only_rolling.mechanisms.push_back(find_mechanism(c.mechanisms, "fluid_drag"));
-  const DiagnosisResult without = diagnose(tool, real, only_rolling, 1);
-  EXPECT_EQ(without.not_run, (std::vector<std::string>{"rolling_resistance", "fluid_drag"}));
-  for (const Fit& f : without.ranking) EXPECT_EQ(f.label.find("rolling"), std::string::npos) << f.label;
-  fs::remove_all(dir);
+  EXPECT_EQ(k.without_dem.not_run, (std::vector<std::string>{"rolling_resistance", "fluid_drag"}));
+  for (const Fit& f : k.without_dem.ranking) EXPECT_EQ(f.label.find("rolling"), std::string::npos) << f.label;
+}
+
+// The same recordings, but one of the baseline's other DEM realisations (k = 1) came out far from the
+// others (here slowed the other way, as a short run of another set of seeds can be): the candidate
+// still beats the best of them by far more than the evidence level, but not by that plus how much
+// the baseline's realisations differ among themselves, so its own one realisation may be that lucky.
+// It is not named, and the report says why.
+TEST(FlowCandidates, AreNotNamedWithinTheBaselinesSpreadOverItsRealisations) {
+  const RollingCase k = diagnose_rolling("spread", [](int i) { return i == 1 ? -0.2 : 0.0; });
+  const DiagnosisResult& r = k.result;
+  const Fit& rolling = fit_labelled(r, "rolling_resistance");
+  ASSERT_GE(rolling.surrogate_chi2, 0.0) << "not confirmed on DEM runs";
+  EXPECT_GT(rolling.delta_bic, 5 * k.config.rank.evidence_bic) << "beats the best baseline realisation by too little to show the rule";
+  EXPECT_LT(rolling.delta_bic, k.config.rank.evidence_bic + rolling.baseline_range);
+  EXPECT_EQ(r.best, "baseline") << ranking_summary(r);
+  EXPECT_EQ(std::count_if(r.findings.begin(), r.findings.end(), [](const std::string& f) {
+              return f.rfind("rolling_resistance: on DEM runs at its fitted value", 0) == 0 && f.find("plus their range") != std::string::npos;
+            }),
+            1);
+}
+
+// The rule itself, on figures of the fortieth session's bench: a null case whose rolling-resistance
+// realisation beat the best baseline realisation by 18.8 with the realisations 14.4 apart is out;
+// concealed fluid drag, 65.2 ahead with them 44.5 apart, stays; a fit never confirmed stays.
+TEST(FlowCandidates, SurviveConfirmationOnlyBeyondTheEvidenceLevelPlusTheBaselinesRange) {
+  Fit f;
+  EXPECT_TRUE(survives_confirmation(f, 10.0));
+  f.surrogate_chi2 = 36.2;
+  f.delta_bic = 18.8, f.baseline_range = 14.4;
+  EXPECT_FALSE(survives_confirmation(f, 10.0));
+  f.delta_bic = 65.2, f.baseline_range = 44.5;
+  EXPECT_TRUE(survives_confirmation(f, 10.0));
+  f.delta_bic = 12.0, f.baseline_range = 0.0;
+  EXPECT_TRUE(survives_confirmation(f, 10.0));
+  EXPECT_FALSE(survives_confirmation(f, 12.5));
 }

@@ -141,10 +141,10 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
   // evidence that naming a mechanism at all needs (the ranking is sorted by BIC). A flow candidate
   // that would be chosen is first scored on the DEM at its fitted value (Diagnoser::confirm), and
   // the choice made again: its surrogate score may have been a lucky interpolation.
-  // A confirmed flow candidate that does not beat the baseline's other DEM realisations by the
-  // evidence level is out of the choice.
+  // A confirmed flow candidate that does not beat the baseline's DEM realisations by the evidence
+  // level plus their range is out of the choice (survives_confirmation).
   // A candidate pinned to an end of a physical range is out of the choice as well.
-  const auto unconfirmed = [&](const Fit& f) { return f.surrogate_chi2 >= 0 && f.delta_bic < config.rank.evidence_bic; };
+  const auto unconfirmed = [&](const Fit& f) { return !survives_confirmation(f, config.rank.evidence_bic); };
   const auto out = [&](const Fit& f) { return unconfirmed(f) || pinned_value(f, model.baseline()) != nullptr; };
   auto choose = [&] {
     const Fit* top = &*std::find_if(r.ranking.begin(), r.ranking.end(), [&](const Fit& f) { return !out(f); });
@@ -184,7 +184,8 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
       t << f.label << ": on DEM runs at its fitted value chi^2 " << f.chi2 << " (" << f.surrogate_chi2
         << " on the interpolation), which does not beat the best of the baseline's DEM realisations (chi^2 " << baseline->chi2;
       for (double x : f.other_baseline_chi2) t << ", " << x;
-      t << ") by the evidence level: not named; what it fitted was within what another DEM realisation changes.";
+      t << ") by the evidence level " << config.rank.evidence_bic << " plus their range " << f.baseline_range
+        << ": not named; what it fitted was within what another DEM realisation changes.";
       r.findings.push_back(t.str());
     }
   const bool evidence = top->label != "baseline" && top->delta_bic >= config.rank.evidence_bic;
@@ -208,7 +209,7 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
         << " interpolated between the values run before), against the baseline on its own and on "
         << chosen.other_baseline_chi2.size() << " other sets of DEM seeds (chi^2 " << baseline->chi2;
       for (double x : chosen.other_baseline_chi2) c << ", " << x;
-      c << "; the best counts)";
+      c << "; the best counts, and it had to win by the evidence level plus their range " << chosen.baseline_range << ")";
       r.findings.push_back(c.str());
     }
   } else {

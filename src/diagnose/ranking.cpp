@@ -87,6 +87,10 @@ std::string end_of_range(double x, double lo, double hi, double tolerance) {
 
 }  // namespace
 
+bool survives_confirmation(const Fit& f, double evidence_bic) {
+  return f.surrogate_chi2 < 0 || f.delta_bic >= evidence_bic + f.baseline_range;
+}
+
 const FittedValue* pinned_value(const Fit& f, const ModelParameters& baseline) {
   for (const Mechanism* m : f.mechanisms)
     for (const MechanismParameter& q : m->parameters)
@@ -342,11 +346,13 @@ void Diagnoser::confirm(Fit& f) {
   for (FittedValue& v : f.values)
     if (v.name == "stiffness_scale") v.value = f.params.stiffness_scale;
     else if (v.name == "coefficient_scale") v.value = f.params.coefficient_scale;
-  double best_baseline = base.chi2;
+  double best_baseline = base.chi2, worst_baseline = base.chi2;
   for (const auto& other : flow_->other_baselines()) {
     f.other_baseline_chi2.push_back(baseline_chi2_on(*other));
     best_baseline = std::min(best_baseline, f.other_baseline_chi2.back());
+    worst_baseline = std::max(worst_baseline, f.other_baseline_chi2.back());
   }
+  f.baseline_range = worst_baseline - best_baseline;
   f.delta_bic = best_baseline + base.parameters * std::log(std::max(1, n_)) - f.bic;
   f.evaluations += evaluations_ - before;
   if (log_) {
@@ -354,7 +360,8 @@ void Diagnoser::confirm(Fit& f) {
     for (double c : f.other_baseline_chi2) others += (others.empty() ? "" : ", ") + std::to_string(c);
     log_(f.label + ": DEM runs at " + m->parameters.front().name + " = " + std::to_string(x) + ": chi^2 " +
          std::to_string(f.chi2) + " (interpolated " + std::to_string(f.surrogate_chi2) + "); the baseline " +
-         std::to_string(base.chi2) + ", on other DEM seeds " + others + "; delta BIC " + std::to_string(f.delta_bic));
+         std::to_string(base.chi2) + ", on other DEM seeds " + others + " (range " + std::to_string(f.baseline_range) +
+         "); delta BIC " + std::to_string(f.delta_bic));
   }
 }
 

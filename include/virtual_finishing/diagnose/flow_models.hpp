@@ -14,7 +14,7 @@
 // the realisation is the largest uncertainty: having looked at several (its grid), a flow candidate
 // can fit better than the baseline by chance alone. So the baseline's machine is run on as many
 // other sets of DEM seeds as the grid has values, and a flow candidate must beat the best of the
-// baseline's realisations (Diagnoser::confirm).
+// baseline's realisations by more than they differ among themselves (survives_confirmation).
 #pragma once
 
 #include <cstdint>

@@ -57,10 +57,19 @@ struct Fit {
   int evaluations = 0;             // forward-model runs spent on this fit
   // A flow candidate: the chi^2 of the surrogate at the fitted value before confirm() ran the DEM
   // there (< 0: not confirmed, or not a flow candidate), and the baseline's chi^2 on its other DEM
-  // realisations, the best of which (with its own) delta_bic is then taken against.
+  // realisations, the best of which (with its own) delta_bic is then taken against, and the range
+  // of the baseline's chi^2 over all its realisations (its own included).
   double surrogate_chi2 = -1;
   std::vector<double> other_baseline_chi2;
+  double baseline_range = 0;
 };
+
+// Whether a flow candidate scored on DEM runs at its fitted value (Diagnoser::confirm) stays in the
+// choice: it must beat the best of the baseline's realisations by the evidence level plus their
+// range. The candidate has one realisation at its value, and that one may be lucky by as much as
+// the baseline's realisations differ among themselves; the best of them alone leaves it that much.
+// True for a fit that was not confirmed.
+bool survives_confirmation(const Fit& f, double evidence_bic);
 
 // The first mechanism parameter of `f` whose best value is an end of its physical range other than
 // its value in `baseline` (the mechanism's null value), or nullptr. The search keeps an end itself
@@ -92,7 +101,8 @@ class Diagnoser {
   const std::vector<const Mechanism*>& not_run() const { return not_run_; }
   // For a fit with a flow mechanism: runs the DEM at its fitted value and scores the fit there
   // (the ordinary parameters refitted), so that its chi^2 is one simulation's, not the surrogate's;
-  // and takes its delta BIC against the best of the baseline's DEM realisations (FlowModels).
+  // and takes its delta BIC against the best of the baseline's DEM realisations (FlowModels), noting
+  // their range for survives_confirmation.
   void confirm(Fit& f);
 
   // The simulated observables of a fit (with the uncertainty replicates).
