@@ -961,8 +961,9 @@ TEST(Diagnosis, TheFindingsSayWhenDemRunsLostBodies) {
 
 // Recordings of a machine with rolling resistance (mu_r = 0.065, concealed by f_k), diagnosed blind
 // with rolling resistance and Hertz in the library. The flow candidate's DEM runs are the test's
-// slowed populations; the baseline's other realisations (k = 0, 1) are slowed by other_mu_r(k) on
-// seeds of their own. `made` gets the values the flow candidate's DEM runs were made at.
+// slowed populations; the baseline's other realisations (k = 1, 2) are slowed by other_mu_r(k) on
+// seeds of their own. The first run of each lost other_lost(k) bodies over the bowl's wall, that of
+// the flow candidate's at mu_r lost_at(mu_r). `made` gets the values of mu_r.
 namespace {
 
 struct RollingCase {
@@ -974,7 +975,9 @@ struct RollingCase {
   DiagnosisResult without_dem;  // the same, with fluid drag too, and no way to make DEM runs
 };
 
-RollingCase diagnose_rolling(const std::string& name, const std::function<double(int)>& other_mu_r) {
+RollingCase diagnose_rolling(const std::string& name, const std::function<double(int)>& other_mu_r,
+                             const std::function<int(int)>& other_lost = [](int) { return 0; },
+                             const std::function<int(double)>& lost_at = [](double) { return 0; }) {
   const fs::path dir = fs::temp_directory_path() / ("vf_flow_" + name + std::to_string(::getpid()));
   RollingCase out;
   const DiagnoseConfig c = load_diagnose_config(kRoot + "/config/diagnose.yaml",
@@ -1001,11 +1004,14 @@ RollingCase diagnose_rolling(const std::string& name, const std::function<double
       [&](const Mechanism& m, double value) {
         out.made.push_back(value);
         EXPECT_EQ(m.name, "rolling_resistance");
-        return std::make_unique<ForwardModel>(std::vector<SettingRuns>{slowed_runs(value)}, plans_of(rec), sensor, predictor, c.forward);
+        SettingRuns runs = slowed_runs(value);
+        runs[0].bodies_lost = lost_at(value);
+        return std::make_unique<ForwardModel>(std::vector<SettingRuns>{runs}, plans_of(rec), sensor, predictor, c.forward);
       },
       [&](int k) {
-        return std::make_unique<ForwardModel>(std::vector<SettingRuns>{slowed_runs(other_mu_r(k), 100 + 10 * k)}, plans_of(rec),
-                                              sensor, predictor, c.forward);
+        SettingRuns runs = slowed_runs(other_mu_r(k), 100 + 10 * k);
+        runs[0].bodies_lost = other_lost(k);
+        return std::make_unique<ForwardModel>(std::vector<SettingRuns>{runs}, plans_of(rec), sensor, predictor, c.forward);
       },
       2);
   DiagnoseConfig only_rolling = c;
@@ -1067,12 +1073,15 @@ TEST(FlowCandidates, AreFittedOnDemRunsAtTheirValue) {
 }
 
 // The same recordings, but one of the baseline's other DEM realisations (k = 1) came out far from the
-// others (here slowed the other way, as a short run of another set of seeds can be): the candidate
+// others (here slowed the other way; a run of it lost bodies over the wall, as did one of the
+// candidate's at 0.1): the candidate
 // still beats the best of them by far more than the evidence level, but not by that plus how much
 // the baseline's realisations differ among themselves, so its own one realisation may be that lucky.
-// It is not named, and the report says why.
+// It is not named, and the report says why, and which of the DEM runs it made lost bodies.
 TEST(FlowCandidates, AreNotNamedWithinTheBaselinesSpreadOverItsRealisations) {
-  const RollingCase k = diagnose_rolling("spread", [](int i) { return i == 1 ? -0.2 : 0.0; });
+  const RollingCase k = diagnose_rolling(
+      "spread", [](int i) { return i == 1 ? -0.2 : 0.0; }, [](int i) { return i == 1 ? 3 : 0; },
+      [](double mu_r) { return mu_r == 0.1 ? 2 : 0; });
   const DiagnosisResult& r = k.result;
   const Fit& rolling = fit_labelled(r, "rolling_resistance");
   ASSERT_GE(rolling.surrogate_chi2, 0.0) << "not confirmed on DEM runs";
@@ -1083,6 +1092,14 @@ TEST(FlowCandidates, AreNotNamedWithinTheBaselinesSpreadOverItsRealisations) {
               return f.rfind("rolling_resistance: on DEM runs at its fitted value", 0) == 0 && f.find("plus their range") != std::string::npos;
             }),
             1);
+  std::vector<std::string> lost;
+  std::copy_if(r.findings.begin(), r.findings.end(), std::back_inserter(lost),
+               [](const std::string& f) { return f.find("DEM runs lost bodies") != std::string::npos; });
+  ASSERT_EQ(lost.size(), 2u);
+  EXPECT_EQ(lost[0].rfind("RS 11 G 140 (rolling_resistance = 0.1, a flow candidate's DEM runs): 1 of the 4 DEM runs lost bodies over the bowl's wall (2 in all", 0), 0u)
+      << lost[0];
+  EXPECT_EQ(lost[1].rfind("RS 11 G 140 (the baseline on its other DEM seeds, set 1): 1 of the 4 DEM runs lost bodies over the bowl's wall (3 in all", 0), 0u)
+      << lost[1];
 }
 
 // The rule itself, on figures of the fortieth session's bench: a null case whose rolling-resistance

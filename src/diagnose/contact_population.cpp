@@ -32,7 +32,7 @@ ContactPopulation merge_runs(const std::vector<ContactPopulation>& runs) {
   return m;
 }
 
-std::string lost_bodies_finding(const std::vector<ContactPopulation>& runs) {
+std::string lost_bodies_finding(const std::vector<ContactPopulation>& runs, const std::string& machine) {
   int losing = 0, lost = 0, unknown = 0;
   for (const ContactPopulation& p : runs) {
     if (p.bodies_lost > 0) ++losing, lost += p.bodies_lost;
@@ -40,7 +40,7 @@ std::string lost_bodies_finding(const std::vector<ContactPopulation>& runs) {
   }
   if (losing == 0) return "";
   std::ostringstream s;
-  s << runs.front().setting << ": " << losing << " of the " << runs.size()
+  s << runs.front().setting << (machine.empty() ? "" : " (" + machine + ")") << ": " << losing << " of the " << runs.size()
     << " DEM runs lost bodies over the bowl's wall (" << lost
     << " in all, frozen below the machine for the rest of the run, dem.loss_depth; the log of the run that made"
     << " a population names them), so from then on their machine held less than was configured.";

@@ -158,6 +158,8 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
     std::sort(r.ranking.begin(), r.ranking.end(), [](const Fit& a, const Fit& b) { return a.bic < b.bic; });
     top = choose();
   }
+  if (flow)
+    for (const std::string& f : flow->lost_bodies_findings()) r.findings.push_back(f);
   const Fit* baseline = nullptr;
   for (const Fit& f : r.ranking) {
     if (f.label == "baseline") baseline = &f;

@@ -1,7 +1,9 @@
 #include "virtual_finishing/diagnose/flow_models.hpp"
 
 #include <algorithm>
+#include <iomanip>
 #include <set>
+#include <sstream>
 
 #include "virtual_finishing/dem/config_error.hpp"
 #include "virtual_finishing/diagnose/comparison.hpp"
@@ -39,6 +41,23 @@ void FlowModels::add_value(const Mechanism& m, double value) {
 void FlowModels::make_grid(const Mechanism& m) {
   const MechanismParameter& q = m.parameters.front();
   for (int k = 1; k <= grid_values_; ++k) add_value(m, q.lo + (q.hi - q.lo) * k / grid_values_);
+}
+
+std::vector<std::string> FlowModels::lost_bodies_findings() const {
+  std::vector<std::string> found;
+  auto add = [&](const ForwardModel& model, const std::string& machine) {
+    for (const SettingRuns& runs : model.runs())
+      if (std::string f = lost_bodies_finding(runs, machine); !f.empty()) found.push_back(f);
+  };
+  for (const auto& [name, by_value] : models_)
+    for (const auto& [value, model] : by_value) {
+      std::ostringstream machine;
+      machine << name << " = " << std::setprecision(4) << value << ", a flow candidate's DEM runs";
+      add(*model, machine.str());
+    }
+  for (std::size_t k = 0; k < other_baselines_.size(); ++k)
+    add(*other_baselines_[k], "the baseline on its other DEM seeds, set " + std::to_string(k + 1));
+  return found;
 }
 
 std::vector<double> FlowModels::values(const Mechanism& m) const {

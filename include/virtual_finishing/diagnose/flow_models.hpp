@@ -54,6 +54,9 @@ class FlowModels {
   // The values of `m` with a model, in increasing order (0 first).
   std::vector<double> values(const Mechanism& m) const;
   int dem_sets() const { return dem_sets_; }  // models made (each: population.runs DEM runs per setting)
+  // For the report: lost_bodies_finding of every setting of every model made here whose DEM runs
+  // lost bodies, each naming its machine (a candidate's value, or the baseline's other seeds).
+  std::vector<std::string> lost_bodies_findings() const;
 
  private:
   void make_grid(const Mechanism& m);
