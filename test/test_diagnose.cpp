@@ -1072,21 +1072,25 @@ TEST(FlowCandidates, AreFittedOnDemRunsAtTheirValue) {
   for (const Fit& f : k.without_dem.ranking) EXPECT_EQ(f.label.find("rolling"), std::string::npos) << f.label;
 }
 
-// The same recordings, but one of the baseline's other DEM realisations (k = 1) came out far from the
-// others (here slowed the other way; a run of it lost bodies over the wall, as did one of the
-// candidate's at 0.1): the candidate
-// still beats the best of them by far more than the evidence level, but not by that plus how much
-// the baseline's realisations differ among themselves, so its own one realisation may be that lucky.
-// It is not named, and the report says why, and which of the DEM runs it made lost bodies.
+// The same recordings, but one of the baseline's other DEM realisations (k = 1) came out far from
+// the others (here slowed the other way; a run of it lost bodies over the wall, as did one of the
+// candidate's at 0.1): the candidate still beats the best of them by far more than the evidence
+// level, but not by that plus how much the baseline's realisations differ among themselves, so its
+// own one realisation may be that lucky. It is not named, and the report says why, and which of
+// the DEM runs made for it lost bodies.
 TEST(FlowCandidates, AreNotNamedWithinTheBaselinesSpreadOverItsRealisations) {
   const RollingCase k = diagnose_rolling(
       "spread", [](int i) { return i == 1 ? -0.2 : 0.0; }, [](int i) { return i == 1 ? 3 : 0; },
-      [](double mu_r) { return mu_r == 0.1 ? 2 : 0; });
+      [](double mu_r) { return std::abs(mu_r - 0.1) < 1e-12 ? 2 : 0; });
   const DiagnosisResult& r = k.result;
   const Fit& rolling = fit_labelled(r, "rolling_resistance");
   ASSERT_GE(rolling.surrogate_chi2, 0.0) << "not confirmed on DEM runs";
   EXPECT_GT(rolling.delta_bic, 5 * k.config.rank.evidence_bic) << "beats the best baseline realisation by too little to show the rule";
   EXPECT_LT(rolling.delta_bic, k.config.rank.evidence_bic + rolling.baseline_range);
+  const Fit& base = fit_labelled(r, "baseline");
+  ASSERT_EQ(rolling.other_baseline_chi2.size(), 2u);
+  EXPECT_NEAR(rolling.baseline_range, rolling.other_baseline_chi2[0] - std::min(base.chi2, rolling.other_baseline_chi2[1]), 1e-9)
+      << "the far realisation is the worst";
   EXPECT_EQ(r.best, "baseline") << ranking_summary(r);
   EXPECT_EQ(std::count_if(r.findings.begin(), r.findings.end(), [](const std::string& f) {
               return f.rfind("rolling_resistance: on DEM runs at its fitted value", 0) == 0 && f.find("plus their range") != std::string::npos;
@@ -1102,18 +1106,20 @@ TEST(FlowCandidates, AreNotNamedWithinTheBaselinesSpreadOverItsRealisations) {
       << lost[1];
 }
 
-// The rule itself, on figures of the fortieth session's bench: a null case whose rolling-resistance
-// realisation beat the best baseline realisation by 18.8 with the realisations 14.4 apart is out;
-// concealed fluid drag, 65.2 ahead with them 44.5 apart, stays; a fit never confirmed stays.
+// The rule itself, on figures of the bench (docs/diagnosis_history.md, forty-first session): null
+// 105's rolling resistance, 18.8 ahead of the best baseline realisation with the realisations 14.4
+// apart, is out; concealed fluid drag 0.02 m, 62.3 ahead with them 41.4 apart, stays; so does a fit
+// never confirmed, however it compares.
 TEST(FlowCandidates, SurviveConfirmationOnlyBeyondTheEvidenceLevelPlusTheBaselinesRange) {
   Fit f;
+  f.delta_bic = -5.0, f.baseline_range = 40.0;
   EXPECT_TRUE(survives_confirmation(f, 10.0));
-  f.surrogate_chi2 = 36.2;
+  f.surrogate_chi2 = 39.5;  // confirmed: the interpolation had said 39.5
   f.delta_bic = 18.8, f.baseline_range = 14.4;
   EXPECT_FALSE(survives_confirmation(f, 10.0));
-  f.delta_bic = 65.2, f.baseline_range = 44.5;
+  f.delta_bic = 62.3, f.baseline_range = 41.4;
   EXPECT_TRUE(survives_confirmation(f, 10.0));
-  f.delta_bic = 12.0, f.baseline_range = 0.0;
-  EXPECT_TRUE(survives_confirmation(f, 10.0));
-  EXPECT_FALSE(survives_confirmation(f, 12.5));
+  f.delta_bic = 12.0, f.baseline_range = 2.0;
+  EXPECT_TRUE(survives_confirmation(f, 10.0)) << "at the level exactly";
+  EXPECT_FALSE(survives_confirmation(f, 10.5));
 }

@@ -100,6 +100,16 @@ std::string joined(const std::vector<std::string>& items) {
   return s;
 }
 
+// The baseline's chi^2 on each of its DEM realisations, its own first, as a flow candidate's
+// confirmation met them.
+std::string realisations(const Fit& candidate, const Fit& baseline) {
+  std::ostringstream t;
+  t.precision(4);
+  t << baseline.chi2;
+  for (double x : candidate.other_baseline_chi2) t << ", " << x;
+  return t.str();
+}
+
 std::string values_of(const Fit& f) {
   std::vector<std::string> values;
   for (const FittedValue& v : f.values) values.push_back(describe(v));
@@ -121,8 +131,7 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
   for (const std::string& f : uncompared_findings(r.real, r.before, model.settings().analysis.min_face_contacts))
     r.findings.push_back(f);
   for (const std::string& f : reach_findings(model)) r.findings.push_back(f);
-  for (const SettingRuns& runs : model.runs())
-    if (std::string f = lost_bodies_finding(runs); !f.empty()) r.findings.push_back(f);
+  for (const std::string& f : lost_bodies_findings(model)) r.findings.push_back(f);
   if (!explain) {
     r.best = "baseline";
     r.after = r.before;
@@ -142,10 +151,15 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
   // that would be chosen is first scored on the DEM at its fitted value (Diagnoser::confirm), and
   // the choice made again: its surrogate score may have been a lucky interpolation.
   // A confirmed flow candidate that does not beat the baseline's DEM realisations by the evidence
-  // level plus their range is out of the choice (survives_confirmation).
+  // level plus their range is out of the choice (survives_confirmation), and so, once the
+  // confirmations are spent, is one still scored on the interpolation only.
   // A candidate pinned to an end of a physical range is out of the choice as well.
+  bool confirming = true;
   const auto unconfirmed = [&](const Fit& f) { return !survives_confirmation(f, config.rank.evidence_bic); };
-  const auto out = [&](const Fit& f) { return unconfirmed(f) || pinned_value(f, model.baseline()) != nullptr; };
+  const auto interpolated_only = [&](const Fit& f) { return !confirming && f.surrogate_chi2 < 0 && acts_on_flow(f); };
+  const auto out = [&](const Fit& f) {
+    return unconfirmed(f) || interpolated_only(f) || pinned_value(f, model.baseline()) != nullptr;
+  };
   auto choose = [&] {
     const Fit* top = &*std::find_if(r.ranking.begin(), r.ranking.end(), [&](const Fit& f) { return !out(f); });
     for (const Fit& f : r.ranking)
@@ -153,11 +167,14 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
     return top;
   };
   const Fit* top = choose();
-  for (int confirmed = 0; flow && confirmed < 3 && top->surrogate_chi2 < 0 && acts_on_flow(*top); ++confirmed) {
+  constexpr int kMostConfirmations = 3;  // each costs population.runs DEM runs per setting
+  for (int confirmed = 0; flow && confirmed < kMostConfirmations && top->surrogate_chi2 < 0 && acts_on_flow(*top); ++confirmed) {
     diagnoser.confirm(r.ranking[top - r.ranking.data()]);
     std::sort(r.ranking.begin(), r.ranking.end(), [](const Fit& a, const Fit& b) { return a.bic < b.bic; });
     top = choose();
   }
+  confirming = false;
+  top = choose();
   if (flow)
     for (const std::string& f : flow->lost_bodies_findings()) r.findings.push_back(f);
   const Fit* baseline = nullptr;
@@ -179,17 +196,21 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
            "the library lacks; if the range is too narrow for this process, widen it in the diagnose config.";
       r.findings.push_back(t.str());
     }
-  for (const Fit& f : r.ranking)
-    if (unconfirmed(f)) {
-      std::ostringstream t;
-      t.precision(4);
+  for (const Fit& f : r.ranking) {
+    std::ostringstream t;
+    t.precision(4);
+    if (unconfirmed(f))
       t << f.label << ": on DEM runs at its fitted value chi^2 " << f.chi2 << " (" << f.surrogate_chi2
-        << " on the interpolation), which does not beat the best of the baseline's DEM realisations (chi^2 " << baseline->chi2;
-      for (double x : f.other_baseline_chi2) t << ", " << x;
-      t << ") by the evidence level " << config.rank.evidence_bic << " plus their range " << f.baseline_range
+        << " on the interpolation), delta BIC " << f.delta_bic << " against the best of the baseline's DEM "
+        << "realisations (chi^2 " << realisations(f, *baseline) << "), short of the evidence level "
+        << config.rank.evidence_bic << " plus their range " << f.baseline_range
         << ": not named; what it fitted was within what another DEM realisation changes.";
-      r.findings.push_back(t.str());
-    }
+    else if (interpolated_only(f) && f.delta_bic >= config.rank.evidence_bic && !pinned_value(f, model.baseline()))
+      t << f.label << ": BIC better than the baseline by " << f.delta_bic << " on the interpolation between its DEM "
+        << "runs, but not run at its fitted value (the " << kMostConfirmations
+        << " confirmations were spent on the candidates above it): not named.";
+    if (!t.str().empty()) r.findings.push_back(t.str());
+  }
   const bool evidence = top->label != "baseline" && top->delta_bic >= config.rank.evidence_bic;
   Fit& chosen = r.ranking[(evidence ? top : baseline) - r.ranking.data()];
   if (config.dem_spread) add_dem_spread(chosen, model, r.real, config.rank, seed, log);
@@ -209,9 +230,8 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
       c.precision(4);
       c << "  fitted on the DEM runs made at that value (chi^2 " << chosen.chi2 << "; " << chosen.surrogate_chi2
         << " interpolated between the values run before), against the baseline on its own and on "
-        << chosen.other_baseline_chi2.size() << " other sets of DEM seeds (chi^2 " << baseline->chi2;
-      for (double x : chosen.other_baseline_chi2) c << ", " << x;
-      c << "; the best counts, and it had to win by the evidence level plus their range " << chosen.baseline_range << ")";
+        << chosen.other_baseline_chi2.size() << " other sets of DEM seeds (chi^2 " << realisations(chosen, *baseline)
+        << "; the best counts, and it had to win by the evidence level plus their range " << chosen.baseline_range << ")";
       r.findings.push_back(c.str());
     }
   } else {

@@ -4,6 +4,7 @@
 #include <iomanip>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "virtual_finishing/dem/config_error.hpp"
 #include "virtual_finishing/diagnose/comparison.hpp"
@@ -46,8 +47,7 @@ void FlowModels::make_grid(const Mechanism& m) {
 std::vector<std::string> FlowModels::lost_bodies_findings() const {
   std::vector<std::string> found;
   auto add = [&](const ForwardModel& model, const std::string& machine) {
-    for (const SettingRuns& runs : model.runs())
-      if (std::string f = lost_bodies_finding(runs, machine); !f.empty()) found.push_back(f);
+    for (std::string& f : vf::diagnose::lost_bodies_findings(model, machine)) found.push_back(std::move(f));
   };
   for (const auto& [name, by_value] : models_)
     for (const auto& [value, model] : by_value) {

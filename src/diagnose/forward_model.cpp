@@ -170,4 +170,11 @@ std::vector<Observable> ForwardModel::observe(const ModelParameters& p, int repl
   return out;
 }
 
+std::vector<std::string> lost_bodies_findings(const ForwardModel& model, const std::string& machine) {
+  std::vector<std::string> found;
+  for (const SettingRuns& runs : model.runs())
+    if (std::string f = lost_bodies_finding(runs, machine); !f.empty()) found.push_back(f);
+  return found;
+}
+
 }  // namespace vf::diagnose

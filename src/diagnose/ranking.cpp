@@ -346,14 +346,14 @@ void Diagnoser::confirm(Fit& f) {
   for (FittedValue& v : f.values)
     if (v.name == "stiffness_scale") v.value = f.params.stiffness_scale;
     else if (v.name == "coefficient_scale") v.value = f.params.coefficient_scale;
-  double best_baseline = base.chi2, worst_baseline = base.chi2;
-  for (const auto& other : flow_->other_baselines()) {
-    f.other_baseline_chi2.push_back(baseline_chi2_on(*other));
-    best_baseline = std::min(best_baseline, f.other_baseline_chi2.back());
-    worst_baseline = std::max(worst_baseline, f.other_baseline_chi2.back());
-  }
-  f.baseline_range = worst_baseline - best_baseline;
-  f.delta_bic = best_baseline + base.parameters * std::log(std::max(1, n_)) - f.bic;
+  if (other_baseline_chi2_.empty())
+    for (const auto& other : flow_->other_baselines()) other_baseline_chi2_.push_back(baseline_chi2_on(*other));
+  f.other_baseline_chi2 = other_baseline_chi2_;
+  std::vector<double> realisations = other_baseline_chi2_;
+  realisations.push_back(base.chi2);
+  const auto [best_baseline, worst_baseline] = std::minmax_element(realisations.begin(), realisations.end());
+  f.baseline_range = *worst_baseline - *best_baseline;
+  f.delta_bic = *best_baseline + base.parameters * std::log(std::max(1, n_)) - f.bic;
   f.evaluations += evaluations_ - before;
   if (log_) {
     std::string others;

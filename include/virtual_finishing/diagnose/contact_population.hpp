@@ -59,7 +59,8 @@ ContactPopulation merge_runs(const std::vector<ContactPopulation>& runs);
 
 // A sentence for the report when some of a setting's DEM runs lost bodies over the bowl's wall
 // ("" when none did): a machine that lost media (or a piece) is not the one that was configured.
-// `machine` (optional) names the machine when it is not the baseline's, as "rolling_resistance = 0.05".
+// `machine` (optional) names the machine when it is not the baseline's (put in brackets after the
+// setting's name).
 std::string lost_bodies_finding(const std::vector<ContactPopulation>& runs, const std::string& machine = "");
 
 // CSV files (one per population) so that the DEM stage is run once per baseline and seed.

@@ -14,7 +14,8 @@
 // the realisation is the largest uncertainty: having looked at several (its grid), a flow candidate
 // can fit better than the baseline by chance alone. So the baseline's machine is run on as many
 // other sets of DEM seeds as the grid has values, and a flow candidate must beat the best of the
-// baseline's realisations by more than they differ among themselves (survives_confirmation).
+// baseline's realisations by the evidence level plus how much they differ among themselves
+// (survives_confirmation).
 #pragma once
 
 #include <cstdint>
@@ -54,8 +55,8 @@ class FlowModels {
   // The values of `m` with a model, in increasing order (0 first).
   std::vector<double> values(const Mechanism& m) const;
   int dem_sets() const { return dem_sets_; }  // models made (each: population.runs DEM runs per setting)
-  // For the report: lost_bodies_finding of every setting of every model made here whose DEM runs
-  // lost bodies, each naming its machine (a candidate's value, or the baseline's other seeds).
+  // For the report: lost_bodies_findings of every model made here, each naming its machine: the
+  // candidates' values first (by mechanism and value), then the baseline's other sets of seeds.
   std::vector<std::string> lost_bodies_findings() const;
 
  private:

@@ -102,4 +102,7 @@ class ForwardModel {
 // power-law candidates are matched to the linear law.
 double median_approach_speed(const std::vector<SettingRuns>& runs);
 
+// lost_bodies_finding of each of the model's settings whose DEM runs lost bodies; `machine` as there.
+std::vector<std::string> lost_bodies_findings(const ForwardModel& model, const std::string& machine = "");
+
 }  // namespace vf::diagnose

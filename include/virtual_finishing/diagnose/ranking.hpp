@@ -67,8 +67,8 @@ struct Fit {
 // Whether a flow candidate scored on DEM runs at its fitted value (Diagnoser::confirm) stays in the
 // choice: it must beat the best of the baseline's realisations by the evidence level plus their
 // range. The candidate has one realisation at its value, and that one may be lucky by as much as
-// the baseline's realisations differ among themselves; the best of them alone leaves it that much.
-// True for a fit that was not confirmed.
+// the baseline's realisations differ among themselves; against the best of them alone that luck
+// would pass for a mechanism. True for a fit that was not confirmed.
 bool survives_confirmation(const Fit& f, double evidence_bic);
 
 // The first mechanism parameter of `f` whose best value is an end of its physical range other than
@@ -151,6 +151,7 @@ class Diagnoser {
   std::vector<const Mechanism*> untested_, not_run_;
   FlowModels* flow_ = nullptr;
   const ForwardModel* realisation_ = nullptr;  // while set, observe() uses it (baseline_chi2_on)
+  std::vector<double> other_baseline_chi2_;      // baseline_chi2_on each other realisation, at the first confirm
   std::vector<const Mechanism*> flow_mechanisms_;  // those of the candidates fitted so far
   int evaluations_ = 0;
   bool have_baseline_ = false;
