@@ -13,7 +13,6 @@
 #include <iterator>
 #include <map>
 #include <memory>
-#include <stdexcept>
 
 #include "virtual_finishing/dem/config_error.hpp"
 #include "virtual_finishing/dem/materials.hpp"
@@ -690,11 +689,16 @@ std::string ranking_summary(const DiagnosisResult& r) {
   return out.str();
 }
 
+// The ranking's fit of that label, or nullptr.
+const Fit* ranked(const DiagnosisResult& r, const std::string& label) {
+  const auto f = std::find_if(r.ranking.begin(), r.ranking.end(), [&](const Fit& x) { return x.label == label; });
+  return f == r.ranking.end() ? nullptr : &*f;
+}
+
 FittedValue fitted(const DiagnosisResult& r, const std::string& parameter) {
-  for (const Fit& f : r.ranking)
-    if (f.label == r.best)
-      for (const FittedValue& v : f.values)
-        if (v.name == parameter) return v;
+  if (const Fit* f = ranked(r, r.best))
+    for (const FittedValue& v : f->values)
+      if (v.name == parameter) return v;
   FittedValue none;
   none.name = parameter;
   none.value = NAN;
@@ -710,8 +714,8 @@ void expect_null_values_gain_nothing(const DiagnosisResult& r) {
                                                     {"wear_rate", 0.0},      {"zero_offset_n", 0.0},
                                                     {"ringing_damping", 0.3}, {"fluid_removal", 0.0},
                                                     {"sliding_weight", 0.0}};
-  const auto base = std::find_if(r.ranking.begin(), r.ranking.end(), [](const Fit& f) { return f.label == "baseline"; });
-  ASSERT_NE(base, r.ranking.end());
+  const Fit* base = ranked(r, "baseline");
+  ASSERT_NE(base, nullptr);
   for (const Fit& f : r.ranking) {
     if (f.label == "baseline" || f.label.find('+') != std::string::npos) continue;
     const FittedValue& v = f.values.front();  // the mechanism's parameter comes first
@@ -738,8 +742,8 @@ void expect_fit_line_explains_a_rise(const DiagnosisResult& r) {
     double before = 0, after = 0;
     std::string to;
     figures >> before >> to >> after;
-    const auto chosen = std::find_if(r.ranking.begin(), r.ranking.end(), [&](const Fit& f) { return f.label == r.best; });
-    ASSERT_NE(chosen, r.ranking.end());
+    const Fit* chosen = ranked(r, r.best);
+    ASSERT_NE(chosen, nullptr);
     EXPECT_NEAR(after, chosen->chi2, 1e-3 * chosen->chi2) << *line;
   }
 }
@@ -819,8 +823,8 @@ TEST(BlindDiagnosis, AFitPinnedToAnEndOfItsRangeIsNotNamed) {
   std::cout << "offset beyond the range: best " << r.best << "; " << ranking_summary(r) << '\n';
   for (const Fit& f : r.ranking)
     for (const FittedValue& v : f.values) std::cout << "  " << f.label << ": " << v.name << " = " << v.value << " " << v.at_end << '\n';
-  const auto offset = std::find_if(r.ranking.begin(), r.ranking.end(), [](const Fit& f) { return f.label == "zero_offset"; });
-  ASSERT_NE(offset, r.ranking.end());
+  const Fit* offset = ranked(r, "zero_offset");
+  ASSERT_NE(offset, nullptr);
   ASSERT_EQ(offset->values.front().name, "zero_offset_n");
   EXPECT_EQ(offset->values.front().value, -0.05);
   EXPECT_EQ(offset->values.front().at_end, "lower");
@@ -1026,12 +1030,6 @@ RollingCase diagnose_rolling(const std::string& name, const std::function<double
   return out;
 }
 
-const Fit& fit_labelled(const DiagnosisResult& r, const std::string& label) {
-  const auto f = std::find_if(r.ranking.begin(), r.ranking.end(), [&](const Fit& x) { return x.label == label; });
-  if (f == r.ranking.end()) throw std::runtime_error("no fit " + label + " in the ranking");
-  return *f;
-}
-
 }  // namespace
 
 // The baseline cannot match the recordings, the flow candidate's surrogate (DEM runs at 0, 0.05 and
@@ -1054,11 +1052,13 @@ TEST(FlowCandidates, AreFittedOnDemRunsAtTheirValue) {
   EXPECT_EQ(k.made[1], 0.1);
   EXPECT_EQ(k.made[2], mu.value);
   EXPECT_EQ(k.rolling_values, 4u);
-  const Fit& chosen = fit_labelled(r, r.best);
+  ASSERT_NE(ranked(r, r.best), nullptr);
+  const Fit& chosen = *ranked(r, r.best);
   EXPECT_GE(chosen.surrogate_chi2, 0.0) << "not scored on the DEM runs at its value";
   // ... and against the best of the baseline's realisations: its own and two on other seeds.
   ASSERT_EQ(chosen.other_baseline_chi2.size(), 2u);
-  const Fit& base = fit_labelled(r, "baseline");
+  ASSERT_NE(ranked(r, "baseline"), nullptr);
+  const Fit& base = *ranked(r, "baseline");
   const std::vector<double> realisations = {base.chi2, chosen.other_baseline_chi2[0], chosen.other_baseline_chi2[1]};
   const auto [best_baseline, worst_baseline] = std::minmax_element(realisations.begin(), realisations.end());
   EXPECT_NEAR(chosen.delta_bic, *best_baseline + (base.bic - base.chi2) - chosen.bic, 1e-9);
@@ -1083,11 +1083,13 @@ TEST(FlowCandidates, AreNotNamedWithinTheBaselinesSpreadOverItsRealisations) {
       "spread", [](int i) { return i == 1 ? -0.2 : 0.0; }, [](int i) { return i == 1 ? 3 : 0; },
       [](double mu_r) { return std::abs(mu_r - 0.1) < 1e-12 ? 2 : 0; });
   const DiagnosisResult& r = k.result;
-  const Fit& rolling = fit_labelled(r, "rolling_resistance");
+  ASSERT_NE(ranked(r, "rolling_resistance"), nullptr);
+  const Fit& rolling = *ranked(r, "rolling_resistance");
   ASSERT_GE(rolling.surrogate_chi2, 0.0) << "not confirmed on DEM runs";
   EXPECT_GT(rolling.delta_bic, 5 * k.config.rank.evidence_bic) << "beats the best baseline realisation by too little to show the rule";
   EXPECT_LT(rolling.delta_bic, k.config.rank.evidence_bic + rolling.baseline_range);
-  const Fit& base = fit_labelled(r, "baseline");
+  ASSERT_NE(ranked(r, "baseline"), nullptr);
+  const Fit& base = *ranked(r, "baseline");
   ASSERT_EQ(rolling.other_baseline_chi2.size(), 2u);
   EXPECT_NEAR(rolling.baseline_range, rolling.other_baseline_chi2[0] - std::min(base.chi2, rolling.other_baseline_chi2[1]), 1e-9)
       << "the far realisation is the worst";
