@@ -267,6 +267,27 @@ TEST(Observables, BandsCompareThePrimaryImpactsNotTheRingingAfterThem) {
   EXPECT_NEAR(band(), 0.10, 1e-9);
 }
 
+// The peak-force quantiles interpolate between neighbouring order statistics, in any order of the
+// events: of the peaks 1..103 N, in an order in which selecting the q25 and q90 elements leaves
+// the next larger one out of place, the median is 52 N, q25 26.5, q75 77.5 and q90 92.8 N.
+TEST(Observables, PeakQuantilesInterpolateBetweenTheOrderStatistics) {
+  ForceWindow w;
+  w.duration = 1.0;
+  for (int i = 0; i < 103; ++i) {
+    const double peak = 1.0 + (i * 53) % 103;  // 1, 54, 4, 57, ...: every value once
+    w.events.push_back({0.005 * i, 2e-4, peak, peak * 0.1e-3});
+  }
+  SettingData d;
+  d.setting = "s";
+  d.windows = {w};
+  std::map<std::string, double> v;
+  for (const Observable& o : observables(d, Analysis{})) v[o.name] = o.value;
+  EXPECT_DOUBLE_EQ(v.at("peak_force_q50"), 52.0);
+  EXPECT_DOUBLE_EQ(v.at("peak_force_q25_over_q50"), 26.5 / 52.0);
+  EXPECT_DOUBLE_EQ(v.at("peak_force_q75_over_q50"), 77.5 / 52.0);
+  EXPECT_DOUBLE_EQ(v.at("peak_force_q90_over_q50"), 92.8 / 52.0);
+}
+
 // A simulated dRa interval whose positions have fewer face contacts near them than the minimum is
 // not compared: a profile from a handful of contacts only shows where they landed. Recorded
 // profiles keep every interval.

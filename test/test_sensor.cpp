@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <sstream>
 #include <yaml-cpp/yaml.h>
@@ -288,6 +289,57 @@ TEST(FrontEnd, ANoiseTapeGivesTheSameCountsAsDrawingTheNoise) {
   other.convert(load.data(), load.size(), counts2);
   EXPECT_EQ(counts2, convert(c, load));
   EXPECT_NE(counts2, drawn);
+}
+
+// A diagnosis's load: impacts of 0.5 to 20 N, 0.1 to 0.5 ms long, at random times, nil between.
+std::vector<double> sparse_impacts(std::size_t samples, double rate, std::uint64_t seed) {
+  std::vector<double> load(samples, 0.0);
+  vf::dem::Random r(seed);
+  for (std::size_t k = 100; k + 20 < samples; k += 50 + static_cast<std::size_t>(r.uniform() * 1500)) {
+    const double peak = 0.5 + 19.5 * r.uniform();
+    const std::size_t n = std::max<std::size_t>(1, static_cast<std::size_t>((1e-4 + 4e-4 * r.uniform()) * rate));
+    for (std::size_t j = 0; j < n; ++j) load[k + j] += peak * std::sin(M_PI * (j + 0.5) / n);
+  }
+  return load;
+}
+
+TEST(FrontEnd, TheUnloadedReadingPlusTheLoadsResponseGivesTheCountsOfTheWholeLoad) {
+  SensorConfig c = load_sensor_config(kConfigFile);
+  const std::vector<double> load = sparse_impacts(60000, c.sample_rate_hz, 7);
+  const auto whole = convert(c, load);  // sample by sample (the same counts as from a tape)
+  NoiseTape tape = draw_noise(c, load.size());
+  read_unloaded(c, load.size(), tape);
+  ASSERT_EQ(tape.unloaded.size(), load.size());
+  ASSERT_EQ(tape.unloaded_counts, convert(c, std::vector<double>(load.size(), 0.0)));
+  {
+    FrontEnd superposed(c, tape);
+    std::vector<std::uint16_t> counts;
+    superposed.convert(load.data(), 30000, counts);  // in pieces, the second one mid-impact
+    std::vector<double> bad(load.begin() + 30000, load.begin() + 31000);
+    bad[700] = std::numeric_limits<double>::infinity();
+    EXPECT_THROW(superposed.convert(bad.data(), bad.size(), counts), std::invalid_argument);
+    EXPECT_EQ(counts.size(), 30000u);
+    superposed.convert(load.data() + 30000, 17, counts);
+    superposed.convert(load.data() + 30017, load.size() - 30017, counts);
+    EXPECT_EQ(counts, whole);
+    EXPECT_THROW(superposed.convert(load.data(), 1, counts), std::out_of_range);
+  }
+  // A load never at rest at zero (an offset of the reading): held at the offset between impacts.
+  std::vector<double> offset = load;
+  for (double& f : offset) f += 0.2;
+  const auto offset_whole = convert(c, offset);
+  FrontEnd superposed(c, tape);
+  std::vector<std::uint16_t> counts;
+  superposed.convert(offset.data(), offset.size(), counts);
+  EXPECT_EQ(counts, offset_whole);
+  EXPECT_NE(counts, whole);
+  // Another damping (a fit of the ringing): the reading was made for 0.3, so sample by sample.
+  c.oscillation_damping_ratio = 0.6;
+  FrontEnd other(c, tape);
+  std::vector<std::uint16_t> counts_other;
+  other.convert(load.data(), load.size(), counts_other);
+  EXPECT_EQ(counts_other, convert(c, load));
+  EXPECT_NE(counts_other, whole);
 }
 
 TEST(FrontEnd, AdcClipsAtFullScaleAndAtZero) {

@@ -162,11 +162,13 @@ std::vector<SettingData> ForwardModel::simulate(const ModelParameters& p, int re
 
 std::vector<Observable> ForwardModel::observe(const ModelParameters& p, int replicates, bool force, bool roughness,
                                               std::uint64_t seed, bool keep_noise) const {
+  const std::vector<SettingData> data = simulate(p, replicates, force, roughness, seed, keep_noise);
+  // The settings' analyses side by side: one after the other, the other thread waited for them.
+  std::vector<std::vector<Observable>> per_setting(data.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t s = 0; s < data.size(); ++s) per_setting[s] = observables(data[s], settings_.analysis);
   std::vector<Observable> out;
-  for (const SettingData& d : simulate(p, replicates, force, roughness, seed, keep_noise)) {
-    auto o = observables(d, settings_.analysis);
-    out.insert(out.end(), o.begin(), o.end());
-  }
+  for (const auto& o : per_setting) out.insert(out.end(), o.begin(), o.end());
   return out;
 }
 

@@ -4,7 +4,8 @@ namespace vf::diagnose {
 
 namespace {
 
-std::size_t bytes_of(std::size_t samples) { return 2 * sizeof(double) * samples; }  // two normals a sample
+// Two normals a sample, the unloaded reading and its count.
+std::size_t bytes_of(std::size_t samples) { return (3 * sizeof(double) + sizeof(std::uint16_t)) * samples; }
 
 }  // namespace
 
@@ -20,7 +21,9 @@ std::shared_ptr<const sensor::NoiseTape> NoiseTapes::get(std::uint64_t seed, std
   }
   sensor::SensorConfig c = sensor_;
   c.seed = seed;
-  auto t = std::make_shared<const sensor::NoiseTape>(sensor::draw_noise(c, samples));
+  auto drawn = std::make_shared<sensor::NoiseTape>(sensor::draw_noise(c, samples));
+  sensor::read_unloaded(c, samples, *drawn);
+  std::shared_ptr<const sensor::NoiseTape> t = std::move(drawn);
   std::lock_guard<std::mutex> lock(mutex_);
   bytes_ += bytes_of(samples);
   tapes_[seed] = t;

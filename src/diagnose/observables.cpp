@@ -22,13 +22,16 @@ std::string Observable::interval_text() const {
 
 namespace {
 
+// Interpolated between the order statistics i and i + 1, found by selection: the same values a
+// sort gives, at a third of its cost (a window's peaks were sorted seven times per evaluation).
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
   const double pos = q * (v.size() - 1);
   const std::size_t i = static_cast<std::size_t>(pos);
   const double f = pos - i;
-  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+  std::nth_element(v.begin(), v.begin() + i, v.end());
+  if (i + 1 >= v.size()) return v[i];
+  return v[i] * (1 - f) + *std::min_element(v.begin() + i + 1, v.end()) * f;
 }
 
 struct Statistic {

@@ -66,12 +66,18 @@ int impact_pulse(const SensorContact& c, const ModelParameters& p, const ReplayS
   const double dt = linear_duration(m, k, zeta) / s.steps_per_impact;
   double x = 0.0, xd = v, t = 0.0;
   const double t_max = 50.0 * linear_duration(m, k, zeta);
+  const double linear_damping = 2.0 * zeta * std::sqrt(m * k);
   while (t < t_max) {
     const double x_mid = x + 0.5 * dt * xd;   // leapfrog (drift, kick, drift): the spring part keeps its energy
-    // pow(x, 1) is x exactly; the call cost a twentieth of a diagnosis on the linear law.
-    const double spring = n == 1.0 ? big_k * std::max(0.0, x_mid) : big_k * std::pow(std::max(0.0, x_mid), n);
-    const double local_k = n == 1.0 ? k : n * big_k * std::pow(std::max(1e-15, x_mid), n - 1.0);
-    const double force = std::max(0.0, spring + 2.0 * zeta * std::sqrt(m * local_k) * xd);
+    double spring = big_k * std::max(0.0, x_mid), damping = linear_damping;
+    if (n != 1.0) {
+      // One power a step, x^(n - 1), for the force and the local stiffness: the two calls were
+      // a fifth of a diagnosis fitting the Hertz law. (pow(x, 1) is x: the linear law calls none.)
+      const double power = std::pow(std::max(1e-15, x_mid), n - 1.0);
+      spring *= power;
+      damping = 2.0 * zeta * std::sqrt(m * n * big_k * power);
+    }
+    const double force = std::max(0.0, spring + damping * xd);
     deposit(out, first, phase, t, force, dt, rate);
     xd -= force / m * dt;
     x = x_mid + 0.5 * dt * xd;
@@ -134,7 +140,8 @@ std::vector<std::uint16_t> instrument_counts(std::vector<double> load, const sen
   c.oscillation_damping_ratio = p.ringing_damping;
   c.seed = seed;
   sensor::FrontEnd front = tape ? sensor::FrontEnd(c, *tape) : sensor::FrontEnd(c);
-  for (double& f : load) f += p.zero_offset_n;
+  if (p.zero_offset_n != 0.0)
+    for (double& f : load) f += p.zero_offset_n;
   std::vector<std::uint16_t> counts;
   front.convert(load.data(), load.size(), counts);
   return counts;

@@ -24,6 +24,17 @@ const SensorConfig& checked(const SensorConfig& c) {
   return c;
 }
 
+// Whether front ends of configs a and b read the same noise alike (the seed aside).
+bool reads_alike(const SensorConfig& a, const SensorConfig& b) {
+  return a.sample_rate_hz == b.sample_rate_hz && a.range_n == b.range_n && a.adc_bits == b.adc_bits &&
+         a.oscillation_rms_n == b.oscillation_rms_n && a.oscillation_frequency_hz == b.oscillation_frequency_hz &&
+         a.oscillation_damping_ratio == b.oscillation_damping_ratio && a.noise_rms_n == b.noise_rms_n;
+}
+
+// How near the load's response must have come to its input, in counts, to be taken as at rest:
+// so small that a count it changes is a reading within 1e-12 counts of a rounding edge.
+constexpr double kRestCounts = 1e-12;
+
 }  // namespace
 
 FrontEnd::FrontEnd(const SensorConfig& c) : FrontEnd(c, nullptr) {}
@@ -38,7 +49,9 @@ FrontEnd::FrontEnd(const SensorConfig& c, const NoiseTape* tape)
       resonator_(c.oscillation_frequency_hz, c.oscillation_damping_ratio, c.sample_rate_hz),
       oscillation_random_(c.seed),
       noise_random_(other_stream(c.seed)),
-      tape_(tape) {
+      tape_(tape),
+      superposed_(tape && !tape->unloaded.empty() && reads_alike(c, tape->unloaded_config)),
+      load_resonance_(c.oscillation_frequency_hz, c.oscillation_damping_ratio, c.sample_rate_hz) {
   if (c.oscillation_rms_n <= 0) return;
   if (tape_) {
     start_stationary(c.oscillation_rms_n, tape_->start[0], tape_->start[1]);
@@ -72,6 +85,22 @@ NoiseTape draw_noise(const SensorConfig& c, std::size_t samples) {
   return t;
 }
 
+void read_unloaded(const SensorConfig& c, std::size_t samples, NoiseTape& t) {
+  t.unloaded.clear();
+  t.unloaded_counts.clear();
+  FrontEnd front(c, t);  // without an unloaded reading: sample by sample
+  if ((c.oscillation_rms_n > 0 && t.oscillation.size() < samples) || (c.noise_rms_n > 0 && t.electrical.size() < samples))
+    throw std::out_of_range("read_unloaded: the noise tape is shorter than " + std::to_string(samples) + " samples");
+  const std::vector<double> no_load(samples, 0.0);
+  std::vector<double> reading(samples);
+  std::vector<std::uint16_t> counts(samples);
+  front.run(no_load.data(), c.oscillation_rms_n > 0 ? t.oscillation.data() : nullptr,
+            c.noise_rms_n > 0 ? t.electrical.data() : nullptr, samples, counts.data(), reading.data());
+  t.unloaded.swap(reading);
+  t.unloaded_counts.swap(counts);
+  t.unloaded_config = c;
+}
+
 void FrontEnd::convert(const double* force_n, std::size_t n, std::vector<std::uint16_t>& counts) {
   const auto not_finite = [&] {
     const std::size_t k = std::find_if(force_n, force_n + n, [](double f) { return !std::isfinite(f); }) - force_n;
@@ -79,7 +108,8 @@ void FrontEnd::convert(const double* force_n, std::size_t n, std::vector<std::ui
   };
   const bool oscillating = oscillation_scale_ > 0, noisy = noise_rms_ > 0;
   if (tape_ && ((oscillating && tape_next_ + n > tape_->oscillation.size()) ||
-                (noisy && tape_next_ + n > tape_->electrical.size())))
+                (noisy && tape_next_ + n > tape_->electrical.size()) ||
+                (superposed_ && tape_next_ + n > tape_->unloaded.size())))
     throw std::out_of_range("FrontEnd::convert: past the end of the noise tape");
   const std::size_t at = counts.size();
   counts.resize(at + n);
@@ -87,8 +117,10 @@ void FrontEnd::convert(const double* force_n, std::size_t n, std::vector<std::ui
   if (tape_) {
     // Checked as it is converted: a diagnosis converts loads from memory, and a pass of its own
     // read each once more. Nothing is kept of a load that is refused.
-    if (!run(force_n, oscillating ? tape_->oscillation.data() + tape_next_ : nullptr,
-             noisy ? tape_->electrical.data() + tape_next_ : nullptr, n, out)) {
+    const bool finite = superposed_ ? run_superposed(force_n, n, out)
+                                    : run(force_n, oscillating ? tape_->oscillation.data() + tape_next_ : nullptr,
+                                          noisy ? tape_->electrical.data() + tape_next_ : nullptr, n, out);
+    if (!finite) {
       counts.resize(at);
       throw not_finite();
     }
@@ -116,7 +148,7 @@ void FrontEnd::convert(const double* force_n, std::size_t n, std::vector<std::ui
 }
 
 bool FrontEnd::run(const double* force_n, const double* oscillation, const double* electrical, std::size_t n,
-                   std::uint16_t* out) {
+                   std::uint16_t* out, double* readings) {
   // The state in a local: read through `this` it was reloaded at every sample (a count's store
   // might alias it): 12.3 ns a sample against 10.2 (measured, before the clamp lost its branches).
   Resonator r = resonator_;
@@ -127,9 +159,10 @@ bool FrontEnd::run(const double* force_n, const double* oscillation, const doubl
   // the chain: 8.6 ns a sample against 3.7, one thread, the noise tapes read from memory (measured,
   // the same counts).
   constexpr std::size_t kBlock = 512;
-  alignas(16) double reading[kBlock];
+  alignas(16) double block[kBlock];
   for (std::size_t k0 = 0; k0 < n; k0 += kBlock) {
     const std::size_t m = std::min(kBlock, n - k0);
+    double* reading = readings ? readings + k0 : block;
     for (std::size_t j = 0; j < m; ++j) {
       double u = force_n[k0 + j];
       finite &= std::abs(u) <= std::numeric_limits<double>::max();
@@ -141,6 +174,50 @@ bool FrontEnd::run(const double* force_n, const double* oscillation, const doubl
     quantise(reading, m, out + k0);
   }
   if (finite) resonator_ = r;
+  return finite;
+}
+
+bool FrontEnd::run_superposed(const double* force_n, std::size_t n, std::uint16_t* out) {
+  Resonator r = load_resonance_;
+  const double* unloaded = tape_->unloaded.data() + tape_next_;
+  const std::uint16_t* unloaded_counts = tape_->unloaded_counts.data() + tape_next_;
+  const double tolerance = kRestCounts * newton_per_count_;
+  bool finite = true;
+  constexpr std::size_t kBlock = 512;
+  alignas(16) double reading[kBlock];
+  for (std::size_t k = 0; k < n;) {
+    if (r.at_rest()) {
+      // Held at its input u until the load changes (a force not finite changes it too): the noise's
+      // reading plus u.
+      const double u = r.output();
+      const std::size_t end = std::find_if(force_n + k, force_n + n, [u](double f) { return f != u; }) - force_n;
+      if (u == 0.0) {
+        std::copy(unloaded_counts + k, unloaded_counts + end, out + k);
+      } else {
+        for (std::size_t k0 = k; k0 < end; k0 += kBlock) {
+          const std::size_t m = std::min(kBlock, end - k0);
+          for (std::size_t j = 0; j < m; ++j) reading[j] = unloaded[k0 + j] + u;
+          quantise(reading, m, out + k0);
+        }
+      }
+      k = end;
+      if (k == n) break;
+    }
+    // Moving (from sample k, whose load differs from the rest's): sample by sample until it has
+    // died away, at most a block at a time.
+    const std::size_t last = std::min(n, k + kBlock);
+    std::size_t j = k;
+    while (j < last) {
+      const double u = force_n[j];
+      finite &= std::abs(u) <= std::numeric_limits<double>::max();
+      reading[j - k] = unloaded[j] + r.step(u);
+      ++j;
+      if (r.settle(u, tolerance)) break;
+    }
+    quantise(reading, j - k, out + k);
+    k = j;
+  }
+  if (finite) load_resonance_ = r;
   return finite;
 }
 

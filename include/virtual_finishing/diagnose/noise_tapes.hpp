@@ -1,6 +1,8 @@
 // The instrument noise of the forward model's windows, drawn once per instrument seed and kept:
 // a fit evaluates the same windows hundreds of times with the same seeds (common random
 // numbers), and drawing the noise (two normals a sample) was most of the instrument's cost.
+// Each tape keeps the noise as the configured instrument reads it with no load (read_unloaded),
+// so a window's load is converted only where it acts (the ringing fit's other dampings aside).
 // The flow candidates' models replay the same windows with the same seeds, so they share the
 // baseline's tapes (ForwardModel::share_noise). Bounded in bytes: past the bound the noise is
 // drawn as it goes, with the same counts.
@@ -20,7 +22,7 @@ namespace vf::diagnose {
 class NoiseTapes {
  public:
   // The bound: 1 GiB holds every window of two settings x 8 replicates x 6 windows of 10 s at
-  // 20 kHz (16 bytes a sample: 307 MB) three times over.
+  // 20 kHz (26 bytes a sample with the unloaded reading: 499 MB) twice over.
   static constexpr std::size_t kMaxBytes = std::size_t(1) << 30;
 
   explicit NoiseTapes(const sensor::SensorConfig& sensor) : sensor_(sensor) {}

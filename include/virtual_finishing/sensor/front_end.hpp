@@ -44,8 +44,19 @@ struct NoiseTape {
   double start[2] = {0, 0};          // the oscillator's stationary start
   std::vector<double> oscillation;   // unit normals, one per sample
   std::vector<double> electrical;    // unit normals, one per sample
+  // The tape as a front end of config `unloaded_config` reads it with no load: N before the ADC,
+  // one per sample, and their counts; empty unless read_unloaded() made them. A front end of that
+  // config converts a load as this reading plus the resonance's response to the load alone (the
+  // resonance is linear), the counts the same but for round-off. Between contacts that response
+  // has died away and the counts are copied: a diagnosis's loads are nil most of the time, and
+  // the resonance, one sample after the other, was half of its cost.
+  std::vector<double> unloaded;
+  std::vector<std::uint16_t> unloaded_counts;
+  SensorConfig unloaded_config;
 };
 NoiseTape draw_noise(const SensorConfig& c, std::size_t samples);
+// Makes t's unloaded reading, `samples` long, for front ends of config c (t drawn with c).
+void read_unloaded(const SensorConfig& c, std::size_t samples, NoiseTape& t);
 
 // max(0, min(c, full_scale)), and 0 for NaN, without branches: at no load the noise puts the
 // reading on either side of 0 at random, and the compiler's branches there were mispredicted
@@ -65,7 +76,8 @@ class FrontEnd {
   // Throws ConfigError for an invalid config (see validate()).
   explicit FrontEnd(const SensorConfig& c);
   // Takes its random numbers from `tape` (drawn with c.seed; kept alive by the caller) while it
-  // lasts; convert() throws std::out_of_range beyond its end.
+  // lasts, and its unloaded reading if that was made for a config that reads as c does;
+  // convert() throws std::out_of_range beyond the tape's end.
   FrontEnd(const SensorConfig& c, const NoiseTape& tape);
 
   // Appends the counts of n consecutive samples of the summed normal force (N) on the contact
@@ -92,12 +104,19 @@ class FrontEnd {
   vf::dem::Random oscillation_random_, noise_random_;
   const NoiseTape* tape_ = nullptr;
   std::size_t tape_next_ = 0;
+  // With the tape's unloaded reading: the resonance driven by the load alone, from rest.
+  bool superposed_ = false;
+  Resonator load_resonance_;
   FrontEnd(const SensorConfig& c, const NoiseTape* tape);  // both public constructors
   void start_stationary(double rms, double z0, double z1);
   // n samples: unit normals of the oscillation and the electrical noise (null: that source is off).
   // Whether every force was finite; if not, the state is left as it was (the counts are not).
+  // `readings` (if not null) receives the readings before the ADC.
   bool run(const double* force_n, const double* oscillation, const double* electrical, std::size_t n,
-           std::uint16_t* out);
+           std::uint16_t* out, double* readings = nullptr);
+  // The same from the tape's unloaded reading at the tape's place, plus the load's response.
+  bool run_superposed(const double* force_n, std::size_t n, std::uint16_t* out);
+  friend void read_unloaded(const SensorConfig& c, std::size_t samples, NoiseTape& t);
 };
 
 }  // namespace vf::sensor

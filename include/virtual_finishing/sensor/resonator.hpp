@@ -9,6 +9,8 @@
 // It is stable for every sample period (|eigenvalues of Phi| = exp(-zeta w h) < 1).
 #pragma once
 
+#include <cmath>
+
 namespace vf::sensor {
 
 class Resonator {
@@ -25,6 +27,18 @@ class Resonator {
     return y;
   }
   double output() const { return y_; }
+  // Whether the output has died away to within `tolerance` (N) of the held input u: its deviation
+  // from u and the part of the next step's deviation its rate carries are both within it. If so
+  // it is set exactly at rest (y = u, y' = 0), where step(u) leaves it: after that the output
+  // differs from the exact response by a few times `tolerance` at most.
+  bool settle(double u, double tolerance) {
+    if (!(std::abs(y_ - u) <= tolerance && std::abs(phi_[0][1] * v_) <= tolerance)) return false;  // NaN: not
+    y_ = u;
+    v_ = 0.0;
+    return true;
+  }
+  // Whether step(output()) leaves the state as it is (y' = 0): so after settle(u), while u is held.
+  bool at_rest() const { return v_ == 0.0; }
   void set_state(double y, double dy_dt) {
     y_ = y;
     v_ = dy_dt;
