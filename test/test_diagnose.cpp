@@ -267,6 +267,28 @@ TEST(Observables, BandsCompareThePrimaryImpactsNotTheRingingAfterThem) {
   EXPECT_NEAR(band(), 0.10, 1e-9);
 }
 
+// A kept tape reads as the configured instrument with no load, and is as long as asked for, also
+// for an instrument without noise (whose tape holds no random numbers to tell its length by).
+TEST(NoiseTapes, AreAsLongAsAskedAndReadAsTheConfiguredInstrument) {
+  vf::sensor::SensorConfig c = vf::sensor::load_sensor_config(kRoot + "/config/sensor.yaml");
+  NoiseTapes tapes(c);
+  const auto tape = tapes.get(5, 1000, true);
+  ASSERT_TRUE(tape);
+  EXPECT_EQ(tape->unloaded_reading.size(), 1000u);
+  c.seed = 5;
+  vf::sensor::FrontEnd front(c);
+  std::vector<std::uint16_t> counts;
+  const std::vector<double> no_load(1000, 0.0);
+  front.convert(no_load.data(), no_load.size(), counts);
+  EXPECT_EQ(tape->unloaded_counts, counts);
+  EXPECT_EQ(tapes.get(5, 1000, false), tape);  // kept
+  EXPECT_EQ(tapes.get(5, 2000, true)->unloaded_reading.size(), 2000u);
+  c.noise_rms_n = c.oscillation_rms_n = 0;
+  NoiseTapes silent(c);
+  ASSERT_TRUE(silent.get(5, 1000, true));
+  EXPECT_EQ(silent.get(5, 2000, true)->unloaded_reading.size(), 2000u);
+}
+
 // The peak-force quantiles interpolate between neighbouring order statistics, in any order of the
 // events: of the peaks 1..103 N, in an order in which selecting the q25 and q90 elements leaves
 // the next larger one out of place, the median is 52 N, q25 26.5, q75 77.5 and q90 92.8 N.

@@ -291,30 +291,32 @@ TEST(FrontEnd, ANoiseTapeGivesTheSameCountsAsDrawingTheNoise) {
   EXPECT_NE(counts2, drawn);
 }
 
-// A diagnosis's load: impacts of 0.5 to 20 N, 0.1 to 0.5 ms long, at random times, nil between.
+// A diagnosis's load: impacts of 0.5 to 20 N, 0.1 to 0.5 ms long, at random times, nil between;
+// one impact across sample 30,000 and a medium pressed on for 0.1 s (2,000 samples) at 40,000.
 std::vector<double> sparse_impacts(std::size_t samples, double rate, std::uint64_t seed) {
   std::vector<double> load(samples, 0.0);
   vf::dem::Random r(seed);
-  for (std::size_t k = 100; k + 20 < samples; k += 50 + static_cast<std::size_t>(r.uniform() * 1500)) {
-    const double peak = 0.5 + 19.5 * r.uniform();
-    const std::size_t n = std::max<std::size_t>(1, static_cast<std::size_t>((1e-4 + 4e-4 * r.uniform()) * rate));
-    for (std::size_t j = 0; j < n; ++j) load[k + j] += peak * std::sin(M_PI * (j + 0.5) / n);
-  }
+  for (double t = 100 / rate; t + 0.001 < samples / rate; t += (50 + r.uniform() * 1500) / rate)
+    add_half_sine(load, rate, 0.5 + 19.5 * r.uniform(), t, 1e-4 + 4e-4 * r.uniform());
+  add_half_sine(load, rate, 5.0, 29995 / rate, 10 / rate);
+  add_half_sine(load, rate, 1.5, 40000 / rate, 2000 / rate);
   return load;
 }
 
 TEST(FrontEnd, TheUnloadedReadingPlusTheLoadsResponseGivesTheCountsOfTheWholeLoad) {
   SensorConfig c = load_sensor_config(kConfigFile);
   const std::vector<double> load = sparse_impacts(60000, c.sample_rate_hz, 7);
+  ASSERT_EQ(load[50], 0.0);
+  ASSERT_GT(load[29999] * load[30000], 0.0);
   const auto whole = convert(c, load);  // sample by sample (the same counts as from a tape)
   NoiseTape tape = draw_noise(c, load.size());
   read_unloaded(c, load.size(), tape);
-  ASSERT_EQ(tape.unloaded.size(), load.size());
+  ASSERT_EQ(tape.unloaded_reading.size(), load.size());
   ASSERT_EQ(tape.unloaded_counts, convert(c, std::vector<double>(load.size(), 0.0)));
   {
     FrontEnd superposed(c, tape);
     std::vector<std::uint16_t> counts;
-    superposed.convert(load.data(), 30000, counts);  // in pieces, the second one mid-impact
+    superposed.convert(load.data(), 30000, counts);  // in pieces, split within an impact
     std::vector<double> bad(load.begin() + 30000, load.begin() + 31000);
     bad[700] = std::numeric_limits<double>::infinity();
     EXPECT_THROW(superposed.convert(bad.data(), bad.size(), counts), std::invalid_argument);
@@ -323,6 +325,16 @@ TEST(FrontEnd, TheUnloadedReadingPlusTheLoadsResponseGivesTheCountsOfTheWholeLoa
     superposed.convert(load.data() + 30017, load.size() - 30017, counts);
     EXPECT_EQ(counts, whole);
     EXPECT_THROW(superposed.convert(load.data(), 1, counts), std::out_of_range);
+  }
+  {
+    // Between contacts the counts are the unloaded reading's: marked, the mark comes through.
+    NoiseTape marked = tape;
+    marked.unloaded_counts[50] = 999;
+    FrontEnd superposed(c, marked);
+    std::vector<std::uint16_t> counts;
+    superposed.convert(load.data(), load.size(), counts);
+    EXPECT_EQ(counts[50], 999);
+    EXPECT_NE(whole[50], 999);
   }
   // A load never at rest at zero (an offset of the reading): held at the offset between impacts.
   std::vector<double> offset = load;

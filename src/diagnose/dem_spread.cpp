@@ -27,7 +27,7 @@ void add_dem_spread(Fit& fit, const ForwardModel& model, const std::vector<Obser
     std::vector<SettingRuns> without = model.runs();
     for (SettingRuns& r : without) r.erase(r.begin() + static_cast<long>(k));
     ForwardModel m(std::move(without), model.plans(), model.sensor(), model.predictor(), model.settings());
-    m.share_noise(model);  // the same windows' seeds: their noise is drawn and read once
+    m.share_noise(model);  // its windows' instrument seeds are the full model's: noise drawn once
     Diagnoser d(m, real, fewer, seed);
     const Fit f = fit.mechanisms.empty() ? d.fit_baseline() : d.fit(fit.mechanisms);
     for (const FittedValue& v : f.values) values[v.name].push_back(v.value);

@@ -31,6 +31,21 @@ void keep_trace_band(ContactPopulation& p, double band) {
   p.face_length = band;
 }
 
+// f(i) for i in [0, n), side by side on the OpenMP threads; the first exception thrown (one may
+// not leave a parallel loop) is rethrown after.
+template <typename F>
+void parallel_for(std::size_t n, const F& f) {
+  std::exception_ptr failure;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t i = 0; i < n; ++i) try {
+    f(i);
+  } catch (...) {
+#pragma omp critical(vf_forward_failure)
+    if (!failure) failure = std::current_exception();
+  }
+  if (failure) std::rethrow_exception(failure);
+}
+
 }  // namespace
 
 double median_approach_speed(const std::vector<SettingRuns>& runs) {
@@ -133,19 +148,13 @@ std::vector<SettingData> ForwardModel::simulate(const ModelParameters& p, int re
         tasks.push_back({static_cast<int>(s), r, static_cast<int>(w)});
   }
   std::vector<ForceWindow> windows(tasks.size());
-  std::exception_ptr failure;  // an exception may not leave a parallel loop: kept, rethrown after
-#pragma omp parallel for schedule(dynamic, 1)
-  for (std::size_t i = 0; i < tasks.size(); ++i) try {
+  parallel_for(tasks.size(), [&](std::size_t i) {
     const Task& t = tasks[i];
     const double tp = plans_[t.setting].process_times_h[t.window];
     const std::uint64_t window_seed = mix(seed, t.setting, t.replicate, t.window);
     const auto counts = window_counts(t.setting, t.replicate, p, settings_.window_s, tp, window_seed, mix(seed, t.setting, t.replicate, 7777), keep_noise);
     windows[i] = {tp, settings_.window_s, t.replicate, detect_events(counts, sensor_, 0.0)};
-  } catch (...) {
-#pragma omp critical(vf_forward_failure)
-    if (!failure) failure = std::current_exception();
-  }
-  if (failure) std::rethrow_exception(failure);
+  });
   for (std::size_t i = 0; i < tasks.size(); ++i) out[tasks[i].setting].windows.push_back(std::move(windows[i]));
   if (roughness)
     for (std::size_t s = 0; s < plans_.size(); ++s) {
@@ -165,8 +174,7 @@ std::vector<Observable> ForwardModel::observe(const ModelParameters& p, int repl
   const std::vector<SettingData> data = simulate(p, replicates, force, roughness, seed, keep_noise);
   // The settings' analyses side by side: one after the other, the other thread waited for them.
   std::vector<std::vector<Observable>> per_setting(data.size());
-#pragma omp parallel for schedule(dynamic, 1)
-  for (std::size_t s = 0; s < data.size(); ++s) per_setting[s] = observables(data[s], settings_.analysis);
+  parallel_for(data.size(), [&](std::size_t s) { per_setting[s] = observables(data[s], settings_.analysis); });
   std::vector<Observable> out;
   for (const auto& o : per_setting) out.insert(out.end(), o.begin(), o.end());
   return out;

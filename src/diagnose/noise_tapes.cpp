@@ -13,8 +13,8 @@ std::shared_ptr<const sensor::NoiseTape> NoiseTapes::get(std::uint64_t seed, std
   {
     std::lock_guard<std::mutex> lock(mutex_);
     const auto it = tapes_.find(seed);
-    const bool long_enough = it != tapes_.end() && (sensor_.noise_rms_n == 0 || it->second->electrical.size() >= samples) &&
-                             (sensor_.oscillation_rms_n == 0 || it->second->oscillation.size() >= samples);
+    // The unloaded reading is as long as the tape, also when no noise source is on.
+    const bool long_enough = it != tapes_.end() && it->second->unloaded_reading.size() >= samples;
     if (long_enough) return it->second;
     if (!keep) return nullptr;
     if (bytes_ + bytes_of(samples) > kMaxBytes) return nullptr;

@@ -71,8 +71,9 @@ int impact_pulse(const SensorContact& c, const ModelParameters& p, const ReplayS
     const double x_mid = x + 0.5 * dt * xd;   // leapfrog (drift, kick, drift): the spring part keeps its energy
     double spring = big_k * std::max(0.0, x_mid), damping = linear_damping;
     if (n != 1.0) {
-      // One power a step, x^(n - 1), for the force and the local stiffness: the two calls were
-      // a fifth of a diagnosis fitting the Hertz law. (pow(x, 1) is x: the linear law calls none.)
+      // One power a step, x^(n - 1), for the force and the local stiffness (the same but for
+      // round-off): the two calls were a fifth of a diagnosis fitting the Hertz law. The linear
+      // law calls none.
       const double power = std::pow(std::max(1e-15, x_mid), n - 1.0);
       spring *= power;
       damping = 2.0 * zeta * std::sqrt(m * n * big_k * power);

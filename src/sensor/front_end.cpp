@@ -32,8 +32,14 @@ bool reads_alike(const SensorConfig& a, const SensorConfig& b) {
 }
 
 // How near the load's response must have come to its input, in counts, to be taken as at rest:
-// so small that a count it changes is a reading within 1e-12 counts of a rounding edge.
+// the exact response then stays within a few times this of the input (Resonator::settle), so a
+// count it changes is a reading within some 1e-12 counts of a rounding edge.
 constexpr double kRestCounts = 1e-12;
+
+// Samples per pass of the resonance before the ADC converts them (see run()).
+constexpr std::size_t kBlock = 512;
+
+bool finite_force(double f) { return std::abs(f) <= std::numeric_limits<double>::max(); }  // NaN: false
 
 }  // namespace
 
@@ -50,7 +56,7 @@ FrontEnd::FrontEnd(const SensorConfig& c, const NoiseTape* tape)
       oscillation_random_(c.seed),
       noise_random_(other_stream(c.seed)),
       tape_(tape),
-      superposed_(tape && !tape->unloaded.empty() && reads_alike(c, tape->unloaded_config)),
+      superposed_(tape && !tape->unloaded_reading.empty() && reads_alike(c, tape->unloaded_config)),
       load_resonance_(c.oscillation_frequency_hz, c.oscillation_damping_ratio, c.sample_rate_hz) {
   if (c.oscillation_rms_n <= 0) return;
   if (tape_) {
@@ -86,7 +92,7 @@ NoiseTape draw_noise(const SensorConfig& c, std::size_t samples) {
 }
 
 void read_unloaded(const SensorConfig& c, std::size_t samples, NoiseTape& t) {
-  t.unloaded.clear();
+  t.unloaded_reading.clear();
   t.unloaded_counts.clear();
   FrontEnd front(c, t);  // without an unloaded reading: sample by sample
   if ((c.oscillation_rms_n > 0 && t.oscillation.size() < samples) || (c.noise_rms_n > 0 && t.electrical.size() < samples))
@@ -96,7 +102,7 @@ void read_unloaded(const SensorConfig& c, std::size_t samples, NoiseTape& t) {
   std::vector<std::uint16_t> counts(samples);
   front.run(no_load.data(), c.oscillation_rms_n > 0 ? t.oscillation.data() : nullptr,
             c.noise_rms_n > 0 ? t.electrical.data() : nullptr, samples, counts.data(), reading.data());
-  t.unloaded.swap(reading);
+  t.unloaded_reading.swap(reading);
   t.unloaded_counts.swap(counts);
   t.unloaded_config = c;
 }
@@ -109,7 +115,7 @@ void FrontEnd::convert(const double* force_n, std::size_t n, std::vector<std::ui
   const bool oscillating = oscillation_scale_ > 0, noisy = noise_rms_ > 0;
   if (tape_ && ((oscillating && tape_next_ + n > tape_->oscillation.size()) ||
                 (noisy && tape_next_ + n > tape_->electrical.size()) ||
-                (superposed_ && tape_next_ + n > tape_->unloaded.size())))
+                (superposed_ && tape_next_ + n > tape_->unloaded_reading.size())))
     throw std::out_of_range("FrontEnd::convert: past the end of the noise tape");
   const std::size_t at = counts.size();
   counts.resize(at + n);
@@ -130,7 +136,7 @@ void FrontEnd::convert(const double* force_n, std::size_t n, std::vector<std::ui
   // Drawn piece by piece, the random numbers change the state as they go: the load is checked first,
   // in one pass without an early exit (it vectorises).
   bool finite = true;
-  for (std::size_t k = 0; k < n; ++k) finite &= std::abs(force_n[k]) <= std::numeric_limits<double>::max();
+  for (std::size_t k = 0; k < n; ++k) finite &= finite_force(force_n[k]);
   if (!finite) {
     counts.resize(at);
     throw not_finite();
@@ -158,14 +164,13 @@ bool FrontEnd::run(const double* force_n, const double* oscillation, const doubl
   // then the ADC, independent per sample. In one loop the ADC's division and conversions held up
   // the chain: 8.6 ns a sample against 3.7, one thread, the noise tapes read from memory (measured,
   // the same counts).
-  constexpr std::size_t kBlock = 512;
   alignas(16) double block[kBlock];
   for (std::size_t k0 = 0; k0 < n; k0 += kBlock) {
     const std::size_t m = std::min(kBlock, n - k0);
     double* reading = readings ? readings + k0 : block;
     for (std::size_t j = 0; j < m; ++j) {
       double u = force_n[k0 + j];
-      finite &= std::abs(u) <= std::numeric_limits<double>::max();
+      finite &= finite_force(u);
       if (oscillation) u += scale * oscillation[k0 + j];
       double f = r.step(u);
       if (electrical) f += rms * electrical[k0 + j];
@@ -179,14 +184,13 @@ bool FrontEnd::run(const double* force_n, const double* oscillation, const doubl
 
 bool FrontEnd::run_superposed(const double* force_n, std::size_t n, std::uint16_t* out) {
   Resonator r = load_resonance_;
-  const double* unloaded = tape_->unloaded.data() + tape_next_;
+  const double* unloaded = tape_->unloaded_reading.data() + tape_next_;
   const std::uint16_t* unloaded_counts = tape_->unloaded_counts.data() + tape_next_;
   const double tolerance = kRestCounts * newton_per_count_;
   bool finite = true;
-  constexpr std::size_t kBlock = 512;
   alignas(16) double reading[kBlock];
   for (std::size_t k = 0; k < n;) {
-    if (r.at_rest()) {
+    if (r.still()) {
       // Held at its input u until the load changes (a force not finite changes it too): the noise's
       // reading plus u.
       const double u = r.output();
@@ -209,7 +213,7 @@ bool FrontEnd::run_superposed(const double* force_n, std::size_t n, std::uint16_
     std::size_t j = k;
     while (j < last) {
       const double u = force_n[j];
-      finite &= std::abs(u) <= std::numeric_limits<double>::max();
+      finite &= finite_force(u);
       reading[j - k] = unloaded[j] + r.step(u);
       ++j;
       if (r.settle(u, tolerance)) break;

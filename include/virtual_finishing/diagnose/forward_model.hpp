@@ -74,9 +74,9 @@ class ForwardModel {
   const ForwardSettings& settings() const { return settings_; }
   const sensor::SensorConfig& sensor() const { return sensor_; }
   const predict::PredictorConfig& predictor() const { return predictor_; }
-  // Takes its instrument noise from `other`'s tapes (the same windows and seeds: the flow
-  // candidates' models replay the baseline's windows). Throws std::invalid_argument if the two
-  // instruments' noise differs.
+  // Takes its instrument noise from `other`'s tapes (tapes are by instrument seed, and the flow
+  // candidates' models and the leave-one-out fits convert windows of the baseline's seeds). Throws
+  // std::invalid_argument if the two instruments' noise differs.
   void share_noise(const ForwardModel& other);
 
   const std::vector<SettingRuns>& runs() const { return runs_; }  // face contacts: those in the trace band

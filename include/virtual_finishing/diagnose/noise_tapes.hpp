@@ -3,9 +3,9 @@
 // numbers), and drawing the noise (two normals a sample) was most of the instrument's cost.
 // Each tape keeps the noise as the configured instrument reads it with no load (read_unloaded),
 // so a window's load is converted only where it acts (the ringing fit's other dampings aside).
-// The flow candidates' models replay the same windows with the same seeds, so they share the
-// baseline's tapes (ForwardModel::share_noise). Bounded in bytes: past the bound the noise is
-// drawn as it goes, with the same counts.
+// The flow candidates' models and the fits that leave a DEM run out convert windows of the same
+// instrument seeds, so they share the baseline's tapes (ForwardModel::share_noise). Bounded in
+// bytes: past the bound the noise is drawn as it goes, with the same counts.
 #pragma once
 
 #include <cstddef>

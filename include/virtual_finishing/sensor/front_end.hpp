@@ -50,7 +50,7 @@ struct NoiseTape {
   // resonance is linear), the counts the same but for round-off. Between contacts that response
   // has died away and the counts are copied: a diagnosis's loads are nil most of the time, and
   // the resonance, one sample after the other, was half of its cost.
-  std::vector<double> unloaded;
+  std::vector<double> unloaded_reading;  // N
   std::vector<std::uint16_t> unloaded_counts;
   SensorConfig unloaded_config;
 };

@@ -37,8 +37,8 @@ class Resonator {
     v_ = 0.0;
     return true;
   }
-  // Whether step(output()) leaves the state as it is (y' = 0): so after settle(u), while u is held.
-  bool at_rest() const { return v_ == 0.0; }
+  // Whether y' = 0, so that step(output()) leaves the state as it is: after settle(u), while u is held.
+  bool still() const { return v_ == 0.0; }
   void set_state(double y, double dy_dt) {
     y_ = y;
     v_ = dy_dt;
