@@ -87,6 +87,13 @@ std::vector<std::uint16_t> convert(const SensorConfig& c, const std::vector<doub
   return counts;
 }
 
+std::vector<std::uint16_t> convert(const SensorConfig& c, const NoiseTape& tape, const std::vector<double>& f) {
+  FrontEnd fe(c, tape);
+  std::vector<std::uint16_t> counts;
+  fe.convert(f.data(), f.size(), counts);
+  return counts;
+}
+
 std::vector<SensorEvent> detect(const SensorConfig& c, const std::vector<std::uint16_t>& counts, double t0 = 0.0) {
   EventDetector d(c);
   std::vector<SensorEvent> ev;
@@ -284,11 +291,9 @@ TEST(FrontEnd, ANoiseTapeGivesTheSameCountsAsDrawingTheNoise) {
   EXPECT_THROW(taped.convert(load.data(), 1, counts), std::out_of_range);
   // Another damping (a fit of the ringing) with the same tape: the same noise, other dynamics.
   c.oscillation_damping_ratio = 0.6;
-  FrontEnd other(c, tape);
-  std::vector<std::uint16_t> counts2;
-  other.convert(load.data(), load.size(), counts2);
-  EXPECT_EQ(counts2, convert(c, load));
-  EXPECT_NE(counts2, drawn);
+  const auto other = convert(c, tape, load);
+  EXPECT_EQ(other, convert(c, load));
+  EXPECT_NE(other, drawn);
 }
 
 // A diagnosis's load: impacts of 0.5 to 20 N, 0.1 to 0.5 ms long, at random times, nil between;
@@ -326,32 +331,22 @@ TEST(FrontEnd, TheUnloadedReadingPlusTheLoadsResponseGivesTheCountsOfTheWholeLoa
     EXPECT_EQ(counts, whole);
     EXPECT_THROW(superposed.convert(load.data(), 1, counts), std::out_of_range);
   }
-  {
-    // Between contacts the counts are the unloaded reading's: marked, the mark comes through.
-    NoiseTape marked = tape;
-    marked.unloaded_counts[50] = 999;
-    FrontEnd superposed(c, marked);
-    std::vector<std::uint16_t> counts;
-    superposed.convert(load.data(), load.size(), counts);
-    EXPECT_EQ(counts[50], 999);
-    EXPECT_NE(whole[50], 999);
-  }
+  // Between contacts the counts are the unloaded reading's: marked, the mark comes through.
+  NoiseTape marked = tape;
+  marked.unloaded_counts[50] = 999;
+  EXPECT_EQ(convert(c, marked, load)[50], 999);
+  EXPECT_NE(whole[50], 999);
   // A load never at rest at zero (an offset of the reading): held at the offset between impacts.
   std::vector<double> offset = load;
   for (double& f : offset) f += 0.2;
-  const auto offset_whole = convert(c, offset);
-  FrontEnd superposed(c, tape);
-  std::vector<std::uint16_t> counts;
-  superposed.convert(offset.data(), offset.size(), counts);
-  EXPECT_EQ(counts, offset_whole);
-  EXPECT_NE(counts, whole);
+  const auto offset_counts = convert(c, tape, offset);
+  EXPECT_EQ(offset_counts, convert(c, offset));
+  EXPECT_NE(offset_counts, whole);
   // Another damping (a fit of the ringing): the reading was made for 0.3, so sample by sample.
   c.oscillation_damping_ratio = 0.6;
-  FrontEnd other(c, tape);
-  std::vector<std::uint16_t> counts_other;
-  other.convert(load.data(), load.size(), counts_other);
-  EXPECT_EQ(counts_other, convert(c, load));
-  EXPECT_NE(counts_other, whole);
+  const auto other = convert(c, tape, load);
+  EXPECT_EQ(other, convert(c, load));
+  EXPECT_NE(other, whole);
 }
 
 TEST(FrontEnd, AdcClipsAtFullScaleAndAtZero) {
