@@ -1099,13 +1099,15 @@ TEST(FlowCandidates, AreFittedOnDemRunsAtTheirValue) {
   const Fit& chosen = *ranked(r, r.best);
   EXPECT_GE(chosen.surrogate_chi2, 0.0) << "not scored on the DEM runs at its value";
   // ... and against the best of the baseline's realisations: its own and two on other seeds.
-  ASSERT_EQ(chosen.other_baseline_chi2.size(), 2u);
+  ASSERT_EQ(chosen.reference, "baseline");
+  ASSERT_EQ(chosen.reference_chi2.size(), 3u);
   ASSERT_NE(ranked(r, "baseline"), nullptr);
   const Fit& base = *ranked(r, "baseline");
-  const std::vector<double> realisations = {base.chi2, chosen.other_baseline_chi2[0], chosen.other_baseline_chi2[1]};
-  const auto [best_baseline, worst_baseline] = std::minmax_element(realisations.begin(), realisations.end());
+  EXPECT_EQ(chosen.reference_chi2[0], base.chi2);
+  const auto [best_baseline, worst_baseline] = std::minmax_element(chosen.reference_chi2.begin(), chosen.reference_chi2.end());
   EXPECT_NEAR(chosen.delta_bic, *best_baseline + (base.bic - base.chi2) - chosen.bic, 1e-9);
-  EXPECT_NEAR(chosen.baseline_range, *worst_baseline - *best_baseline, 1e-9);
+  EXPECT_EQ(chosen.reference_gain, chosen.delta_bic) << "a flow mechanism alone is weighed against the baseline";
+  EXPECT_NEAR(chosen.reference_range, *worst_baseline - *best_baseline, 1e-9);
   EXPECT_EQ(k.dem_sets, 5);
   EXPECT_LT(r.after.chi2, 0.2 * r.before.chi2);
   EXPECT_LT(r.after.significant, r.before.significant);
@@ -1130,11 +1132,9 @@ TEST(FlowCandidates, AreNotNamedWithinTheBaselinesSpreadOverItsRealisations) {
   const Fit& rolling = *ranked(r, "rolling_resistance");
   ASSERT_GE(rolling.surrogate_chi2, 0.0) << "not confirmed on DEM runs";
   EXPECT_GT(rolling.delta_bic, 5 * k.config.rank.evidence_bic) << "beats the best baseline realisation by too little to show the rule";
-  EXPECT_LT(rolling.delta_bic, k.config.rank.evidence_bic + rolling.baseline_range);
-  ASSERT_NE(ranked(r, "baseline"), nullptr);
-  const Fit& base = *ranked(r, "baseline");
-  ASSERT_EQ(rolling.other_baseline_chi2.size(), 2u);
-  EXPECT_NEAR(rolling.baseline_range, rolling.other_baseline_chi2[0] - std::min(base.chi2, rolling.other_baseline_chi2[1]), 1e-9)
+  EXPECT_LT(rolling.reference_gain, k.config.rank.evidence_bic + rolling.reference_range);
+  ASSERT_EQ(rolling.reference_chi2.size(), 3u);
+  EXPECT_NEAR(rolling.reference_range, rolling.reference_chi2[1] - std::min(rolling.reference_chi2[0], rolling.reference_chi2[2]), 1e-9)
       << "the far realisation is the worst";
   EXPECT_EQ(r.best, "baseline") << ranking_summary(r);
   EXPECT_EQ(std::count_if(r.findings.begin(), r.findings.end(), [](const std::string& f) {
@@ -1151,20 +1151,23 @@ TEST(FlowCandidates, AreNotNamedWithinTheBaselinesSpreadOverItsRealisations) {
       << lost[1];
 }
 
-// The rule itself, on figures of the bench (docs/diagnosis_history.md, forty-first session): null
-// 105's rolling resistance, 18.8 ahead of the best baseline realisation with the realisations 14.4
-// apart, is out; concealed fluid drag 0.02 m, 62.3 ahead with them 41.4 apart, stays; so does a fit
-// never confirmed, however it compares.
-TEST(FlowCandidates, SurviveConfirmationOnlyBeyondTheEvidenceLevelPlusTheBaselinesRange) {
+// The rule itself, on figures of the bench (docs/diagnosis_history.md, forty-first and forty-second
+// sessions): null 105's rolling resistance, 18.8 ahead of the best baseline realisation with the
+// realisations 14.4 apart, is out; concealed fluid drag 0.02 m, 62.3 ahead with them 41.4 apart,
+// stays; so does a fit never confirmed, however it compares. A pair is weighed by its gain over its
+// other mechanism alone, not by its delta BIC against the baseline, however large.
+TEST(FlowCandidates, SurviveConfirmationOnlyBeyondTheEvidenceLevelPlusTheReferencesRange) {
   Fit f;
-  f.delta_bic = -5.0, f.baseline_range = 40.0;
+  f.reference_gain = -5.0, f.reference_range = 40.0;
   EXPECT_TRUE(survives_confirmation(f, 10.0));
   f.surrogate_chi2 = 39.5;  // confirmed: the interpolation had said 39.5
-  f.delta_bic = 18.8, f.baseline_range = 14.4;
+  f.reference_gain = 18.8, f.reference_range = 14.4;
   EXPECT_FALSE(survives_confirmation(f, 10.0));
-  f.delta_bic = 62.3, f.baseline_range = 41.4;
+  f.reference_gain = 62.3, f.reference_range = 41.4;
   EXPECT_TRUE(survives_confirmation(f, 10.0));
-  f.delta_bic = 12.0, f.baseline_range = 2.0;
+  f.reference_gain = 12.0, f.reference_range = 2.0;
   EXPECT_TRUE(survives_confirmation(f, 10.0)) << "at the level exactly";
   EXPECT_FALSE(survives_confirmation(f, 10.5));
+  f.delta_bic = 14009.0, f.reference_gain = 5.0, f.reference_range = 30.0;  // ringing + rolling resistance
+  EXPECT_FALSE(survives_confirmation(f, 10.0));
 }

@@ -100,13 +100,11 @@ std::string joined(const std::vector<std::string>& items) {
   return s;
 }
 
-// The baseline's chi^2 on each of its DEM realisations, its own first, as a flow candidate's
-// confirmation met them.
-std::string realisations(const Fit& candidate, const Fit& baseline) {
+// The chi^2 of a confirmed flow candidate's reference on each DEM realisation, its own first.
+std::string realisations(const Fit& candidate) {
   std::ostringstream t;
   t.precision(4);
-  t << baseline.chi2;
-  for (double x : candidate.other_baseline_chi2) t << ", " << x;
+  for (std::size_t i = 0; i < candidate.reference_chi2.size(); ++i) t << (i ? ", " : "") << candidate.reference_chi2[i];
   return t.str();
 }
 
@@ -168,7 +166,8 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
   };
   const Fit* top = choose();
   constexpr int kMostConfirmations = 3;  // each costs population.runs DEM runs per setting
-  for (int confirmed = 0; flow && confirmed < kMostConfirmations && top->surrogate_chi2 < 0 && acts_on_flow(*top); ++confirmed) {
+  int confirmed = 0;
+  for (; flow && confirmed < kMostConfirmations && top->surrogate_chi2 < 0 && acts_on_flow(*top); ++confirmed) {
     diagnoser.confirm(r.ranking[top - r.ranking.data()]);
     std::sort(r.ranking.begin(), r.ranking.end(), [](const Fit& a, const Fit& b) { return a.bic < b.bic; });
     top = choose();
@@ -201,14 +200,16 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
     t.precision(4);
     if (unconfirmed(f))
       t << f.label << ": on DEM runs at its fitted value chi^2 " << f.chi2 << " (" << f.surrogate_chi2
-        << " on the interpolation), delta BIC " << f.delta_bic << " against the best of the baseline's DEM "
-        << "realisations (chi^2 " << realisations(f, *baseline) << "), short of the evidence level "
-        << config.rank.evidence_bic << " plus their range " << f.baseline_range
+        << " on the interpolation), BIC better by " << f.reference_gain << " than the best of " << f.reference
+        << "'s DEM realisations (chi^2 " << realisations(f) << "), short of the evidence level "
+        << config.rank.evidence_bic << " plus their range " << f.reference_range
         << ": not named; what it fitted was within what another DEM realisation changes.";
     else if (interpolated_only(f) && f.delta_bic >= config.rank.evidence_bic && !pinned_value(f, model.baseline()))
       t << f.label << ": BIC better than the baseline by " << f.delta_bic << " on the interpolation between its DEM "
-        << "runs, but not run at its fitted value (the " << kMostConfirmations
-        << " confirmations were spent on the candidates above it): not named.";
+        << "runs, but not run at its fitted value ("
+        << (confirmed == kMostConfirmations ? "the " + std::to_string(kMostConfirmations) + " confirmations were spent on the candidates above it"
+                                            : "the choice settled on " + top->label + " without it")
+        << "): not named.";
     if (!t.str().empty()) r.findings.push_back(t.str());
   }
   const bool evidence = top->label != "baseline" && top->delta_bic >= config.rank.evidence_bic;
@@ -229,9 +230,10 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
       std::ostringstream c;
       c.precision(4);
       c << "  fitted on the DEM runs made at that value (chi^2 " << chosen.chi2 << "; " << chosen.surrogate_chi2
-        << " interpolated between the values run before), against the baseline on its own and on "
-        << chosen.other_baseline_chi2.size() << " other sets of DEM seeds (chi^2 " << realisations(chosen, *baseline)
-        << "; the best counts, and it had to win by the evidence level plus their range " << chosen.baseline_range << ")";
+        << " interpolated between the values run before), against " << chosen.reference << " on its own and on "
+        << chosen.reference_chi2.size() - 1 << " other sets of DEM seeds (chi^2 " << realisations(chosen)
+        << "; the best counts, and it had to win by the evidence level plus their range " << chosen.reference_range
+        << "; it won by " << chosen.reference_gain << ")";
       r.findings.push_back(c.str());
     }
   } else {

@@ -88,7 +88,7 @@ std::string end_of_range(double x, double lo, double hi, double tolerance) {
 }  // namespace
 
 bool survives_confirmation(const Fit& f, double evidence_bic) {
-  return f.surrogate_chi2 < 0 || f.delta_bic >= evidence_bic + f.baseline_range;
+  return f.surrogate_chi2 < 0 || f.reference_gain >= evidence_bic + f.reference_range;
 }
 
 const FittedValue* pinned_value(const Fit& f, const ModelParameters& baseline) {
@@ -322,10 +322,8 @@ void Diagnoser::score(Fit& f, const Fit& base, bool force, bool roughness, int p
   }
 }
 
-double Diagnoser::baseline_chi2_on(const ForwardModel& realisation) {
-  const Fit base = fit_baseline();
+double Diagnoser::chi2_on(const ForwardModel& realisation, ModelParameters p) {
   realisation_ = &realisation;
-  ModelParameters p = base.params;
   Score s;
   const double chi2 = converge_ordinary(p, true, true, s, kRefitStep);
   realisation_ = nullptr;
@@ -346,22 +344,34 @@ void Diagnoser::confirm(Fit& f) {
   for (FittedValue& v : f.values)
     if (v.name == "stiffness_scale") v.value = f.params.stiffness_scale;
     else if (v.name == "coefficient_scale") v.value = f.params.coefficient_scale;
+  const double ln_n = std::log(std::max(1, n_));
   if (other_baseline_chi2_.empty())
-    for (const auto& other : flow_->other_baselines()) other_baseline_chi2_.push_back(baseline_chi2_on(*other));
-  f.other_baseline_chi2 = other_baseline_chi2_;
-  std::vector<double> realisations = other_baseline_chi2_;
-  realisations.push_back(base.chi2);
-  const auto [best_baseline, worst_baseline] = std::minmax_element(realisations.begin(), realisations.end());
-  f.baseline_range = *worst_baseline - *best_baseline;
-  f.delta_bic = *best_baseline + base.parameters * std::log(std::max(1, n_)) - f.bic;
+    for (const auto& other : flow_->other_baselines()) other_baseline_chi2_.push_back(chi2_on(*other, base.params));
+  std::vector<double> baselines{base.chi2};
+  baselines.insert(baselines.end(), other_baseline_chi2_.begin(), other_baseline_chi2_.end());
+  f.delta_bic = *std::min_element(baselines.begin(), baselines.end()) + base.parameters * ln_n - f.bic;
+  // The reference: f without its flow mechanism, on the same realisations.
+  std::vector<const Mechanism*> others;
+  for (const Mechanism* q : f.mechanisms)
+    if (q->acts_in != ActsIn::Flow) others.push_back(q);
+  const Fit reference = others.empty() ? base : fit(others);
+  f.reference = reference.label;
+  f.reference_chi2 = {reference.chi2};
+  if (others.empty())
+    f.reference_chi2 = baselines;
+  else
+    for (const auto& other : flow_->other_baselines()) f.reference_chi2.push_back(chi2_on(*other, reference.params));
+  const auto [best, worst] = std::minmax_element(f.reference_chi2.begin(), f.reference_chi2.end());
+  f.reference_range = *worst - *best;
+  f.reference_gain = *best + reference.parameters * ln_n - f.bic;
   f.evaluations += evaluations_ - before;
   if (log_) {
-    std::string others;
-    for (double c : f.other_baseline_chi2) others += (others.empty() ? "" : ", ") + std::to_string(c);
+    std::string realisations;
+    for (double c : f.reference_chi2) realisations += (realisations.empty() ? "" : ", ") + std::to_string(c);
     log_(f.label + ": DEM runs at " + m->parameters.front().name + " = " + std::to_string(x) + ": chi^2 " +
-         std::to_string(f.chi2) + " (interpolated " + std::to_string(f.surrogate_chi2) + "); the baseline " +
-         std::to_string(base.chi2) + ", on other DEM seeds " + others + " (range " + std::to_string(f.baseline_range) +
-         "); delta BIC " + std::to_string(f.delta_bic));
+         std::to_string(f.chi2) + " (interpolated " + std::to_string(f.surrogate_chi2) + "); " + f.reference +
+         " on its own and other DEM seeds " + realisations + " (range " + std::to_string(f.reference_range) +
+         "); BIC gain over it " + std::to_string(f.reference_gain) + ", delta BIC " + std::to_string(f.delta_bic));
   }
 }
 

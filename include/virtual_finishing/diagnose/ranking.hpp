@@ -56,19 +56,24 @@ struct Fit {
   double delta_bic = 0;            // BIC(baseline) - BIC: > 0 is better than the baseline
   int evaluations = 0;             // forward-model runs spent on this fit
   // A flow candidate: the chi^2 of the surrogate at the fitted value before confirm() ran the DEM
-  // there (< 0: not confirmed, or not a flow candidate), and the baseline's chi^2 on its other DEM
-  // realisations, the best of which (with its own) delta_bic is then taken against, and the range
-  // of the baseline's chi^2 over all its realisations (its own included).
+  // there (< 0: not confirmed, or not a flow candidate). Once confirmed, delta_bic is taken against
+  // the best of the baseline's DEM realisations (its own and the other sets of seeds), and the fit
+  // is weighed against its reference: the same fit without its flow mechanism (the baseline for a
+  // flow mechanism alone, the other mechanism for a pair), whose chi^2 on each realisation
+  // (its own first), range over them, and the gain in BIC over the best of them are kept.
   double surrogate_chi2 = -1;
-  std::vector<double> other_baseline_chi2;
-  double baseline_range = 0;
+  std::string reference;
+  std::vector<double> reference_chi2;
+  double reference_range = 0;
+  double reference_gain = 0;
 };
 
 // Whether a flow candidate scored on DEM runs at its fitted value (Diagnoser::confirm) stays in the
-// choice: it must beat the best of the baseline's realisations by the evidence level plus their
+// choice: it must beat the best of its reference's realisations by the evidence level plus their
 // range. The candidate has one realisation at its value, and that one may be lucky by as much as
-// the baseline's realisations differ among themselves; against the best of them alone that luck
-// would pass for a mechanism. True for a fit that was not confirmed.
+// the reference's realisations differ among themselves; against the best of them alone that luck
+// would pass for a mechanism. A pair is weighed against its other mechanism alone: beating the
+// baseline shows only what that mechanism explains. True for a fit that was not confirmed.
 bool survives_confirmation(const Fit& f, double evidence_bic);
 
 // The first mechanism parameter of `f` whose best value is an end of its physical range other than
@@ -101,8 +106,8 @@ class Diagnoser {
   const std::vector<const Mechanism*>& not_run() const { return not_run_; }
   // For a fit with a flow mechanism: runs the DEM at its fitted value and scores the fit there
   // (the ordinary parameters refitted), so that its chi^2 is one simulation's, not the surrogate's;
-  // and takes its delta BIC against the best of the baseline's DEM realisations (FlowModels), noting
-  // their range for survives_confirmation.
+  // takes its delta BIC against the best of the baseline's DEM realisations (FlowModels), and its
+  // reference's chi^2 on each realisation for survives_confirmation.
   void confirm(Fit& f);
 
   // The simulated observables of a fit (with the uncertainty replicates).
@@ -122,8 +127,8 @@ class Diagnoser {
   // Refits the ordinary parameters of f.params (to convergence, the mechanisms' values kept) and
   // sets f's chi^2; with `parameters` > 0 also its BIC against `base`.
   void score(Fit& f, const Fit& base, bool force, bool roughness, int parameters);
-  // chi^2 of the baseline refitted on another DEM realisation of its machine.
-  double baseline_chi2_on(const ForwardModel& realisation);
+  // chi^2 at p, the ordinary parameters refitted, on another DEM realisation of its machine.
+  double chi2_on(const ForwardModel& realisation, ModelParameters p);
   // One pass over the ordinary parameters from p, a first step of `step` (log f_k; the
   // coefficient's scale); returns the total chi^2 of the evaluated parts.
   double fit_ordinary(ModelParameters& p, bool force, bool roughness, Score& s, double step = kRefitStep);
@@ -150,8 +155,8 @@ class Diagnoser {
   bool force_compared_ = false, roughness_compared_ = false;
   std::vector<const Mechanism*> untested_, not_run_;
   FlowModels* flow_ = nullptr;
-  const ForwardModel* realisation_ = nullptr;  // while set, observe() uses it (baseline_chi2_on)
-  std::vector<double> other_baseline_chi2_;      // baseline_chi2_on each other realisation, at the first confirm
+  const ForwardModel* realisation_ = nullptr;  // while set, observe() uses it (chi2_on)
+  std::vector<double> other_baseline_chi2_;      // the baseline's chi2_on each other realisation, at the first confirm
   std::vector<const Mechanism*> flow_mechanisms_;  // those of the candidates fitted so far
   int evaluations_ = 0;
   bool have_baseline_ = false;
