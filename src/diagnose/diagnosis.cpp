@@ -148,9 +148,10 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
   // evidence that naming a mechanism at all needs (the ranking is sorted by BIC). A flow candidate
   // that would be chosen is first scored on the DEM at its fitted value (Diagnoser::confirm), and
   // the choice made again: its surrogate score may have been a lucky interpolation.
-  // A confirmed flow candidate that does not beat the baseline's DEM realisations by the evidence
-  // level plus their range is out of the choice (survives_confirmation), and so, once the
-  // confirmations are spent, is one still scored on the interpolation only.
+  // A confirmed flow candidate that does not beat its reference's DEM realisations (the baseline's,
+  // or for a pair its other mechanism's) by the evidence level plus their range is out of the
+  // choice (survives_confirmation), and so, once the confirmations end, is one still scored on the
+  // interpolation only.
   // A candidate pinned to an end of a physical range is out of the choice as well.
   bool confirming = true;
   const auto unconfirmed = [&](const Fit& f) { return !survives_confirmation(f, config.rank.evidence_bic); };

@@ -356,11 +356,11 @@ void Diagnoser::confirm(Fit& f) {
     if (q->acts_in != ActsIn::Flow) others.push_back(q);
   const Fit reference = others.empty() ? base : fit(others);
   f.reference = reference.label;
-  f.reference_chi2 = {reference.chi2};
-  if (others.empty())
-    f.reference_chi2 = baselines;
-  else
+  f.reference_chi2 = baselines;
+  if (!others.empty()) {
+    f.reference_chi2 = {reference.chi2};
     for (const auto& other : flow_->other_baselines()) f.reference_chi2.push_back(chi2_on(*other, reference.params));
+  }
   const auto [best, worst] = std::minmax_element(f.reference_chi2.begin(), f.reference_chi2.end());
   f.reference_range = *worst - *best;
   f.reference_gain = *best + reference.parameters * ln_n - f.bic;
