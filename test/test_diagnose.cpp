@@ -1006,7 +1006,8 @@ TEST(Diagnosis, TheFindingsSayWhenDemRunsLostBodies) {
   EXPECT_EQ(says_lost(diagnose(losing, real, c, 1, nullptr, false)), 1);
 }
 
-// Recordings of a machine with rolling resistance (mu_r = 0.065, concealed by f_k), diagnosed blind
+// Recordings of a machine with rolling resistance (mu_r = 0.065, concealed by f_k; or as
+// `hidden_truth` says, with mu_r 0.065 in the slowed runs), diagnosed blind
 // with rolling resistance and Hertz in the library. The flow candidate's DEM runs are the test's
 // slowed populations; the baseline's other realisations (k = 1, 2) are slowed by other_mu_r(k) on
 // seeds of their own. The first run of each lost other_lost(k) bodies over the bowl's wall, that of
@@ -1024,7 +1025,8 @@ struct RollingCase {
 
 RollingCase diagnose_rolling(const std::string& name, const std::function<double(int)>& other_mu_r,
                              const std::function<int(int)>& other_lost = [](int) { return 0; },
-                             const std::function<int(double)>& lost_at = [](double) { return 0; }) {
+                             const std::function<int(double)>& lost_at = [](double) { return 0; },
+                             const TruthSpec& hidden_truth = {{{"rolling_resistance", 0.065}}}) {
   const fs::path dir = fs::temp_directory_path() / ("vf_flow_" + name + std::to_string(::getpid()));
   RollingCase out;
   const DiagnoseConfig c = load_diagnose_config(kRoot + "/config/diagnose.yaml",
@@ -1039,7 +1041,7 @@ RollingCase diagnose_rolling(const std::string& name, const std::function<double
   const ForwardModel truth({slowed_runs(0.065)}, plans, sensor, predictor, c.forward);
   const ForwardModel truth_baseline({slowed_runs(0.0)}, plans, sensor, predictor, c.forward);
   const GeneratedTruth hidden =
-      generate_recordings(truth, c, settings, {{{"rolling_resistance", 0.065}}}, sensor, dir.string(), 3, &truth_baseline);
+      generate_recordings(truth, c, settings, hidden_truth, sensor, dir.string(), 3, &truth_baseline);
   EXPECT_TRUE(hidden.concealed) << "peak force " << hidden.headline_force << " N against " << hidden.headline_force_baseline
                                 << ", dRa " << hidden.headline_dra << " against " << hidden.headline_dra_baseline;
   const Recordings rec = read_recordings((dir / "recordings.yaml").string());
@@ -1149,6 +1151,35 @@ TEST(FlowCandidates, AreNotNamedWithinTheBaselinesSpreadOverItsRealisations) {
       << lost[0];
   EXPECT_EQ(lost[1].rfind("RS 11 G 140 (the baseline on its other DEM seeds, set 1): 1 of the 4 DEM runs lost bodies over the bowl's wall (3 in all", 0), 0u)
       << lost[1];
+}
+
+// Recordings of rolling resistance with Hertzian contacts: the pair is confirmed on DEM runs at
+// its rolling value and weighed against Hertz alone, refitted on each of the baseline machine's
+// realisations, not against the baseline (which both together beat by far more than Hertz alone
+// explains). Its gain over that reference is what names it.
+TEST(FlowCandidates, APairIsWeighedAgainstItsOtherMechanismOnTheSameRealisations) {
+  const RollingCase k = diagnose_rolling(
+      "pair", [](int) { return 0.0; }, [](int) { return 0; }, [](double) { return 0; },
+      {{{"rolling_resistance", 0.065}, {"hertz", 1.3}}});  // (at 1.45 this case's 13 observables hardly tell the exponent from f_k: the fit went to 1.6, its range's end)
+  const DiagnosisResult& r = k.result;
+  const Fit* pair = nullptr;
+  for (const Fit& f : r.ranking)
+    if (f.mechanisms.size() == 2) pair = &f;
+  ASSERT_NE(pair, nullptr) << ranking_summary(r);
+  ASSERT_GE(pair->surrogate_chi2, 0.0) << "the pair was not confirmed on DEM runs: " << ranking_summary(r);
+  ASSERT_NE(ranked(r, "hertz"), nullptr);
+  const Fit& hertz = *ranked(r, "hertz");
+  EXPECT_EQ(pair->reference, "hertz");
+  ASSERT_EQ(pair->reference_chi2.size(), 3u);
+  EXPECT_DOUBLE_EQ(pair->reference_chi2[0], hertz.chi2) << "Hertz on the tool's own DEM runs is Hertz's own fit";
+  const auto [best, worst] = std::minmax_element(pair->reference_chi2.begin(), pair->reference_chi2.end());
+  EXPECT_NEAR(pair->reference_range, *worst - *best, 1e-9);
+  EXPECT_NEAR(pair->reference_gain, *best + (hertz.bic - hertz.chi2) - pair->bic, 1e-9);
+  EXPECT_LT(pair->reference_gain, pair->delta_bic) << "against the baseline the pair also gains what Hertz explains";
+  EXPECT_TRUE(survives_confirmation(*pair, k.config.rank.evidence_bic));
+  EXPECT_EQ(r.best, pair->label) << ranking_summary(r);
+  EXPECT_NEAR(fitted(r, "rolling_friction").value, 0.065, 0.01);
+  EXPECT_NEAR(fitted(r, "force_exponent").value, 1.3, 0.05);
 }
 
 // The rule itself, on figures of the bench (docs/diagnosis_history.md, forty-first and forty-second
