@@ -86,6 +86,11 @@ diagnose:
     simulation_variance_factor: 2.0  # -, [1, 100]: the simulation's variance (from its DEM runs) is
                                    #   counted this many times: recordings differ from a finite
                                    #   simulation also by model discrepancy of the same order (ours)
+    replication_z: 2.0             # -, [0, 10]: a difference left after the fit is put down to physics the
+                                   #   library lacks only where the fit, on each of the baseline machine's
+                                   #   other sets of DEM seeds, leaves it at least this many standard errors
+                                   #   the same way (ours: it was found on the tool's runs, beyond the
+                                   #   Holm-corrected level; another realisation need only reproduce it)
   mechanisms:                      # the library: physical range searched for each parameter
     hertz:
       force_exponent: [1.0, 1.6]   # -, n of F_n = K s_n^n (1 linear, 1.5 Hertz)

@@ -436,6 +436,7 @@ TEST(DiagnoseConfig, BadValuesAreRefusedByName) {
                  "a flow candidate's range that leaves out the baseline's 0");
   expect_refused(good, "diagnose.rank.flow_values=-1", "flow_values", "a negative number of flow values");
   expect_refused(good, "diagnose.replay.peak_bands_n=[4, 1.5, 10]", "peak_bands_n", "peak bands out of order");
+  expect_refused(good, "diagnose.locate.replication_z=-1", "replication_z", "a negative replication level");
   fs::remove_all(dir);
 }
 
@@ -1143,6 +1144,12 @@ TEST(FlowCandidates, AreNotNamedWithinTheBaselinesSpreadOverItsRealisations) {
               return f.rfind("rolling_resistance: on DEM runs at its fitted value", 0) == 0 && f.find("plus their range") != std::string::npos;
             }),
             1);
+  // What the baseline leaves (the rolling resistance of the recordings) stands on every realisation.
+  EXPECT_EQ(std::count_if(r.findings.begin(), r.findings.end(), [](const std::string& f) {
+              return f.find("remain after the fit, on the tool's DEM runs and on the baseline machine's 2 other sets of DEM "
+                            "seeds alike: the library lacks what explains them") != std::string::npos;
+            }),
+            1);
   std::vector<std::string> lost;
   std::copy_if(r.findings.begin(), r.findings.end(), std::back_inserter(lost),
                [](const std::string& f) { return f.find("DEM runs lost bodies") != std::string::npos; });
@@ -1151,6 +1158,50 @@ TEST(FlowCandidates, AreNotNamedWithinTheBaselinesSpreadOverItsRealisations) {
       << lost[0];
   EXPECT_EQ(lost[1].rfind("RS 11 G 140 (the baseline on its other DEM seeds, set 1): 1 of the 4 DEM runs lost bodies over the bowl's wall (3 in all", 0), 0u)
       << lost[1];
+}
+
+// One of the baseline machine's other DEM realisations (k = 2) happens to be slowed as the
+// recordings' machine is: the rolling candidate wins nothing beyond the baseline's spread over its
+// realisations, and of what the baseline leaves on the tool's own runs that realisation takes the
+// contact rate and more away: those differences are not put down to physics the library lacks,
+// but to what another realisation can do.
+TEST(Diagnosis, ResidualsThatAnotherDemRealisationTakesAwayAreNotPutDownToTheLibrary) {
+  const RollingCase k = diagnose_rolling("lucky", [](int i) { return i == 2 ? 0.065 : 0.0; });
+  const DiagnosisResult& r = k.result;
+  ASSERT_EQ(r.best, "baseline") << ranking_summary(r);
+  ASSERT_GT(r.after.significant, 0) << "nothing left after the fit to look at";
+  // The count a finding starts with, of the findings that hold `text` (0 where none does).
+  const auto count_in = [&](const std::string& text) {
+    for (const std::string& f : r.findings)
+      if (f.find(text) != std::string::npos) return std::stoi(f.substr(f.find_first_not_of(" -")));
+    return 0;
+  };
+  const int chance = count_in("remain after the fit on the tool's DEM runs, but not on every one of the baseline "
+                              "machine's 2 other sets of DEM seeds");
+  const int lacking = count_in("the library lacks what explains them");
+  EXPECT_GT(chance, 0);
+  EXPECT_EQ(chance + lacking, r.after.significant);
+  // The contact rate is what the slowing changes most (60 (1 - 3 mu_r) per second): gone on the
+  // realisation slowed as the recordings' machine is.
+  const auto taken_away = [&](const std::string& name) {
+    return std::any_of(r.findings.begin(), r.findings.end(), [&](const std::string& f) {
+      return f.find(": " + name + " recorded") != std::string::npos && f.find("; z on the other seeds ") != std::string::npos;
+    });
+  };
+  EXPECT_TRUE(taken_away("event_rate")) << "the contact rate is not among what another realisation takes away";
+  // Still there the same way on that realisation, but by less than replication_z: not reproduced.
+  EXPECT_TRUE(taken_away("peak_force_mean"));
+  EXPECT_EQ(std::count_if(r.findings.begin(), r.findings.end(),
+                          [](const std::string& f) { return f.find("; z on the other seeds ") != std::string::npos; }),
+            chance)
+      << "each with its z on the other realisations";
+  for (const Difference& d : r.after.differences) {
+    const auto z = r.z_other_dem_seeds.find(d.real.key());
+    ASSERT_NE(z, r.z_other_dem_seeds.end()) << d.real.key();
+    EXPECT_EQ(z->second.size(), 2u) << d.real.key();
+  }
+  const std::vector<double>& z_rate = r.z_other_dem_seeds.at("RS 11 G 140|event_rate");
+  EXPECT_LT(std::abs(z_rate[1]), k.config.replication_z);
 }
 
 // Recordings of rolling resistance with Hertzian contacts: the pair is confirmed on DEM runs at

@@ -95,8 +95,9 @@ DiagnoseConfig load_diagnose_config(const std::string& path, const std::vector<s
                                           ", at least twice it");
 
   const dem::YamlReader lc = d.child("locate");
-  lc.only_keys({"alpha", "simulation_variance_factor"});
+  lc.only_keys({"alpha", "simulation_variance_factor", "replication_z"});
   c.alpha = range(lc, "alpha", 1e-9, 0.5);
+  c.replication_z = range(lc, "replication_z", 0, 10);
   c.rank.simulation_variance_factor = range(lc, "simulation_variance_factor", 1, 100);
 
   c.mechanisms = mechanism_library(d.child("mechanisms"));

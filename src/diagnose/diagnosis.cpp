@@ -89,6 +89,68 @@ std::string describe(const FittedValue& v) {
   return s.str();
 }
 
+// z of every observable of the chosen fit on each of the baseline machine's other sets of DEM
+// seeds (its ordinary parameters refitted on each): where only the DEM stage's chance differs from
+// the tool's own runs. NaN where a realisation leaves an observable out (a band without impacts).
+std::map<std::string, std::vector<double>> z_on_other_realisations(Diagnoser& diagnoser, FlowModels& flow, const Fit& chosen,
+                                                                   const std::vector<Observable>& real, double alpha) {
+  std::map<std::string, std::vector<double>> z;
+  const auto& others = flow.other_baselines();
+  for (std::size_t k = 0; k < others.size(); ++k)
+    for (const Difference& d : compare(real, diagnoser.simulated_on(*others[k], chosen.params), diagnoser.variance(), alpha).differences) {
+      std::vector<double>& of = z[d.real.key()];
+      of.resize(others.size(), NAN);
+      of[k] = d.z;
+    }
+  return z;
+}
+
+// What remains after the fit. On a short run the DEM realisation is the largest uncertainty, and
+// the variance that a few DEM runs give can miss how far another realisation moves an observable:
+// a difference is put down to physics the library lacks only where each of the `realisations`
+// other ones that compares it (z_other) reproduces it, at least `replication_z` standard errors
+// the same way (none: on the tool's own runs alone). Found beyond the Holm-corrected level on the
+// tool's runs, it needs no such correction again to be reproduced.
+std::vector<std::string> residual_findings(const Comparison& after, const std::map<std::string, std::vector<double>>& z_other,
+                                           int realisations, double replication_z) {
+  std::vector<std::string> standing, wavering;
+  for (const Difference& d : after.differences) {
+    if (!d.significant) continue;
+    bool stands = true;
+    std::ostringstream zs;
+    zs.precision(3);
+    if (const auto z = z_other.find(d.real.key()); z != z_other.end())
+      for (double zk : z->second) {
+        zs << (zs.str().empty() ? "" : ", ");
+        if (!std::isfinite(zk)) {
+          zs << "not compared";
+          continue;
+        }
+        stands = stands && std::abs(zk) >= replication_z && (zk > 0) == (d.z > 0);
+        zs << zk;
+      }
+    if (stands) standing.push_back("  " + describe(d));
+    else wavering.push_back("  " + describe(d) + "; z on the other seeds " + zs.str());
+  }
+  std::vector<std::string> out;
+  const std::string seeds = std::to_string(realisations) + " other set" + (realisations == 1 ? "" : "s") + " of DEM seeds";
+  if (!standing.empty()) {
+    out.push_back(std::to_string(standing.size()) + " difference(s) remain after the fit" +
+                  (realisations == 0 ? "" : ", on the tool's DEM runs and on the baseline machine's " + seeds + " alike") +
+                  ": the library lacks what explains them:");
+    out.insert(out.end(), standing.begin(), standing.end());
+  }
+  if (!wavering.empty()) {
+    std::ostringstream level;
+    level << replication_z;
+    out.push_back(std::to_string(wavering.size()) + " difference(s) remain after the fit on the tool's DEM runs, but not on every one of the baseline machine's " +
+                  seeds + " (the fit refitted there; at least " + level.str() + " standard errors the same way, locate.replication_z): " +
+                  "they may be the DEM stage's chance rather than missing physics; more DEM runs (population.runs) would tell:");
+    out.insert(out.end(), wavering.begin(), wavering.end());
+  }
+  return out;
+}
+
 // Whether a candidate holds a flow mechanism: its fit stands on DEM runs of its own.
 bool acts_on_flow(const Fit& f) {
   return std::any_of(f.mechanisms.begin(), f.mechanisms.end(), [](const Mechanism* m) { return m->acts_in == ActsIn::Flow; });
@@ -262,9 +324,11 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
     r.findings.push_back("Equally good (within " + std::to_string(config.rank.tie_bic).substr(0, 4) +
                          " in BIC): " + joined(r.equally_good) + "; the data do not tell them apart.");
   if (r.after.significant > 0) {
-    r.findings.push_back(std::to_string(r.after.significant) + " difference(s) remain after the fit: the library lacks what explains them:");
-    for (const Difference& d : r.after.differences)
-      if (d.significant) r.findings.push_back("  " + describe(d));
+    const bool other_realisations = flow && !acts_on_flow(chosen);  // a flow fit's own machine has none
+    if (other_realisations) r.z_other_dem_seeds = z_on_other_realisations(diagnoser, *flow, chosen, r.real, config.alpha);
+    const int realisations = other_realisations ? static_cast<int>(flow->other_baselines().size()) : 0;
+    for (const std::string& f : residual_findings(r.after, r.z_other_dem_seeds, realisations, config.replication_z))
+      r.findings.push_back(f);
   }
   std::ostringstream fit;
   fit.precision(4);
@@ -316,6 +380,15 @@ void write_report(const DiagnosisResult& r, const std::string& dir) {
          << ", \"baseline\": " << b.sim.value << ", \"baseline_se\": " << b.sim.se << ", \"z_baseline\": " << b.z
          << ", \"p_adjusted\": " << b.p_adjusted << ", \"significant\": " << (b.significant ? "true" : "false");
     if (a) json << ", \"best\": " << a->sim.value << ", \"best_se\": " << a->sim.se << ", \"z_best\": " << a->z;
+    if (const auto z = r.z_other_dem_seeds.find(b.real.key()); z != r.z_other_dem_seeds.end()) {
+      json << ", \"z_best_other_dem_seeds\": [";
+      for (std::size_t k = 0; k < z->second.size(); ++k) {
+        json << (k ? ", " : "");
+        if (std::isfinite(z->second[k])) json << z->second[k];
+        else json << "null";
+      }
+      json << "]";
+    }
     json << "}";
   }
   json << "],\n  \"ranking\": [";

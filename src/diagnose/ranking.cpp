@@ -132,6 +132,15 @@ std::vector<Observable> Diagnoser::simulated(const ModelParameters& p) const {
   return observe(p, settings_.uncertainty_replicates, true, true, seed_ + 1);
 }
 
+std::vector<Observable> Diagnoser::simulated_on(const ForwardModel& realisation, ModelParameters p) {
+  realisation_ = &realisation;
+  Score s;
+  converge_ordinary(p, true, true, s, kRefitStep);
+  std::vector<Observable> sim = simulated(p);
+  realisation_ = nullptr;
+  return sim;
+}
+
 double Diagnoser::fit_chi2(const ModelParameters& p) {
   return (force_compared_ ? evaluate(p, true, false).force : 0.0) +
          (roughness_compared_ ? evaluate(p, false, true).roughness : 0.0);

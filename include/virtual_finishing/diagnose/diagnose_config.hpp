@@ -37,6 +37,8 @@ struct DiagnoseConfig {
   RankSettings rank;
   bool dem_spread = true;          // the chosen fit's values get their spread over the DEM runs (dem_spread.hpp)
   double alpha = 0.05;             // family-wise significance of the located differences
+  double replication_z = 2;        // -, |z| the same way on every other DEM realisation for a difference
+                                   //   left after the fit to be put down to the library (diagnosis.hpp)
   std::vector<Mechanism> mechanisms;
   GeneratorSettings generator;
 };

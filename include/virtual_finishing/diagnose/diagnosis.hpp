@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,10 @@ struct DiagnosisResult {
   std::vector<std::string> equally_good;  // other candidates within tie_bic of the best
   std::vector<std::string> untested;      // mechanisms acting only where nothing could be compared
   std::vector<std::string> not_run;       // flow mechanisms not fitted: no DEM runs could be made for them
+  // Where differences remained after the fit: z of the chosen fit on each of the baseline
+  // machine's other sets of DEM seeds (its ordinary parameters refitted there), by observable key;
+  // NaN (null in report.json) where a realisation does not compare the observable.
+  std::map<std::string, std::vector<double>> z_other_dem_seeds;
   std::vector<std::string> findings;      // sentences for the person reading the report
   int evaluations = 0;             // forward-model runs
 };

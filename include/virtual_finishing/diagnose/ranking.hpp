@@ -112,6 +112,9 @@ class Diagnoser {
 
   // The simulated observables of a fit (with the uncertainty replicates).
   std::vector<Observable> simulated(const ModelParameters& p) const;
+  // The same on another DEM realisation of p's machine, p's ordinary parameters refitted there
+  // first (as chi2_on scores it): what the fit gives where only the DEM stage's chance differs.
+  std::vector<Observable> simulated_on(const ForwardModel& realisation, ModelParameters p);
   // chi^2 at p as the fits score it: on the fit replicates, each compared part on its own. Runs
   // the forward model once per compared part, and counts those runs as evaluations.
   double fit_chi2(const ModelParameters& p);
