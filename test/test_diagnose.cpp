@@ -1009,7 +1009,7 @@ TEST(Diagnosis, TheFindingsSayWhenDemRunsLostBodies) {
 
 // Recordings of a machine with rolling resistance (mu_r = 0.065, concealed by f_k; or as
 // `hidden_truth` says, with mu_r 0.065 in the slowed runs), diagnosed blind
-// with rolling resistance and Hertz in the library. The flow candidate's DEM runs are the test's
+// with rolling resistance and Hertz in the library (or `library`). The flow candidate's DEM runs are the test's
 // slowed populations; the baseline's other realisations (k = 1, 2) are slowed by other_mu_r(k) on
 // seeds of their own. The first run of each lost other_lost(k) bodies over the bowl's wall, that of
 // the flow candidate's at mu_r lost_at(mu_r). `made` gets the values of mu_r.
@@ -1027,7 +1027,8 @@ struct RollingCase {
 RollingCase diagnose_rolling(const std::string& name, const std::function<double(int)>& other_mu_r,
                              const std::function<int(int)>& other_lost = [](int) { return 0; },
                              const std::function<int(double)>& lost_at = [](double) { return 0; },
-                             const TruthSpec& hidden_truth = {{{"rolling_resistance", 0.065}}}) {
+                             const TruthSpec& hidden_truth = {{{"rolling_resistance", 0.065}}},
+                             const std::vector<std::string>& library = {"rolling_resistance", "hertz"}) {
   const fs::path dir = fs::temp_directory_path() / ("vf_flow_" + name + std::to_string(::getpid()));
   RollingCase out;
   const DiagnoseConfig c = load_diagnose_config(kRoot + "/config/diagnose.yaml",
@@ -1065,7 +1066,8 @@ RollingCase diagnose_rolling(const std::string& name, const std::function<double
       },
       2);
   DiagnoseConfig only_rolling = c;
-  only_rolling.mechanisms = {find_mechanism(c.mechanisms, "rolling_resistance"), find_mechanism(c.mechanisms, "hertz")};
+  only_rolling.mechanisms.clear();
+  for (const std::string& m : library) only_rolling.mechanisms.push_back(find_mechanism(c.mechanisms, m));
   out.result = diagnose(tool, real, only_rolling, 1, nullptr, true, &flow);
   std::cout << name << ": " << ranking_summary(out.result) << '\n';
   out.dem_sets = flow.dem_sets();
@@ -1146,8 +1148,8 @@ TEST(FlowCandidates, AreNotNamedWithinTheBaselinesSpreadOverItsRealisations) {
             1);
   // What the baseline leaves (the rolling resistance of the recordings) stands on every realisation.
   EXPECT_EQ(std::count_if(r.findings.begin(), r.findings.end(), [](const std::string& f) {
-              return f.find("remain after the fit, on the tool's DEM runs and on the baseline machine's 2 other sets of DEM "
-                            "seeds alike: the library lacks what explains them") != std::string::npos;
+              return f.find("remain after the fit, on the tool's DEM runs and on each of the baseline machine's 2 other sets "
+                            "of DEM seeds that compares them: the library lacks what explains them") != std::string::npos;
             }),
             1);
   std::vector<std::string> lost;
@@ -1193,7 +1195,7 @@ TEST(Diagnosis, ResidualsThatAnotherDemRealisationTakesAwayAreNotPutDownToTheLib
   EXPECT_TRUE(taken_away("peak_force_mean"));
   EXPECT_EQ(std::count_if(r.findings.begin(), r.findings.end(),
                           [](const std::string& f) { return f.find("; z on the other seeds ") != std::string::npos; }),
-            chance)
+            r.after.significant)
       << "each with its z on the other realisations";
   for (const Difference& d : r.after.differences) {
     const auto z = r.z_other_dem_seeds.find(d.real.key());
@@ -1202,6 +1204,67 @@ TEST(Diagnosis, ResidualsThatAnotherDemRealisationTakesAwayAreNotPutDownToTheLib
   }
   const std::vector<double>& z_rate = r.z_other_dem_seeds.at("RS 11 G 140|event_rate");
   EXPECT_LT(std::abs(z_rate[1]), k.config.replication_z);
+}
+
+// Without a flow candidate in the library nothing is confirmed, so the check of what remains is
+// the first to ask for the baseline machine's other realisations: the report still says which of
+// their DEM runs lost bodies.
+TEST(Diagnosis, TheOtherRealisationsTheResidualCheckMadeSayWhatTheirRunsLost) {
+  const RollingCase k = diagnose_rolling("hertz only", [](int) { return 0.0; }, [](int i) { return i == 2 ? 1 : 0; },
+                                         [](double) { return 0; }, {{{"rolling_resistance", 0.065}}}, {"hertz"});
+  const DiagnosisResult& r = k.result;
+  ASSERT_GT(r.after.significant, 0);
+  EXPECT_EQ(k.dem_sets, 2) << "the two other realisations, and nothing else";
+  EXPECT_EQ(std::count_if(r.findings.begin(), r.findings.end(), [](const std::string& f) {
+              return f.rfind("RS 11 G 140 (the baseline on its other DEM seeds, set 2): 1 of the 4 DEM runs lost bodies", 0) == 0;
+            }),
+            1);
+  EXPECT_FALSE(r.z_other_dem_seeds.empty());
+}
+
+// The rule of what remains, on made-up differences: z on the tool's runs, then on each of two other
+// realisations (NaN: not compared there).
+TEST(Diagnosis, ADifferenceLeftAfterTheFitStandsOnlyWhereEveryOtherRealisationReproducesIt) {
+  Comparison after;
+  std::map<std::string, std::vector<double>> z_other;
+  const auto add = [&](const std::string& name, double z, std::vector<double> elsewhere) {
+    Difference d;
+    d.real.setting = "RS 11 G 140", d.real.name = name, d.real.part = "force";
+    d.z = z, d.significant = true;
+    after.differences.push_back(d);
+    ++after.significant;
+    if (!elsewhere.empty()) z_other[d.real.key()] = elsewhere;
+  };
+  add("reproduced", -5.0, {-2.5, -3.0});
+  add("at_the_level", 4.0, {2.0, 2.0});
+  add("flipped", 5.0, {4.0, -4.0});
+  add("weaker_elsewhere", -6.0, {-4.0, -1.9});
+  add("one_compares", 4.0, {NAN, 2.5});
+  add("none_compares", 4.0, {});
+  const std::vector<std::string> f = residual_findings(after, z_other, 2, 2.0);
+  const auto header = std::find_if(f.begin(), f.end(), [](const std::string& s) { return s.find("DEM stage's chance") != std::string::npos; });
+  ASSERT_NE(header, f.end());
+  const auto listed_before_chance = [&](const std::string& name) {
+    const auto line = std::find_if(f.begin(), f.end(), [&](const std::string& s) { return s.find(": " + name + " recorded") != std::string::npos; });
+    EXPECT_NE(line, f.end()) << name;
+    return line < header;
+  };
+  EXPECT_TRUE(listed_before_chance("reproduced"));
+  EXPECT_TRUE(listed_before_chance("at_the_level"));
+  EXPECT_FALSE(listed_before_chance("flipped")) << "the other way on one realisation";
+  EXPECT_FALSE(listed_before_chance("weaker_elsewhere"));
+  EXPECT_TRUE(listed_before_chance("one_compares"));
+  EXPECT_TRUE(listed_before_chance("none_compares"));
+  EXPECT_EQ(f.front().rfind("4 difference(s) remain after the fit, on the tool's DEM runs and on each of", 0), 0u) << f.front();
+  EXPECT_EQ(header->rfind("2 difference(s) remain after the fit on the tool's DEM runs, but not on every one", 0), 0u) << *header;
+  EXPECT_NE(std::find_if(f.begin(), f.end(), [](const std::string& s) {
+              return s.find("none_compares") != std::string::npos && s.find("z on the other seeds not compared, not compared") != std::string::npos;
+            }),
+            f.end());
+  // Without other realisations: everything is put down to the library, as the tool's runs say.
+  const std::vector<std::string> alone = residual_findings(after, {}, 0, 2.0);
+  ASSERT_EQ(alone.size(), 7u);
+  EXPECT_EQ(alone.front(), "6 difference(s) remain after the fit: the library lacks what explains them:");
 }
 
 // Recordings of rolling resistance with Hertzian contacts: the pair is confirmed on DEM runs at

@@ -93,11 +93,11 @@ std::string describe(const FittedValue& v) {
 // seeds (its ordinary parameters refitted on each): where only the DEM stage's chance differs from
 // the tool's own runs. NaN where a realisation leaves an observable out (a band without impacts).
 std::map<std::string, std::vector<double>> z_on_other_realisations(Diagnoser& diagnoser, FlowModels& flow, const Fit& chosen,
-                                                                   const std::vector<Observable>& real, double alpha) {
+                                                                   const std::vector<Observable>& real) {
   std::map<std::string, std::vector<double>> z;
   const auto& others = flow.other_baselines();
   for (std::size_t k = 0; k < others.size(); ++k)
-    for (const Difference& d : compare(real, diagnoser.simulated_on(*others[k], chosen.params), diagnoser.variance(), alpha).differences) {
+    for (const Difference& d : compare(real, diagnoser.simulated_on(*others[k], chosen.params), diagnoser.variance(), 1).differences) {
       std::vector<double>& of = z[d.real.key()];
       of.resize(others.size(), NAN);
       of[k] = d.z;
@@ -105,38 +105,34 @@ std::map<std::string, std::vector<double>> z_on_other_realisations(Diagnoser& di
   return z;
 }
 
-// What remains after the fit. On a short run the DEM realisation is the largest uncertainty, and
-// the variance that a few DEM runs give can miss how far another realisation moves an observable:
-// a difference is put down to physics the library lacks only where each of the `realisations`
-// other ones that compares it (z_other) reproduces it, at least `replication_z` standard errors
-// the same way (none: on the tool's own runs alone). Found beyond the Holm-corrected level on the
-// tool's runs, it needs no such correction again to be reproduced.
+}  // namespace
+
 std::vector<std::string> residual_findings(const Comparison& after, const std::map<std::string, std::vector<double>>& z_other,
-                                           int realisations, double replication_z) {
+                                           int other_sets, double replication_z) {
   std::vector<std::string> standing, wavering;
   for (const Difference& d : after.differences) {
     if (!d.significant) continue;
     bool stands = true;
     std::ostringstream zs;
     zs.precision(3);
-    if (const auto z = z_other.find(d.real.key()); z != z_other.end())
-      for (double zk : z->second) {
-        zs << (zs.str().empty() ? "" : ", ");
-        if (!std::isfinite(zk)) {
-          zs << "not compared";
-          continue;
-        }
-        stands = stands && std::abs(zk) >= replication_z && (zk > 0) == (d.z > 0);
-        zs << zk;
+    const auto z = z_other.find(d.real.key());
+    for (int k = 0; k < other_sets; ++k) {
+      const double zk = z != z_other.end() && k < static_cast<int>(z->second.size()) ? z->second[k] : NAN;
+      zs << (k ? ", " : "; z on the other seeds ");
+      if (std::isnan(zk)) {
+        zs << "not compared";
+        continue;
       }
-    if (stands) standing.push_back("  " + describe(d));
-    else wavering.push_back("  " + describe(d) + "; z on the other seeds " + zs.str());
+      stands = stands && std::abs(zk) >= replication_z && zk * d.z > 0;
+      zs << zk;
+    }
+    (stands ? standing : wavering).push_back("  " + describe(d) + zs.str());
   }
   std::vector<std::string> out;
-  const std::string seeds = std::to_string(realisations) + " other set" + (realisations == 1 ? "" : "s") + " of DEM seeds";
+  const std::string seeds = std::to_string(other_sets) + " other set" + (other_sets == 1 ? "" : "s") + " of DEM seeds";
   if (!standing.empty()) {
     out.push_back(std::to_string(standing.size()) + " difference(s) remain after the fit" +
-                  (realisations == 0 ? "" : ", on the tool's DEM runs and on the baseline machine's " + seeds + " alike") +
+                  (other_sets == 0 ? "" : ", on the tool's DEM runs and on each of the baseline machine's " + seeds + " that compares them") +
                   ": the library lacks what explains them:");
     out.insert(out.end(), standing.begin(), standing.end());
   }
@@ -150,6 +146,8 @@ std::vector<std::string> residual_findings(const Comparison& after, const std::m
   }
   return out;
 }
+
+namespace {
 
 // Whether a candidate holds a flow mechanism: its fit stands on DEM runs of its own.
 bool acts_on_flow(const Fit& f) {
@@ -237,8 +235,9 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
   }
   confirming = false;
   top = choose();
-  if (flow)
-    for (const std::string& f : flow->lost_bodies_findings()) r.findings.push_back(f);
+  std::vector<std::string> lost_reported;
+  if (flow) lost_reported = flow->lost_bodies_findings();
+  r.findings.insert(r.findings.end(), lost_reported.begin(), lost_reported.end());
   const Fit* baseline = nullptr;
   for (const Fit& f : r.ranking) {
     if (f.label == "baseline") baseline = &f;
@@ -324,11 +323,16 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
     r.findings.push_back("Equally good (within " + std::to_string(config.rank.tie_bic).substr(0, 4) +
                          " in BIC): " + joined(r.equally_good) + "; the data do not tell them apart.");
   if (r.after.significant > 0) {
-    const bool other_realisations = flow && !acts_on_flow(chosen);  // a flow fit's own machine has none
-    if (other_realisations) r.z_other_dem_seeds = z_on_other_realisations(diagnoser, *flow, chosen, r.real, config.alpha);
-    const int realisations = other_realisations ? static_cast<int>(flow->other_baselines().size()) : 0;
-    for (const std::string& f : residual_findings(r.after, r.z_other_dem_seeds, realisations, config.replication_z))
+    const bool check = flow && !acts_on_flow(chosen);  // a flow fit's own machine has no other realisations
+    const int before_check = diagnoser.evaluations();
+    if (check) r.z_other_dem_seeds = z_on_other_realisations(diagnoser, *flow, chosen, r.real);
+    r.evaluations += diagnoser.evaluations() - before_check;
+    const int other_sets = check ? static_cast<int>(flow->other_baselines().size()) : 0;
+    for (const std::string& f : residual_findings(r.after, r.z_other_dem_seeds, other_sets, config.replication_z))
       r.findings.push_back(f);
+    // The check may have made those realisations first: what their DEM runs lost is said here.
+    for (const std::string& f : check ? flow->lost_bodies_findings() : std::vector<std::string>{})
+      if (std::find(lost_reported.begin(), lost_reported.end(), f) == lost_reported.end()) r.findings.push_back(f);
   }
   std::ostringstream fit;
   fit.precision(4);

@@ -133,12 +133,10 @@ std::vector<Observable> Diagnoser::simulated(const ModelParameters& p) const {
 }
 
 std::vector<Observable> Diagnoser::simulated_on(const ForwardModel& realisation, ModelParameters p) {
-  realisation_ = &realisation;
+  const On on(*this, realisation);
   Score s;
   converge_ordinary(p, true, true, s, kRefitStep);
-  std::vector<Observable> sim = simulated(p);
-  realisation_ = nullptr;
-  return sim;
+  return simulated(p);
 }
 
 double Diagnoser::fit_chi2(const ModelParameters& p) {
@@ -332,11 +330,9 @@ void Diagnoser::score(Fit& f, const Fit& base, bool force, bool roughness, int p
 }
 
 double Diagnoser::chi2_on(const ForwardModel& realisation, ModelParameters p) {
-  realisation_ = &realisation;
+  const On on(*this, realisation);
   Score s;
-  const double chi2 = converge_ordinary(p, true, true, s, kRefitStep);
-  realisation_ = nullptr;
-  return chi2;
+  return converge_ordinary(p, true, true, s, kRefitStep);
 }
 
 void Diagnoser::confirm(Fit& f) {

@@ -38,7 +38,7 @@ struct DiagnoseConfig {
   bool dem_spread = true;          // the chosen fit's values get their spread over the DEM runs (dem_spread.hpp)
   double alpha = 0.05;             // family-wise significance of the located differences
   double replication_z = 2;        // -, |z| the same way on every other DEM realisation for a difference
-                                   //   left after the fit to be put down to the library (diagnosis.hpp)
+                                   //   left after the fit to be put down to the library (residual_findings)
   std::vector<Mechanism> mechanisms;
   GeneratorSettings generator;
 };

@@ -118,6 +118,8 @@ class Diagnoser {
   // chi^2 at p as the fits score it: on the fit replicates, each compared part on its own. Runs
   // the forward model once per compared part, and counts those runs as evaluations.
   double fit_chi2(const ModelParameters& p);
+  // Forward-model runs spent so far (every fit's, and those of chi2_on, simulated_on, fit_chi2).
+  int evaluations() const { return evaluations_; }
 
  private:
   struct Score {
@@ -158,7 +160,15 @@ class Diagnoser {
   bool force_compared_ = false, roughness_compared_ = false;
   std::vector<const Mechanism*> untested_, not_run_;
   FlowModels* flow_ = nullptr;
-  const ForwardModel* realisation_ = nullptr;  // while set, observe() uses it (chi2_on)
+  const ForwardModel* realisation_ = nullptr;  // while set, observe() uses it (chi2_on, simulated_on)
+  // Sets realisation_ for its lifetime, also when a refit on it throws.
+  struct On {
+    On(Diagnoser& d, const ForwardModel& realisation) : d_(d) { d_.realisation_ = &realisation; }
+    ~On() { d_.realisation_ = nullptr; }
+    On(const On&) = delete;
+    On& operator=(const On&) = delete;
+    Diagnoser& d_;
+  };
   std::vector<double> other_baseline_chi2_;      // the baseline's chi2_on each other realisation, at the first confirm
   std::vector<const Mechanism*> flow_mechanisms_;  // those of the candidates fitted so far
   int evaluations_ = 0;
