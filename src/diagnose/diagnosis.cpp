@@ -94,10 +94,12 @@ std::string describe(const FittedValue& v) {
 // the tool's own runs. NaN where a realisation leaves an observable out (a band without impacts).
 std::map<std::string, std::vector<double>> z_on_other_realisations(Diagnoser& diagnoser, FlowModels& flow, const Fit& chosen,
                                                                    const std::vector<Observable>& real) {
+  constexpr double kAnyAlpha = 1;  // only the z are read, not these comparisons' Holm levels
   std::map<std::string, std::vector<double>> z;
   const auto& others = flow.other_baselines();
   for (std::size_t k = 0; k < others.size(); ++k)
-    for (const Difference& d : compare(real, diagnoser.simulated_on(*others[k], chosen.params), diagnoser.variance(), 1).differences) {
+    for (const Difference& d :
+         compare(real, diagnoser.simulated_on(*others[k], chosen.params), diagnoser.variance(), kAnyAlpha).differences) {
       std::vector<double>& of = z[d.real.key()];
       of.resize(others.size(), NAN);
       of[k] = d.z;
