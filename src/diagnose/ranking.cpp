@@ -361,8 +361,9 @@ void Diagnoser::confirm(Fit& f) {
     if (q->acts_in != ActsIn::Flow) others.push_back(q);
   const Fit reference = others.empty() ? base : fit(others);
   f.reference = reference.label;
-  f.reference_chi2 = baselines;
-  if (!others.empty()) {
+  if (others.empty()) {
+    f.reference_chi2 = baselines;
+  } else {
     f.reference_chi2 = {reference.chi2};
     for (const auto& other : flow_->other_baselines()) f.reference_chi2.push_back(chi2_on(*other, reference.params));
   }
