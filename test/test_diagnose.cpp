@@ -13,6 +13,7 @@
 #include <iterator>
 #include <map>
 #include <memory>
+#include <set>
 
 #include "virtual_finishing/dem/config_error.hpp"
 #include "virtual_finishing/dem/materials.hpp"
@@ -24,6 +25,7 @@
 #include "virtual_finishing/diagnose/forward_model.hpp"
 #include "virtual_finishing/diagnose/generator.hpp"
 #include "virtual_finishing/diagnose/replay.hpp"
+#include "virtual_finishing/diagnose/student_t.hpp"
 #include "virtual_finishing/predict/predictor_config.hpp"
 #include "virtual_finishing/sensor/sensor_config.hpp"
 
@@ -371,10 +373,12 @@ TEST(Locate, ProfileVariancesArePooledWhereTheyAreAlike) {
                                  {"s", "dra", "%", "roughness", 0.002, 0.004, 60.0, 4.0, 9.0, 8},
                                  {"s", "dra", "%", "roughness", 0.004, 0.006, 70.0, 2.0, 5.0, 8}};
   sim[0].beyond_reach = true;
+  sim[1].dof = sim[2].dof = 3;
   const SimulationVariance v = simulation_variance(sim, 2.0);
-  EXPECT_EQ(v.at(sim[0].key()), 0.0);
-  EXPECT_NEAR(v.at(sim[1].key()), 2.0 * (16.0 + 4.0) / 2.0, 1e-12);
-  EXPECT_NEAR(v.at(sim[2].key()), v.at(sim[1].key()), 1e-12);
+  EXPECT_EQ(v.at(sim[0].key()).variance, 0.0);
+  EXPECT_EQ(v.at(sim[1].key()).dof, 6.0);  // the pool's
+  EXPECT_NEAR(v.at(sim[1].key()).variance, 2.0 * (16.0 + 4.0) / 2.0, 1e-12);
+  EXPECT_NEAR(v.at(sim[2].key()).variance, v.at(sim[1].key()).variance, 1e-12);
 
   SettingData real;
   real.setting = "s";
@@ -406,6 +410,73 @@ TEST(Locate, HolmCorrectionAndAgreement) {
   EXPECT_NEAR(c.differences[0].p_adjusted, 10 * std::erfc(5 / std::sqrt(2.0)), 1e-3 * 10 * std::erfc(5 / std::sqrt(2.0)));
   real[0].value = 2.5;  // p = 0.012 alone, 0.12 after ten comparisons
   EXPECT_EQ(compare(real, sim, {}, 0.05).significant, 0);
+}
+
+// Student's t against its tables (two-sided 5 % points of 1, 5 and 10 degrees of freedom, the
+// 0.1 % point of 10), the normal distribution without a limit, and Welch-Satterthwaite's degrees of
+// freedom of a sum of two estimated variances.
+TEST(Locate, StudentsTMatchesItsTables) {
+  EXPECT_NEAR(two_sided_p(12.7062, 1), 0.05, 1e-5);
+  EXPECT_NEAR(two_sided_p(-2.57058, 5), 0.05, 1e-5);
+  EXPECT_NEAR(two_sided_p(2.22814, 10), 0.05, 1e-5);
+  EXPECT_NEAR(two_sided_p(4.58689, 10), 0.001, 1e-7);
+  EXPECT_NEAR(two_sided_p(1.959964, INFINITY), 0.05, 1e-6);
+  EXPECT_NEAR(two_sided_p(3.0, 1e5), std::erfc(3.0 / std::sqrt(2.0)), 1e-6);
+  EXPECT_NEAR(two_sided_p(0.0, 5), 1.0, 1e-12);
+  EXPECT_EQ(two_sided_p(3.0, 0), 1.0);
+  EXPECT_NEAR(welch_dof(1, 5, 1, 6, 0), 4.0 / (1.0 / 5 + 1.0 / 6), 1e-12);
+  EXPECT_NEAR(welch_dof(1, 5, 0, 6, 1), 4.0 * 5, 1e-12);  // the known variance adds certainty
+  EXPECT_EQ(welch_dof(0, 5, 0, 6, 1), INFINITY);
+}
+
+// Six measurements against four DEM runs of each of two settings (their variance pooled: six degrees
+// of freedom): among twenty comparisons, a difference of 3.8 standard errors is what those few degrees
+// of freedom make of chance now and then (t with 10.9: p 0.003, 0.06 after Holm); read as normal it
+// stood (1.4e-4, 0.003). From many measurements and runs it stands. The degrees of freedom come from
+// the observables: windows or workpieces less one (pooled over a profile's intervals), runs less one.
+TEST(Locate, AVarianceFromFewMeasurementsIsReadWithItsDegreesOfFreedom) {
+  auto significant = [](double dof_real, double dof_sim) {
+    std::vector<Observable> real, sim;
+    for (int i = 0; i < 20; ++i) {
+      real.push_back({"s", "o" + std::to_string(i), "N", "force", 0, 0, i == 0 ? 3.8 : 0.0, std::sqrt(0.5), 1.0, 6});
+      sim.push_back({"s", "o" + std::to_string(i), "N", "force", 0, 0, 0.0, std::sqrt(0.5), 0.0, 8});
+      real.back().dof = dof_real;
+      sim.back().dof = dof_sim;
+    }
+    const Comparison c = compare(real, sim, simulation_variance(sim, 1.0), 0.05);
+    EXPECT_NEAR(c.differences[0].z, 3.8, 1e-2);
+    return c.significant;
+  };
+  EXPECT_EQ(significant(5, 6), 0);
+  EXPECT_EQ(significant(500, 600), 1);
+
+  SettingData real;
+  real.setting = "s";
+  real.profile.x_w = {0.0, 0.001, 0.002, 0.003};
+  real.profile.dra = {{10, 12, 50, 52}, {11, 10, 58, 60}, {10, 11, 54, 56}};
+  Analysis a;
+  a.interval = 0.002;
+  for (const Observable& o : observables(real, a)) EXPECT_EQ(o.dof, 4.0) << o.key();  // 2 + 2, pooled
+  SettingData sim = real;
+  sim.profile.replicates = true;
+  sim.profile.dra.push_back({10, 10, 50, 50});  // four replicates of two DEM runs
+  sim.dem_runs = 2;
+  for (const Observable& o : observables(sim, a)) EXPECT_EQ(o.dof, 1.0) << o.key();
+  ForceWindow w;
+  w.duration = 1.0;
+  for (int i = 0; i < 20; ++i) w.events.push_back({0.01 * i, 2e-4, 6.0 + i % 3, (6.0 + i % 3) * 0.1e-3});
+  SettingData windows;
+  windows.setting = "s";
+  for (int k = 0; k < 6; ++k) {
+    w.process_time_h = k;
+    windows.windows.push_back(w);
+  }
+  std::set<std::string> seen;
+  for (const Observable& o : observables(windows, a)) {
+    EXPECT_EQ(o.dof, o.name == "peak_force_drift" ? 4.0 : 5.0) << o.key();  // six windows; a line through them
+    seen.insert(o.name);
+  }
+  EXPECT_TRUE(seen.count("peak_force_drift") && seen.count("event_rate"));
 }
 
 namespace {
@@ -730,6 +801,12 @@ std::string ranking_summary(const DiagnosisResult& r) {
   std::ostringstream out;
   out << "located " << r.before.significant << "; ranking (delta BIC, chi^2):";
   for (const Fit& f : r.ranking) out << ' ' << f.label << " (" << f.delta_bic << ", " << f.chi2 << ')';
+  std::vector<const Difference*> strongest;
+  for (const Difference& d : r.before.differences) strongest.push_back(&d);
+  std::sort(strongest.begin(), strongest.end(), [](const Difference* a, const Difference* b) { return a->p < b->p; });
+  out << "; strongest differences (z, degrees of freedom, p adjusted):";
+  for (std::size_t i = 0; i < std::min<std::size_t>(3, strongest.size()); ++i)
+    out << ' ' << strongest[i]->real.key() << " (" << strongest[i]->z << ", " << strongest[i]->dof << ", " << strongest[i]->p_adjusted << ')';
   return out.str();
 }
 
@@ -794,20 +871,32 @@ void expect_fit_line_explains_a_rise(const DiagnosisResult& r) {
 
 }  // namespace
 
+// The difference of the comparison least likely to be chance.
+const Difference& strongest(const Comparison& c) {
+  return *std::min_element(c.differences.begin(), c.differences.end(),
+                           [](const Difference& a, const Difference& b) { return a.p < b.p; });
+}
+
 // A named mechanism: concealed (the headline force matches), found first, its strength (departure
-// from the null value) within `tolerance`, and the fit removes located differences.
+// from the null value) within `tolerance`; the strongest difference before the fit is in an
+// observable whose name starts with `moved` (where the mechanism acts), and the fit shrinks it
+// and leaves no more located differences than there were.
 void expect_found(const DiagnosisResult& r, const GeneratedTruth& hidden, const std::string& mechanism,
-                  const std::string& parameter, double null_value, double truth, double tolerance) {
+                  const std::string& parameter, double null_value, double truth, double tolerance,
+                  const std::string& moved) {
   // Printed on success too: how far above the evidence level a pass was is what shows a marginal test.
   std::cout << mechanism << ": " << ranking_summary(r) << '\n';
   EXPECT_TRUE(hidden.concealed);
   EXPECT_NEAR(hidden.headline_force, hidden.headline_force_baseline, 0.02 * hidden.headline_force_baseline);
-  EXPECT_GT(r.before.significant, 0) << "nothing located";
+  const Difference& before = strongest(r.before);
+  EXPECT_EQ(before.real.name.rfind(moved, 0), 0u) << before.real.key();
+  for (const Difference& after : r.after.differences)
+    if (after.real.key() == before.real.key()) EXPECT_LT(std::abs(after.z), std::abs(before.z)) << after.real.key();
   EXPECT_EQ(r.best, mechanism) << ranking_summary(r);
   expect_null_values_gain_nothing(r);
   expect_fit_line_explains_a_rise(r);
   EXPECT_NEAR(fitted(r, parameter).value - null_value, truth - null_value, tolerance * std::abs(truth - null_value));
-  EXPECT_LT(r.after.significant, r.before.significant);
+  EXPECT_LE(r.after.significant, r.before.significant);
   EXPECT_LT(r.after.chi2, r.before.chi2);
   // What a perfect simulation would see of it is above what naming it takes, and so is what the
   // tool sees through its own uncertainty, which only adds to the recordings'.
@@ -829,13 +918,19 @@ void expect_found(const DiagnosisResult& r, const GeneratedTruth& hidden, const 
 TEST(BlindDiagnosis, ConcealedHertzContactIsFound) {
   GeneratedTruth hidden;
   const DiagnosisResult r = blind_case("hertz", {{{"hertz", 1.6}}}, hidden);
-  expect_found(r, hidden, "hertz", "force_exponent", 1.0, 1.6, 0.3);
+  // A stiffening law shortens the strong pulses. In these short runs no single observable differs
+  // beyond chance once the recordings' six windows and the four DEM runs are read with their degrees
+  // of freedom (the strongest, z = 4.1 with 4.4, p adjusted 0.3): the pattern over all of them names it.
+  expect_found(r, hidden, "hertz", "force_exponent", 1.0, 1.6, 0.3, "impulse_over_peak");
 }
 
 TEST(BlindDiagnosis, ConcealedZeroOffsetOfTheInstrumentIsFound) {
   GeneratedTruth hidden;
   const DiagnosisResult r = blind_case("offset", {{{"zero_offset", -0.15}}}, hidden);
-  expect_found(r, hidden, "zero_offset", "zero_offset_n", 0.0, -0.15, 0.4);
+  // An offset shifts where each pulse crosses the threshold: the pulse shapes, at z = 18 in these runs.
+  expect_found(r, hidden, "zero_offset", "zero_offset_n", 0.0, -0.15, 0.4, "impulse_over_peak");
+  EXPECT_GT(r.before.significant, 0) << "nothing located";
+  EXPECT_LT(r.after.significant, r.before.significant);
   // -0.15 N lies well inside the range searched (-0.25 to 0.25 N): an estimate, not the range's limit.
   const FittedValue offset = fitted(r, "zero_offset_n");
   EXPECT_EQ(offset.at_end, "") << "the offset was reported at the " << offset.at_end << " end of its range";
@@ -1191,8 +1286,6 @@ TEST(Diagnosis, ResidualsThatAnotherDemRealisationTakesAwayAreNotPutDownToTheLib
     });
   };
   EXPECT_TRUE(taken_away("event_rate")) << "the contact rate is not among what another realisation takes away";
-  // Still there the same way on that realisation, but by less than replication_z: not reproduced.
-  EXPECT_TRUE(taken_away("peak_force_mean"));
   EXPECT_EQ(std::count_if(r.findings.begin(), r.findings.end(),
                           [](const std::string& f) { return f.find("; z on the other seeds ") != std::string::npos; }),
             r.after.significant)

@@ -5,7 +5,10 @@
 # and the stiffness factor of the run (config/diagnose.yaml, population) per setting.
 experiment: machine
 materials: ../materials.yaml
-dem: ../dem.yaml                      # f_k = 1e-3: the stiffness the contacts are replayed at
+dem: ../dem.yaml                      # f_k = 1e-3: the stiffness the contacts are replayed at. vf_diagnose
+                                      #   runs the DEM at population.stiffness_factor (0.01); run by hand
+                                      #   through vf_run, add --set dem_overrides.stiffness_factor=0.01:
+                                      #   at 1e-3 the 562 g sensor can press a sphere through the disc
 # rolling_friction: 0.0               # -, [0, 1], optional (any experiment; default: each pair's of the
                                       #   materials file): one mu_r for every pair. vf_diagnose sets it for
                                       #   its rolling-resistance candidate, as it sets dem_overrides.fluid for fluid drag

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <tuple>
+
+#include "virtual_finishing/diagnose/student_t.hpp"
 
 namespace vf::diagnose {
 
@@ -18,34 +21,43 @@ SimulationVariance simulation_variance(const std::vector<Observable>& sim, doubl
   // profile interval where by chance no run had a contact would otherwise count as certain. Where
   // no medium reaches the face, none machines it in any run: those intervals are certain, a pool
   // of their own.
-  std::map<std::string, std::pair<double, int>> pooled;
+  struct Pool {
+    double sum = 0, dof = 0;
+    int n = 0;
+  };
+  std::map<std::string, Pool> pooled;
   auto kind = [](const Observable& o) {
     if (o.part == "roughness") return o.name + (o.beyond_reach ? " beyond reach" : "");
     return o.key().substr(o.setting.size());
   };
   for (const Observable& o : sim) {
-    auto& p = pooled[kind(o)];
-    p.first += o.se * o.se;
-    p.second += 1;
+    Pool& p = pooled[kind(o)];
+    p.sum += o.se * o.se;
+    p.dof += o.dof;
+    p.n += 1;
   }
   SimulationVariance v;
   for (const Observable& o : sim) {
-    const auto& p = pooled[kind(o)];
-    v[o.key()] = factor * p.first / p.second;
+    const Pool& p = pooled[kind(o)];
+    v[o.key()] = {factor * p.sum / p.n, p.dof};
   }
   return v;
 }
 
 namespace {
 
-double z_of(const Observable& real, const Observable& sim, const SimulationVariance& variance) {
+// z of the difference and the degrees of freedom of its variance.
+std::pair<double, double> z_of(const Observable& real, const Observable& sim, const SimulationVariance& variance) {
   const auto v = variance.find(real.key());
+  const EstimatedVariance simulated = v == variance.end() ? EstimatedVariance{sim.se * sim.se, sim.dof} : v->second;
   // A resolution floor of 0.1 % of the values: a capped dRa of 100 % on both sides, or an
   // observable without scatter, is not an infinitely certain one.
   const double floor = 1e-3 * std::max(std::abs(real.value), std::abs(sim.value));
-  const double var = real.se * real.se + (v == variance.end() ? sim.se * sim.se : v->second) + floor * floor;
-  if (!(var > 0)) return real.value == sim.value ? 0.0 : INFINITY;
-  return (real.value - sim.value) / std::sqrt(var);
+  const double recorded = real.se * real.se;
+  const double var = recorded + simulated.variance + floor * floor;
+  const double dof = welch_dof(recorded, real.dof, simulated.variance, simulated.dof, floor * floor);
+  if (!(var > 0)) return {real.value == sim.value ? 0.0 : INFINITY, dof};
+  return {(real.value - sim.value) / std::sqrt(var), dof};
 }
 
 }  // namespace
@@ -58,7 +70,7 @@ double chi_square(const std::vector<Observable>& real, const std::vector<Observa
     if (!part.empty() && r.part != part) continue;
     const auto it = s.find(r.key());
     if (it == s.end()) continue;
-    const double z = z_of(r, *it->second, variance);
+    const double z = z_of(r, *it->second, variance).first;
     chi2 += std::isfinite(z) ? z * z : 1e6;
   }
   return chi2;
@@ -72,8 +84,8 @@ Comparison compare(const std::vector<Observable>& real, const std::vector<Observ
     const auto it = s.find(r.key());
     if (it == s.end()) continue;
     Difference d{r, *it->second};
-    d.z = z_of(r, d.sim, variance);
-    d.p = std::isfinite(d.z) ? std::erfc(std::abs(d.z) / std::sqrt(2.0)) : 0.0;
+    std::tie(d.z, d.dof) = z_of(r, d.sim, variance);
+    d.p = two_sided_p(d.z, d.dof);
     d.effect_size = r.spread > 0 ? (r.value - d.sim.value) / r.spread : 0.0;
     c.chi2 += std::isfinite(d.z) ? d.z * d.z : 1e6;
     c.differences.push_back(d);

@@ -20,7 +20,9 @@ std::string describe(const Difference& d) {
   s << d.real.setting << ": " << d.real.name;
   if (d.real.part == "roughness") s << " at x_w = " << d.real.interval_text();
   s << " recorded " << d.real.value << " " << d.real.unit << ", simulated " << d.sim.value << " (z = " << d.z
-    << ", effect " << d.effect_size << " scatter, p adjusted " << d.p_adjusted << ")";
+    << ", effect " << d.effect_size << " scatter, p adjusted " << d.p_adjusted;
+  if (std::isfinite(d.dof)) s << ", t with " << std::lround(d.dof) << " degrees of freedom";
+  s << ")";
   return s.str();
 }
 
@@ -384,7 +386,10 @@ void write_report(const DiagnosisResult& r, const std::string& dir) {
          << ", \"unit\": " << quote(b.real.unit) << ", \"part\": " << quote(b.real.part) << ", \"x_lo_m\": " << b.real.x_lo
          << ", \"x_hi_m\": " << b.real.x_hi << ", \"real\": " << b.real.value << ", \"real_se\": " << b.real.se
          << ", \"baseline\": " << b.sim.value << ", \"baseline_se\": " << b.sim.se << ", \"z_baseline\": " << b.z
-         << ", \"p_adjusted\": " << b.p_adjusted << ", \"significant\": " << (b.significant ? "true" : "false");
+         << ", \"dof\": ";
+    if (std::isfinite(b.dof)) json << b.dof;
+    else json << "null";
+    json << ", \"p_adjusted\": " << b.p_adjusted << ", \"significant\": " << (b.significant ? "true" : "false");
     if (a) json << ", \"best\": " << a->sim.value << ", \"best_se\": " << a->sim.se << ", \"z_best\": " << a->z;
     if (const auto z = r.z_other_dem_seeds.find(b.real.key()); z != r.z_other_dem_seeds.end()) {
       json << ", \"z_best_other_dem_seeds\": [";

@@ -96,6 +96,7 @@ std::vector<Observable> FlowModels::observe(const Mechanism& m, const ModelParam
       if (const auto it = by.find(o.key()); it != by.end()) {
         o.value = (1 - w) * o.value + w * it->second->value;
         o.se = (1 - w) * o.se + w * it->second->se;
+        o.dof = std::min(o.dof, it->second->dof);
         o.spread = (1 - w) * o.spread + w * it->second->spread;
       }
     add_missing(b);

@@ -182,6 +182,12 @@ double simulation_se(const std::vector<double>& replicate_values, int runs) {
   return sd(run_means) / std::sqrt(runs);
 }
 
+// The degrees of freedom of simulation_se's estimate: the runs less one, or the replicates less one.
+double simulation_dof(std::size_t replicates, int runs) {
+  if (runs < 2 || static_cast<int>(replicates) < runs) return static_cast<double>(replicates) - 1.0;
+  return runs - 1.0;
+}
+
 }  // namespace
 
 std::vector<Observable> observables(const SettingData& d, const Analysis& analysis) {
@@ -214,6 +220,7 @@ std::vector<Observable> observables(const SettingData& d, const Analysis& analys
       if (group_means.empty() || (replicates && group_means.size() != groups.size())) continue;
       Observable o{d.setting, s.name, s.unit, "force", 0, 0, mean(group_means), 0, sd(single), static_cast<int>(group_means.size())};
       o.se = replicates ? simulation_se(group_means, d.dem_runs) : o.spread / std::sqrt(std::max(1, o.n));
+      o.dof = replicates ? simulation_dof(group_means.size(), d.dem_runs) : o.n - 1.0;
       out.push_back(o);
     }
     // Drift: over all windows of a measurement series (real) or of each replicate.
@@ -233,10 +240,12 @@ std::vector<Observable> observables(const SettingData& d, const Analysis& analys
       o.n = static_cast<int>(slopes.size());
       o.spread = sd(slopes);
       o.se = std::max(simulation_se(slopes, d.dem_runs), mean(ses) / std::sqrt(std::max<std::size_t>(1, slopes.size())));
+      o.dof = simulation_dof(slopes.size(), d.dem_runs);
     } else {
       std::tie(o.value, o.se) = drift(all);
       o.n = static_cast<int>(all.size());
       o.spread = o.se * std::sqrt(o.n);
+      o.dof = o.n - 2.0;  // a slope and an intercept
     }
     if (std::isfinite(o.se)) out.push_back(o);
   }
@@ -274,6 +283,7 @@ std::vector<Observable> observables(const SettingData& d, const Analysis& analys
       Observable o{d.setting, "dra", "%", "roughness", lo, std::min(lo + interval, x_max), value, 0, sd(rows),
                    static_cast<int>(rows.size())};
       o.se = p.replicates ? simulation_se(rows, d.dem_runs) : o.spread / std::sqrt(std::max(1, o.n));
+      o.dof = p.replicates ? simulation_dof(rows.size(), d.dem_runs) : o.n - 1.0;
       o.beyond_reach = p.replicates && out_of_reach;
       out.push_back(o);
     }
@@ -285,12 +295,12 @@ std::vector<Observable> observables(const SettingData& d, const Analysis& analys
     // standard errors off where it was two.)
     if (!p.replicates) {
       auto left = [](const Observable& o) { return std::max(0.01, 1.0 - o.value / 100.0); };  // Ra / Ra0
-      double sum = 0;
+      double sum = 0, dof = 0;
       int n = 0;
       for (const Observable& o : out)
-        if (o.name == "dra") sum += std::pow(o.se / left(o), 2), ++n;
+        if (o.name == "dra") sum += std::pow(o.se / left(o), 2), dof += o.dof, ++n;
       for (Observable& o : out)
-        if (o.name == "dra") o.se = std::sqrt(sum / n) * left(o);
+        if (o.name == "dra") o.se = std::sqrt(sum / n) * left(o), o.dof = dof;
     }
   }
   return out;

@@ -1,8 +1,10 @@
 // Compare and locate: every observable of the recordings against the simulation's, with the
 // uncertainty of both, and the differences that stand beyond it after correcting for the number
-// of comparisons made (Holm's step-down procedure on two-sided p-values).
+// of comparisons made (Holm's step-down procedure on two-sided p-values of Student's t: the
+// variances are estimated from a few measurements and DEM runs).
 #pragma once
 
+#include <cmath>
 #include <map>
 #include <string>
 #include <vector>
@@ -15,8 +17,13 @@ namespace vf::diagnose {
 // DEM runs of one setting give a rough estimate, so it is pooled over the settings (the same
 // observable has one variance) and, for the dRa profile, over its intervals, and counted `factor` times: a
 // recording differs from a finite simulation also by the simulation's model discrepancy, taken
-// to be of the same order (config: locate.simulation_variance_factor).
-using SimulationVariance = std::map<std::string, double>;
+// to be of the same order (config: locate.simulation_variance_factor). The degrees of freedom are
+// those of the pooled estimate (the factor adds none).
+struct EstimatedVariance {
+  double variance = 0;   // squared unit of the observable
+  double dof = INFINITY;
+};
+using SimulationVariance = std::map<std::string, EstimatedVariance>;
 
 // The observables by key (pointers into `obs`).
 std::map<std::string, const Observable*> by_key(const std::vector<Observable>& obs);
@@ -26,7 +33,8 @@ SimulationVariance simulation_variance(const std::vector<Observable>& sim, doubl
 struct Difference {
   Observable real, sim;
   double z = 0;              // (real - sim) / sqrt(se_real^2 + var_sim)
-  double p = 1;              // two-sided
+  double dof = INFINITY;     // Welch-Satterthwaite degrees of freedom of that variance
+  double p = 1;              // two-sided, of Student's t with dof
   double p_adjusted = 1;     // Holm, over all differences of the comparison
   double effect_size = 0;    // (real - sim) / scatter of one real measurement
   bool significant = false;  // p_adjusted < alpha

@@ -8,6 +8,7 @@
 // DEM run as rates and peaks do); and the dRa profile along x_w in analysis intervals.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,7 @@ struct Observable {
   double spread = 0;             // scatter of one window / repetition (standard deviation)
   int n = 0;                     // windows, repetitions or replicates
   bool beyond_reach = false;     // simulated dRa where no medium reaches (Profile::unreached): certain
+  double dof = INFINITY;         // -, degrees of freedom of se^2 (six windows: five; DEM runs: runs - 1)
   std::string key() const;       // setting|name|interval: what a comparison matches on
   std::string interval_text() const;  // "18..20 mm", or "20 mm" for one position
 };
