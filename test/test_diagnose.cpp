@@ -365,7 +365,7 @@ TEST(Observables, TheLastProfileIntervalEndsWithTheFace) {
 }
 
 // Where no medium reaches, the simulation's dRa is certain: its variance is not pooled with that of
-// the intervals the media reach. A recorded profile's scatter is pooled over its intervals: three
+// the intervals the media reach, and an interval that spreads more than their pool keeps its own. A recorded profile's scatter is pooled over its intervals: three
 // workpieces can agree by chance in one of them, which would then look certain. A reading scatters
 // in proportion to the Ra it reads, so the pooled scatter is relative to Ra / Ra0 = 1 - dRa.
 TEST(Locate, ProfileVariancesArePooledWhereTheyAreAlike) {
@@ -376,9 +376,12 @@ TEST(Locate, ProfileVariancesArePooledWhereTheyAreAlike) {
   sim[1].dof = sim[2].dof = 3;
   const SimulationVariance v = simulation_variance(sim, 2.0);
   EXPECT_EQ(v.at(sim[0].key()).variance, 0.0);
-  EXPECT_EQ(v.at(sim[1].key()).dof, 6.0);  // the pool's
-  EXPECT_NEAR(v.at(sim[1].key()).variance, 2.0 * (16.0 + 4.0) / 2.0, 1e-12);
-  EXPECT_NEAR(v.at(sim[2].key()).variance, v.at(sim[1].key()).variance, 1e-12);
+  // The interval whose runs spread more than the pool (4 against sqrt(10)) keeps its own variance and
+  // degrees of freedom (next to the edge of the media's reach); the other is given the pool's.
+  EXPECT_NEAR(v.at(sim[1].key()).variance, 2.0 * 16.0, 1e-12);
+  EXPECT_EQ(v.at(sim[1].key()).dof, 3.0);
+  EXPECT_NEAR(v.at(sim[2].key()).variance, 2.0 * (16.0 + 4.0) / 2.0, 1e-12);
+  EXPECT_EQ(v.at(sim[2].key()).dof, 6.0);
 
   SettingData real;
   real.setting = "s";

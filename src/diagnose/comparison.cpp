@@ -20,7 +20,9 @@ SimulationVariance simulation_variance(const std::vector<Observable>& sim, doubl
   // interval): a variance from a few DEM runs has as many degrees of freedom as runs less one, and a
   // profile interval where by chance no run had a contact would otherwise count as certain. Where
   // no medium reaches the face, none machines it in any run: those intervals are certain, a pool
-  // of their own.
+  // of their own. A profile interval whose own runs spread more than the pool keeps its own: next
+  // to the edge of the media's reach a few contacts decide the dRa, and there seven sets of four
+  // runs spread by 16 points where the pool said 6 (docs/diagnosis_history.md, forty-fourth session).
   struct Pool {
     double sum = 0, dof = 0;
     int n = 0;
@@ -39,7 +41,8 @@ SimulationVariance simulation_variance(const std::vector<Observable>& sim, doubl
   SimulationVariance v;
   for (const Observable& o : sim) {
     const Pool& p = pooled[kind(o)];
-    v[o.key()] = {factor * p.sum / p.n, p.dof};
+    const bool own = o.part == "roughness" && o.se * o.se > p.sum / p.n;
+    v[o.key()] = own ? EstimatedVariance{factor * o.se * o.se, o.dof} : EstimatedVariance{factor * p.sum / p.n, p.dof};
   }
   return v;
 }

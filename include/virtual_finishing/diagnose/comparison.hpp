@@ -15,10 +15,11 @@ namespace vf::diagnose {
 
 // Variance (squared standard error) of the simulated value of each observable, by key. The few
 // DEM runs of one setting give a rough estimate, so it is pooled over the settings (the same
-// observable has one variance) and, for the dRa profile, over its intervals, and counted `factor` times: a
+// observable has one variance) and, for the dRa profile, over its intervals (an interval that
+// spreads more than that pool keeps its own), and counted `factor` times: a
 // recording differs from a finite simulation also by the simulation's model discrepancy, taken
 // to be of the same order (config: locate.simulation_variance_factor). The degrees of freedom are
-// those of the pooled estimate (the factor adds none).
+// those of the estimate used (the factor adds none).
 struct EstimatedVariance {
   double variance = 0;   // squared unit of the observable
   double dof = INFINITY;
