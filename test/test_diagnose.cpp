@@ -425,15 +425,17 @@ TEST(Locate, StudentsTMatchesItsTables) {
   EXPECT_NEAR(two_sided_p(4.58689, 10), 0.001, 1e-7);
   EXPECT_NEAR(two_sided_p(1.959964, INFINITY), 0.05, 1e-6);
   EXPECT_NEAR(two_sided_p(3.0, 1e5), std::erfc(3.0 / std::sqrt(2.0)), 1e-6);
+  EXPECT_NEAR(two_sided_p(1.0, 10), 0.340893, 1e-6);  // the other branch of the continued fraction
   EXPECT_NEAR(two_sided_p(0.0, 5), 1.0, 1e-12);
   EXPECT_EQ(two_sided_p(3.0, 0), 1.0);
   EXPECT_NEAR(welch_dof(1, 5, 1, 6, 0), 4.0 / (1.0 / 5 + 1.0 / 6), 1e-12);
   EXPECT_NEAR(welch_dof(1, 5, 0, 6, 1), 4.0 * 5, 1e-12);  // the known variance adds certainty
   EXPECT_EQ(welch_dof(0, 5, 0, 6, 1), INFINITY);
+  EXPECT_EQ(welch_dof(1, 0, 1, 6, 0), 0.0);
 }
 
-// Six measurements against four DEM runs of each of two settings (their variance pooled: six degrees
-// of freedom): among twenty comparisons, a difference of 3.8 standard errors is what those few degrees
+// Six measurements against four DEM runs of each of two settings (their variances pooled would have six
+// degrees of freedom, given here): among twenty comparisons, a difference of 3.8 standard errors is what those few degrees
 // of freedom make of chance now and then (t with 10.9: p 0.003, 0.06 after Holm); read as normal it
 // stood (1.4e-4, 0.003). From many measurements and runs it stands. The degrees of freedom come from
 // the observables: windows or workpieces less one (pooled over a profile's intervals), runs less one.
@@ -459,11 +461,13 @@ TEST(Locate, AVarianceFromFewMeasurementsIsReadWithItsDegreesOfFreedom) {
   real.profile.dra = {{10, 12, 50, 52}, {11, 10, 58, 60}, {10, 11, 54, 56}};
   Analysis a;
   a.interval = 0.002;
+  ASSERT_EQ(observables(real, a).size(), 2u);
   for (const Observable& o : observables(real, a)) EXPECT_EQ(o.dof, 4.0) << o.key();  // 2 + 2, pooled
   SettingData sim = real;
   sim.profile.replicates = true;
   sim.profile.dra.push_back({10, 10, 50, 50});  // four replicates of two DEM runs
   sim.dem_runs = 2;
+  ASSERT_EQ(observables(sim, a).size(), 2u);
   for (const Observable& o : observables(sim, a)) EXPECT_EQ(o.dof, 1.0) << o.key();
   ForceWindow w;
   w.duration = 1.0;

@@ -23,6 +23,8 @@ SimulationVariance simulation_variance(const std::vector<Observable>& sim, doubl
   // of their own. A profile interval whose own runs spread more than the pool keeps its own: next
   // to the edge of the media's reach a few contacts decide the dRa, and there seven sets of four
   // runs spread by 16 points where the pool said 6 (docs/diagnosis_history.md, forty-fourth session).
+  // The pool's degrees of freedom are the sum of its members': for a profile's intervals, which share
+  // their runs and overlap through the kernel, an upper bound.
   struct Pool {
     double sum = 0, dof = 0;
     int n = 0;
@@ -41,7 +43,7 @@ SimulationVariance simulation_variance(const std::vector<Observable>& sim, doubl
   SimulationVariance v;
   for (const Observable& o : sim) {
     const Pool& p = pooled[kind(o)];
-    const bool own = o.part == "roughness" && o.se * o.se > p.sum / p.n;
+    const bool own = o.part == "roughness" && !o.beyond_reach && o.se * o.se > p.sum / p.n;
     v[o.key()] = own ? EstimatedVariance{factor * o.se * o.se, o.dof} : EstimatedVariance{factor * p.sum / p.n, p.dof};
   }
   return v;

@@ -21,7 +21,7 @@ std::string describe(const Difference& d) {
   if (d.real.part == "roughness") s << " at x_w = " << d.real.interval_text();
   s << " recorded " << d.real.value << " " << d.real.unit << ", simulated " << d.sim.value << " (z = " << d.z
     << ", effect " << d.effect_size << " scatter, p adjusted " << d.p_adjusted;
-  if (std::isfinite(d.dof)) s << ", t with " << std::lround(d.dof) << " degrees of freedom";
+  if (d.dof < 1e5) s << ", t with " << std::lround(d.dof) << " degrees of freedom";  // beyond: normal
   s << ")";
   return s.str();
 }

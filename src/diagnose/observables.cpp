@@ -245,7 +245,8 @@ std::vector<Observable> observables(const SettingData& d, const Analysis& analys
       std::tie(o.value, o.se) = drift(all);
       o.n = static_cast<int>(all.size());
       o.spread = o.se * std::sqrt(o.n);
-      o.dof = o.n - 2.0;  // a slope and an intercept
+      // A slope and an intercept through the windows that had events (drift leaves the others out).
+      o.dof = std::count_if(all.begin(), all.end(), [](const ForceWindow* w) { return !w->events.empty(); }) - 2.0;
     }
     if (std::isfinite(o.se)) out.push_back(o);
   }
@@ -300,7 +301,7 @@ std::vector<Observable> observables(const SettingData& d, const Analysis& analys
       for (const Observable& o : out)
         if (o.name == "dra") sum += std::pow(o.se / left(o), 2), dof += o.dof, ++n;
       for (Observable& o : out)
-        if (o.name == "dra") o.se = std::sqrt(sum / n) * left(o), o.dof = dof;
+        if (o.name == "dra") o.se = std::sqrt(sum / n) * left(o), o.dof = dof;  // dof: an upper bound (the same workpieces)
     }
   }
   return out;

@@ -46,12 +46,14 @@ double regularized_beta(double a, double b, double x) {
 double two_sided_p(double t, double dof) {
   if (!std::isfinite(t)) return std::isnan(t) ? 1.0 : 0.0;
   if (!(dof > 0)) return 1.0;  // a variance from one value says nothing of the difference
-  // Beyond a million degrees of freedom t and the normal differ by less than the p is read to.
-  if (!(dof < 1e6)) return std::erfc(std::abs(t) / std::sqrt(2.0));
+  // Beyond 1e5 degrees of freedom t and the normal differ by less than 1e-6 in p, and the continued
+  // fraction would need more terms than it is given.
+  if (!(dof < 1e5)) return std::erfc(std::abs(t) / std::sqrt(2.0));
   return regularized_beta(0.5 * dof, 0.5, dof / (dof + t * t));
 }
 
 double welch_dof(double a, double dof_a, double b, double dof_b, double known) {
+  if ((a > 0 && !(dof_a > 0)) || (b > 0 && !(dof_b > 0))) return 0.0;  // a variance estimated from nothing
   double spread = 0.0;  // the variance of the summed variance estimate, over 2
   if (a > 0) spread += a * a / dof_a;
   if (b > 0) spread += b * b / dof_b;
