@@ -239,9 +239,8 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
   }
   confirming = false;
   top = choose();
-  std::vector<std::string> lost_reported;
-  if (flow) lost_reported = flow->lost_bodies_findings();
-  r.findings.insert(r.findings.end(), lost_reported.begin(), lost_reported.end());
+  if (flow)
+    for (const std::string& f : flow->unreported_lost_bodies_findings()) r.findings.push_back(f);
   const Fit* baseline = nullptr;
   for (const Fit& f : r.ranking) {
     if (f.label == "baseline") baseline = &f;
@@ -335,8 +334,8 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
     for (const std::string& f : residual_findings(r.after, r.z_other_dem_seeds, other_sets, config.replication_z))
       r.findings.push_back(f);
     // The check may have made those realisations first: what their DEM runs lost is said here.
-    for (const std::string& f : check ? flow->lost_bodies_findings() : std::vector<std::string>{})
-      if (std::find(lost_reported.begin(), lost_reported.end(), f) == lost_reported.end()) r.findings.push_back(f);
+    if (check)
+      for (const std::string& f : flow->unreported_lost_bodies_findings()) r.findings.push_back(f);
   }
   std::ostringstream fit;
   fit.precision(4);

@@ -44,9 +44,10 @@ void FlowModels::make_grid(const Mechanism& m) {
   for (int k = 1; k <= grid_values_; ++k) add_value(m, q.lo + (q.hi - q.lo) * k / grid_values_);
 }
 
-std::vector<std::string> FlowModels::lost_bodies_findings() const {
+std::vector<std::string> FlowModels::unreported_lost_bodies_findings() {
   std::vector<std::string> found;
   auto add = [&](const ForwardModel& model, const std::string& machine) {
+    if (!reported_.insert(&model).second) return;
     for (std::string& f : vf::diagnose::lost_bodies_findings(model, machine)) found.push_back(std::move(f));
   };
   for (const auto& [name, by_value] : models_)

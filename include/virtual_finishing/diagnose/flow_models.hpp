@@ -22,6 +22,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -55,9 +56,10 @@ class FlowModels {
   // The values of `m` with a model, in increasing order (0 first).
   std::vector<double> values(const Mechanism& m) const;
   int dem_sets() const { return dem_sets_; }  // models made (each: population.runs DEM runs per setting)
-  // For the report: lost_bodies_findings of every model made here, each naming its machine: the
-  // candidates' values first (by mechanism and value), then the baseline's other sets of seeds.
-  std::vector<std::string> lost_bodies_findings() const;
+  // For the report: lost_bodies_findings of every model made here and not yet reported by an
+  // earlier call, each naming its machine: the candidates' values first (by mechanism and value),
+  // then the baseline's other sets of seeds.
+  std::vector<std::string> unreported_lost_bodies_findings();
 
  private:
   void make_grid(const Mechanism& m);
@@ -68,6 +70,7 @@ class FlowModels {
   Realiser realise_;
   int grid_values_;
   std::vector<std::unique_ptr<ForwardModel>> other_baselines_;
+  std::set<const ForwardModel*> reported_;  // whose lost bodies a report already holds
   int dem_sets_ = 0;
   std::map<std::string, std::map<double, std::unique_ptr<ForwardModel>>> models_;  // by mechanism and value (not 0)
   std::map<int, std::vector<std::string>> baseline_keys_;  // by the parts observed: what the baseline compares
