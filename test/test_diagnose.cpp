@@ -1112,8 +1112,9 @@ TEST(Diagnosis, TheFindingsSayWhenDemRunsLostBodies) {
 // Recordings of a machine with rolling resistance (mu_r = 0.065, concealed by f_k; or as
 // `hidden_truth` says, with mu_r 0.065 in the slowed runs), diagnosed blind
 // with rolling resistance and Hertz in the library (or `library`). The flow candidate's DEM runs are the test's
-// slowed populations; the baseline's other realisations (k = 1, 2) are slowed by other_mu_r(k) on
-// seeds of their own. The first run of each lost other_lost(k) bodies over the bowl's wall, that of
+// slowed populations (by machine_mu_r(mu_r) for the machine asked for at mu_r); the baseline's
+// other realisations (k = 1, 2) are slowed by other_mu_r(k) on seeds of their own. The first run of
+// each lost other_lost(k) bodies over the bowl's wall, that of
 // the flow candidate's at mu_r lost_at(mu_r). `made` gets the values of mu_r.
 namespace {
 
@@ -1130,7 +1131,8 @@ RollingCase diagnose_rolling(const std::string& name, const std::function<double
                              const std::function<int(int)>& other_lost = [](int) { return 0; },
                              const std::function<int(double)>& lost_at = [](double) { return 0; },
                              const TruthSpec& hidden_truth = {{{"rolling_resistance", 0.065}}},
-                             const std::vector<std::string>& library = {"rolling_resistance", "hertz"}) {
+                             const std::vector<std::string>& library = {"rolling_resistance", "hertz"},
+                             const std::function<double(double)>& machine_mu_r = [](double mu_r) { return mu_r; }) {
   const fs::path dir = fs::temp_directory_path() / ("vf_flow_" + name + std::to_string(::getpid()));
   RollingCase out;
   const DiagnoseConfig c = load_diagnose_config(kRoot + "/config/diagnose.yaml",
@@ -1157,7 +1159,7 @@ RollingCase diagnose_rolling(const std::string& name, const std::function<double
       [&](const Mechanism& m, double value) {
         out.made.push_back(value);
         EXPECT_EQ(m.name, "rolling_resistance");
-        SettingRuns runs = slowed_runs(value);
+        SettingRuns runs = slowed_runs(machine_mu_r(value));
         runs[0].bodies_lost = lost_at(value);
         return std::make_unique<ForwardModel>(std::vector<SettingRuns>{runs}, plans_of(rec), sensor, predictor, c.forward);
       },
@@ -1216,6 +1218,7 @@ TEST(FlowCandidates, AreFittedOnDemRunsAtTheirValue) {
   EXPECT_EQ(chosen.reference_gain, chosen.delta_bic) << "a flow mechanism alone is weighed against the baseline";
   EXPECT_NEAR(chosen.reference_range, *worst_baseline - *best_baseline, 1e-9);
   EXPECT_EQ(k.dem_sets, 5);
+  EXPECT_TRUE(chosen.screened) << "run on the DEM without being weighed on its interpolation first";
   EXPECT_LT(r.after.chi2, 0.2 * r.before.chi2);
   EXPECT_LT(r.after.significant, r.before.significant);
 
@@ -1238,6 +1241,7 @@ TEST(FlowCandidates, AreNotNamedWithinTheBaselinesSpreadOverItsRealisations) {
   ASSERT_NE(ranked(r, "rolling_resistance"), nullptr);
   const Fit& rolling = *ranked(r, "rolling_resistance");
   ASSERT_GE(rolling.surrogate_chi2, 0.0) << "not confirmed on DEM runs";
+  EXPECT_TRUE(rolling.screened);
   EXPECT_GT(rolling.delta_bic, 5 * k.config.rank.evidence_bic) << "beats the best baseline realisation by too little to show the rule";
   EXPECT_LT(rolling.reference_gain, k.config.rank.evidence_bic + rolling.reference_range);
   ASSERT_EQ(rolling.reference_chi2.size(), 3u);
@@ -1269,8 +1273,15 @@ TEST(FlowCandidates, AreNotNamedWithinTheBaselinesSpreadOverItsRealisations) {
 // realisations, and of what the baseline leaves on the tool's own runs that realisation takes the
 // contact rate and more away: those differences are not put down to physics the library lacks,
 // but to what another realisation can do.
+namespace {
+const RollingCase& lucky_case() {
+  static const RollingCase k = diagnose_rolling("lucky", [](int i) { return i == 2 ? 0.065 : 0.0; });
+  return k;
+}
+}  // namespace
+
 TEST(Diagnosis, ResidualsThatAnotherDemRealisationTakesAwayAreNotPutDownToTheLibrary) {
-  const RollingCase k = diagnose_rolling("lucky", [](int i) { return i == 2 ? 0.065 : 0.0; });
+  const RollingCase& k = lucky_case();
   const DiagnosisResult& r = k.result;
   ASSERT_EQ(r.best, "baseline") << ranking_summary(r);
   ASSERT_GT(r.after.significant, 0) << "nothing left after the fit to look at";
@@ -1304,6 +1315,52 @@ TEST(Diagnosis, ResidualsThatAnotherDemRealisationTakesAwayAreNotPutDownToTheLib
   }
   const std::vector<double>& z_rate = r.z_other_dem_seeds.at("RS 11 G 140|event_rate");
   EXPECT_LT(std::abs(z_rate[1]), k.config.replication_z);
+}
+
+// The same case: the candidate's interpolation fits the recordings, but so does the baseline's
+// realisation that happens to be slowed as they are, so the candidate does not beat the best of
+// them by the evidence level even on its interpolation. It gets no DEM runs at its value, is not
+// named, and the report says why.
+TEST(FlowCandidates, AreNotRunWhereTheirInterpolationDoesNotBeatTheBaselinesBestRealisation) {
+  const RollingCase& k = lucky_case();
+  const DiagnosisResult& r = k.result;
+  ASSERT_NE(ranked(r, "rolling_resistance"), nullptr);
+  const Fit& rolling = *ranked(r, "rolling_resistance");
+  ASSERT_TRUE(rolling.screened) << ranking_summary(r);
+  EXPECT_GE(rolling.delta_bic, 5 * k.config.rank.evidence_bic) << "the interpolation beats the baseline's own runs by too little to show the screen";
+  EXPECT_LT(rolling.reference_gain, k.config.rank.evidence_bic);
+  EXPECT_FALSE(survives_confirmation(rolling, k.config.rank.evidence_bic));
+  EXPECT_LT(rolling.surrogate_chi2, 0.0) << "scored on DEM runs at its value";
+  EXPECT_EQ(k.made, (std::vector<double>{0.05, 0.1})) << "DEM runs made at its fitted value";
+  EXPECT_EQ(k.dem_sets, 4) << "the grid's two values and the baseline's two other sets of seeds";
+  EXPECT_EQ(std::count_if(r.findings.begin(), r.findings.end(), [](const std::string& f) {
+              return f.rfind("rolling_resistance: on the interpolation between its DEM runs chi^2", 0) == 0 &&
+                     f.find("short of the evidence level 10: not run at its fitted value, not named") != std::string::npos;
+            }),
+            1);
+}
+
+// The baseline's realisations agree among themselves and the candidate's interpolation beats them
+// by far, so it is run on the DEM at its fitted value; but there (as if that realisation showed
+// nothing of the slowing) it fits no better than the baseline. It is not named, and the report
+// says so on the DEM runs' figures.
+TEST(FlowCandidates, AreNotNamedWhereTheirDemRunsShowLessThanTheirInterpolation) {
+  const RollingCase k = diagnose_rolling(
+      "unlike", [](int) { return 0.0; }, [](int) { return 0; }, [](double) { return 0; }, {{{"rolling_resistance", 0.065}}},
+      {"rolling_resistance", "hertz"}, [](double mu_r) { return mu_r == 0.05 || mu_r == 0.1 ? mu_r : 0.0; });
+  const DiagnosisResult& r = k.result;
+  ASSERT_NE(ranked(r, "rolling_resistance"), nullptr);
+  const Fit& rolling = *ranked(r, "rolling_resistance");
+  ASSERT_TRUE(rolling.screened);
+  ASSERT_GE(rolling.surrogate_chi2, 0.0) << "not run on the DEM at its value: " << ranking_summary(r);
+  EXPECT_EQ(k.made.size(), 3u);
+  EXPECT_GT(rolling.chi2, rolling.surrogate_chi2 + 5 * k.config.rank.evidence_bic) << "the DEM runs at its value fit nearly as well";
+  EXPECT_FALSE(survives_confirmation(rolling, k.config.rank.evidence_bic));
+  EXPECT_EQ(r.best, "baseline") << ranking_summary(r);
+  EXPECT_EQ(std::count_if(r.findings.begin(), r.findings.end(), [](const std::string& f) {
+              return f.rfind("rolling_resistance: on DEM runs at its fitted value", 0) == 0 && f.find("plus their range") != std::string::npos;
+            }),
+            1);
 }
 
 // Without a flow candidate in the library nothing is confirmed, so the check of what remains is
@@ -1415,4 +1472,14 @@ TEST(FlowCandidates, SurviveConfirmationOnlyBeyondTheEvidenceLevelPlusTheReferen
   EXPECT_FALSE(survives_confirmation(f, 10.5));
   f.delta_bic = 14009.0, f.reference_gain = 5.0, f.reference_range = 30.0;  // ringing + rolling resistance
   EXPECT_FALSE(survives_confirmation(f, 10.0));
+  // Screened on its interpolation, before any DEM runs: the evidence level over the best
+  // realisation, the range left to the DEM runs (forty-fifth session: null 102's rolling
+  // resistance, 8.4, is not run; concealed fluid drag 0.02 m, 36.8 with the realisations 43.5
+  // apart, is, and won by 60.9 on its DEM runs).
+  Fit screened;
+  screened.screened = true;
+  screened.reference_gain = 8.4, screened.reference_range = 12.8;
+  EXPECT_FALSE(survives_confirmation(screened, 10.0));
+  screened.reference_gain = 36.8, screened.reference_range = 43.5;
+  EXPECT_TRUE(survives_confirmation(screened, 10.0));
 }

@@ -217,6 +217,9 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
   // choice (survives_confirmation), and so, once the confirmations end, is one still scored on the
   // interpolation only.
   // A candidate pinned to an end of a physical range is out of the choice as well.
+  // Before its DEM runs a flow candidate's surrogate score is weighed against the best of its
+  // reference's realisations (Diagnoser::screen): one that does not clear the evidence level even
+  // on the interpolation it was fitted on is not worth DEM runs at its value.
   bool confirming = true;
   const auto unconfirmed = [&](const Fit& f) { return !survives_confirmation(f, config.rank.evidence_bic); };
   const auto interpolated_only = [&](const Fit& f) { return !confirming && f.surrogate_chi2 < 0 && acts_on_flow(f); };
@@ -232,8 +235,17 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
   const Fit* top = choose();
   constexpr int kMostConfirmations = 3;  // each costs population.runs DEM runs per setting
   int confirmed = 0;
-  for (; flow && confirmed < kMostConfirmations && top->surrogate_chi2 < 0 && acts_on_flow(*top); ++confirmed) {
-    diagnoser.confirm(r.ranking[top - r.ranking.data()]);
+  while (flow && confirmed < kMostConfirmations && top->surrogate_chi2 < 0 && acts_on_flow(*top)) {
+    Fit& candidate = r.ranking[top - r.ranking.data()];
+    if (!candidate.screened) {
+      diagnoser.screen(candidate);
+      if (unconfirmed(candidate)) {
+        top = choose();
+        continue;
+      }
+    }
+    diagnoser.confirm(candidate);
+    ++confirmed;
     std::sort(r.ranking.begin(), r.ranking.end(), [](const Fit& a, const Fit& b) { return a.bic < b.bic; });
     top = choose();
   }
@@ -263,7 +275,12 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
   for (const Fit& f : r.ranking) {
     std::ostringstream t;
     t.precision(4);
-    if (unconfirmed(f))
+    if (unconfirmed(f) && f.surrogate_chi2 < 0)
+      t << f.label << ": on the interpolation between its DEM runs chi^2 " << f.chi2 << ", BIC better by "
+        << f.reference_gain << " than the best of " << f.reference << "'s DEM realisations (chi^2 " << realisations(f)
+        << "), short of the evidence level " << config.rank.evidence_bic
+        << ": not run at its fitted value, not named; another realisation of the baseline fits about as well.";
+    else if (unconfirmed(f))
       t << f.label << ": on DEM runs at its fitted value chi^2 " << f.chi2 << " (" << f.surrogate_chi2
         << " on the interpolation), BIC better by " << f.reference_gain << " than the best of " << f.reference
         << "'s DEM realisations (chi^2 " << realisations(f) << "), short of the evidence level "
@@ -414,7 +431,10 @@ void write_report(const DiagnosisResult& r, const std::string& dir) {
       else json << "null";
       json << ", \"at_end\": " << quote(v.at_end) << "}";
     }
-    json << "]}";
+    json << "]";
+    // A flow candidate scored on DEM runs at its value: its chi^2 on the interpolation before.
+    if (f.surrogate_chi2 >= 0) json << ", \"interpolated_chi2\": " << f.surrogate_chi2;
+    json << "}";
   }
   json << "]\n}\n";
 

@@ -88,7 +88,8 @@ std::string end_of_range(double x, double lo, double hi, double tolerance) {
 }  // namespace
 
 bool survives_confirmation(const Fit& f, double evidence_bic) {
-  return f.surrogate_chi2 < 0 || f.reference_gain >= evidence_bic + f.reference_range;
+  if (f.surrogate_chi2 >= 0) return f.reference_gain >= evidence_bic + f.reference_range;  // on its DEM runs
+  return !f.screened || f.reference_gain >= evidence_bic;
 }
 
 const FittedValue* pinned_value(const Fit& f, const ModelParameters& baseline) {
@@ -335,6 +336,23 @@ double Diagnoser::chi2_on(const ForwardModel& realisation, ModelParameters p) {
   return converge_ordinary(p, true, true, s, kRefitStep);
 }
 
+const Diagnoser::Reference& Diagnoser::reference_of(const Fit& f) {
+  std::vector<const Mechanism*> others;
+  std::string label;
+  for (const Mechanism* q : f.mechanisms)
+    if (q->acts_in != ActsIn::Flow) {
+      others.push_back(q);
+      label += (label.empty() ? "" : " + ") + q->name;
+    }
+  if (others.empty()) label = "baseline";
+  if (const auto it = references_.find(label); it != references_.end()) return it->second;
+  Reference r;
+  r.fit = others.empty() ? fit_baseline() : fit(others);
+  r.chi2 = {r.fit.chi2};
+  for (const auto& other : flow_->other_baselines()) r.chi2.push_back(chi2_on(*other, r.fit.params));
+  return references_.emplace(label, std::move(r)).first->second;
+}
+
 void Diagnoser::confirm(Fit& f) {
   if (!flow_ || f.surrogate_chi2 >= 0) return;
   const Mechanism* m = flow_->active(flow_mechanisms_, f.params);
@@ -350,26 +368,10 @@ void Diagnoser::confirm(Fit& f) {
     if (v.name == "stiffness_scale") v.value = f.params.stiffness_scale;
     else if (v.name == "coefficient_scale") v.value = f.params.coefficient_scale;
   const double ln_n = std::log(std::max(1, n_));
-  if (other_baseline_chi2_.empty())
-    for (const auto& other : flow_->other_baselines()) other_baseline_chi2_.push_back(chi2_on(*other, base.params));
-  std::vector<double> baselines{base.chi2};
-  baselines.insert(baselines.end(), other_baseline_chi2_.begin(), other_baseline_chi2_.end());
+  Fit baseline_only;  // f's mechanisms cleared: its reference is the baseline's
+  const std::vector<double>& baselines = reference_of(baseline_only).chi2;
   f.delta_bic = *std::min_element(baselines.begin(), baselines.end()) + base.parameters * ln_n - f.bic;
-  // The reference: f without its flow mechanism, on the same realisations.
-  std::vector<const Mechanism*> others;
-  for (const Mechanism* q : f.mechanisms)
-    if (q->acts_in != ActsIn::Flow) others.push_back(q);
-  const Fit reference = others.empty() ? base : fit(others);
-  f.reference = reference.label;
-  if (others.empty()) {
-    f.reference_chi2 = baselines;
-  } else {
-    f.reference_chi2 = {reference.chi2};
-    for (const auto& other : flow_->other_baselines()) f.reference_chi2.push_back(chi2_on(*other, reference.params));
-  }
-  const auto [best, worst] = std::minmax_element(f.reference_chi2.begin(), f.reference_chi2.end());
-  f.reference_range = *worst - *best;
-  f.reference_gain = *best + reference.parameters * ln_n - f.bic;
+  weigh_against_reference(f);
   f.evaluations += evaluations_ - before;
   if (log_) {
     std::string realisations;
@@ -378,6 +380,30 @@ void Diagnoser::confirm(Fit& f) {
          std::to_string(f.chi2) + " (interpolated " + std::to_string(f.surrogate_chi2) + "); " + f.reference +
          " on its own and other DEM seeds " + realisations + " (range " + std::to_string(f.reference_range) +
          "); BIC gain over it " + std::to_string(f.reference_gain) + ", delta BIC " + std::to_string(f.delta_bic));
+  }
+}
+
+void Diagnoser::weigh_against_reference(Fit& f) {
+  const Reference& reference = reference_of(f);
+  f.reference = reference.fit.label;
+  f.reference_chi2 = reference.chi2;
+  const auto [best, worst] = std::minmax_element(f.reference_chi2.begin(), f.reference_chi2.end());
+  f.reference_range = *worst - *best;
+  f.reference_gain = *best + reference.fit.parameters * std::log(std::max(1, n_)) - f.bic;
+}
+
+void Diagnoser::screen(Fit& f) {
+  if (!flow_ || f.surrogate_chi2 >= 0 || f.screened || !flow_->active(flow_mechanisms_, f.params)) return;
+  const int before = evaluations_;
+  weigh_against_reference(f);
+  f.screened = true;
+  f.evaluations += evaluations_ - before;
+  if (log_) {
+    std::string realisations;
+    for (double c : f.reference_chi2) realisations += (realisations.empty() ? "" : ", ") + std::to_string(c);
+    log_(f.label + ": on the interpolation chi^2 " + std::to_string(f.chi2) + "; " + f.reference +
+         " on its own and other DEM seeds " + realisations + " (range " + std::to_string(f.reference_range) +
+         "); BIC gain over it " + std::to_string(f.reference_gain));
   }
 }
 

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,10 @@ struct Fit {
   // flow mechanism alone, the other mechanism for a pair), whose chi^2 on each realisation
   // (its own first), range over them, and the gain in BIC over the best of them are kept.
   double surrogate_chi2 = -1;
+  // A flow candidate weighed against its reference on its surrogate score before any DEM runs at
+  // its value (Diagnoser::screen): the reference's fields then hold that weighing, until confirm()
+  // weighs it again on the DEM runs.
+  bool screened = false;
   std::string reference;
   std::vector<double> reference_chi2;
   double reference_range = 0;
@@ -73,7 +78,10 @@ struct Fit {
 // range. The candidate has one realisation at its value, and that one may be lucky by as much as
 // the reference's realisations differ among themselves; against the best of them alone that luck
 // would pass for a mechanism. A pair is weighed against its other mechanism alone: beating the
-// baseline shows only what that mechanism explains. True for a fit that was not confirmed.
+// baseline shows only what that mechanism explains. A fit screened on its surrogate score
+// (Diagnoser::screen) and not confirmed must beat the best of them by the evidence level; the
+// realisation's luck, their range, is left to its DEM runs. True for a fit neither screened nor
+// confirmed.
 bool survives_confirmation(const Fit& f, double evidence_bic);
 
 // The first mechanism parameter of `f` whose best value is an end of its physical range other than
@@ -109,6 +117,13 @@ class Diagnoser {
   // takes its delta BIC against the best of the baseline's DEM realisations (FlowModels), and its
   // reference's chi^2 on each realisation for survives_confirmation.
   void confirm(Fit& f);
+  // For a fit with a flow mechanism, before confirm: weighs its surrogate score against its
+  // reference's DEM realisations as confirm weighs its DEM runs (the baseline's other sets of seeds
+  // are made if they are not yet), so that survives_confirmation can tell whether DEM runs at its
+  // value are worth making. The interpolation is no bound on what those runs give (concealed fluid
+  // drag 0.02 m, forty-fifth session: chi^2 58.1 interpolated, 34.1 on DEM runs at the fitted
+  // value), so the screen asks only the evidence level over the best realisation.
+  void screen(Fit& f);
 
   // The simulated observables of a fit (with the uncertainty replicates).
   std::vector<Observable> simulated(const ModelParameters& p) const;
@@ -169,7 +184,17 @@ class Diagnoser {
     On& operator=(const On&) = delete;
     Diagnoser& d_;
   };
-  std::vector<double> other_baseline_chi2_;      // the baseline's chi2_on each other realisation, at the first confirm
+  // A flow fit's reference: the same fit without its flow mechanism (the baseline for a flow
+  // mechanism alone), and its chi^2 on each of the baseline machine's DEM realisations, its own
+  // first (the ordinary parameters refitted on each). Made once per reference (reference_of).
+  struct Reference {
+    Fit fit;
+    std::vector<double> chi2;
+  };
+  const Reference& reference_of(const Fit& f);
+  // Sets f's reference fields from reference_of(f) and f's BIC.
+  void weigh_against_reference(Fit& f);
+  std::map<std::string, Reference> references_;  // by the reference's label
   std::vector<const Mechanism*> flow_mechanisms_;  // those of the candidates fitted so far
   int evaluations_ = 0;
   bool have_baseline_ = false;
