@@ -279,7 +279,7 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
       t << f.label << ": on the interpolation between its DEM runs chi^2 " << f.chi2 << ", BIC better by "
         << f.reference_gain << " than the best of " << f.reference << "'s DEM realisations (chi^2 " << realisations(f)
         << "), short of the evidence level " << config.rank.evidence_bic
-        << ": not run at its fitted value, not named; another realisation of the baseline fits about as well.";
+        << ": not run at its fitted value, not named; " << f.reference << " on another of its DEM realisations fits about as well.";
     else if (unconfirmed(f))
       t << f.label << ": on DEM runs at its fitted value chi^2 " << f.chi2 << " (" << f.surrogate_chi2
         << " on the interpolation), BIC better by " << f.reference_gain << " than the best of " << f.reference
