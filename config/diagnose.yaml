@@ -75,8 +75,8 @@ diagnose:
                                    #   scored against the baseline on its own seeds and on flow_values other sets
                                    #   (seed + k runs: another machine is another DEM realisation); it is named
                                    #   only when it beats the best of those by evidence_bic plus their range
-                                   #   (the spread of one realisation's luck); it gets those DEM runs only if its
-                                   #   interpolation beats that best by evidence_bic. Each value or
+                                   #   (the spread of one realisation's luck); it gets the DEM runs at its fitted
+                                   #   value only if its interpolation beats that best by evidence_bic. Each value or
                                    #   set costs population.runs DEM runs per setting (cached).
                                    #   0: these candidates are not fitted (listed as such)
     dem_spread: true               # true / false: the chosen candidate's values also get their spread

@@ -1269,8 +1269,8 @@ TEST(FlowCandidates, AreNotNamedWithinTheBaselinesSpreadOverItsRealisations) {
 }
 
 // One of the baseline machine's other DEM realisations (k = 2) happens to be slowed as the
-// recordings' machine is: the rolling candidate wins nothing beyond the baseline's spread over its
-// realisations, and of what the baseline leaves on the tool's own runs that realisation takes the
+// recordings' machine is: the rolling candidate does not beat that realisation by the evidence
+// level even on its interpolation, and of what the baseline leaves on the tool's own runs that realisation takes the
 // contact rate and more away: those differences are not put down to physics the library lacks,
 // but to what another realisation can do.
 namespace {
@@ -1338,6 +1338,15 @@ TEST(FlowCandidates, AreNotRunWhereTheirInterpolationDoesNotBeatTheBaselinesBest
                      f.find("short of the evidence level 10: not run at its fitted value, not named") != std::string::npos;
             }),
             1);
+  // report.json marks it, with the reference it was weighed against, and no interpolated score of a confirmation.
+  const fs::path dir = fs::temp_directory_path() / ("vf_screened_report" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  write_report(r, dir.string());
+  std::ifstream in(dir / "report.json");
+  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  fs::remove_all(dir);
+  EXPECT_NE(json.find("\"screened\": true, \"reference\": \"baseline\", \"reference_gain\": "), std::string::npos);
+  EXPECT_EQ(json.find("interpolated_chi2"), std::string::npos);
 }
 
 // The baseline's realisations agree among themselves and the candidate's interpolation beats them
@@ -1456,7 +1465,7 @@ TEST(FlowCandidates, APairIsWeighedAgainstItsOtherMechanismOnTheSameRealisations
 // The rule itself, on figures of the bench (docs/diagnosis_history.md, forty-first and forty-second
 // sessions): null 105's rolling resistance, 18.8 ahead of the best baseline realisation with the
 // realisations 14.4 apart, is out; concealed fluid drag 0.02 m, 62.3 ahead with them 41.4 apart,
-// stays; so does a fit never confirmed, however it compares. A pair is weighed by its gain over its
+// stays; so does a fit neither screened nor confirmed, however it compares. A pair is weighed by its gain over its
 // other mechanism alone, not by its delta BIC against the baseline, however large.
 TEST(FlowCandidates, SurviveConfirmationOnlyBeyondTheEvidenceLevelPlusTheReferencesRange) {
   Fit f;
@@ -1480,6 +1489,8 @@ TEST(FlowCandidates, SurviveConfirmationOnlyBeyondTheEvidenceLevelPlusTheReferen
   screened.screened = true;
   screened.reference_gain = 8.4, screened.reference_range = 12.8;
   EXPECT_FALSE(survives_confirmation(screened, 10.0));
+  screened.reference_gain = 10.0;
+  EXPECT_TRUE(survives_confirmation(screened, 10.0)) << "at the level exactly";
   screened.reference_gain = 36.8, screened.reference_range = 43.5;
   EXPECT_TRUE(survives_confirmation(screened, 10.0));
 }

@@ -164,7 +164,7 @@ std::string joined(const std::vector<std::string>& items) {
   return s;
 }
 
-// The chi^2 of a confirmed flow candidate's reference on each DEM realisation, its own first.
+// The chi^2 of a screened or confirmed flow candidate's reference on each DEM realisation, its own first.
 std::string realisations(const Fit& candidate) {
   std::ostringstream t;
   t.precision(4);
@@ -278,8 +278,10 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
     if (unconfirmed(f) && f.surrogate_chi2 < 0)
       t << f.label << ": on the interpolation between its DEM runs chi^2 " << f.chi2 << ", BIC better by "
         << f.reference_gain << " than the best of " << f.reference << "'s DEM realisations (chi^2 " << realisations(f)
-        << "), short of the evidence level " << config.rank.evidence_bic
-        << ": not run at its fitted value, not named; " << f.reference << " on another of its DEM realisations fits about as well.";
+        << "), short of the evidence level " << config.rank.evidence_bic << ": not run at its fitted value, not named; "
+        << (std::min_element(f.reference_chi2.begin(), f.reference_chi2.end()) == f.reference_chi2.begin()
+                ? "it does not clear that level even against " + f.reference + "'s own DEM runs."
+                : f.reference + " on another of its DEM realisations fits about as well.");
     else if (unconfirmed(f))
       t << f.label << ": on DEM runs at its fitted value chi^2 " << f.chi2 << " (" << f.surrogate_chi2
         << " on the interpolation), BIC better by " << f.reference_gain << " than the best of " << f.reference
@@ -432,7 +434,11 @@ void write_report(const DiagnosisResult& r, const std::string& dir) {
       json << ", \"at_end\": " << quote(v.at_end) << "}";
     }
     json << "]";
-    // A flow candidate scored on DEM runs at its value: its chi^2 on the interpolation before.
+    // A flow candidate weighed against its reference's realisations: on its interpolation if it got no
+    // DEM runs at its value, on those runs if it did (with its chi^2 on the interpolation before).
+    if (f.screened || f.surrogate_chi2 >= 0)
+      json << ", \"screened\": " << (f.screened ? "true" : "false") << ", \"reference\": " << quote(f.reference)
+           << ", \"reference_gain\": " << f.reference_gain << ", \"reference_range\": " << f.reference_range;
     if (f.surrogate_chi2 >= 0) json << ", \"interpolated_chi2\": " << f.surrogate_chi2;
     json << "}";
   }

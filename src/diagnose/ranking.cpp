@@ -336,10 +336,10 @@ double Diagnoser::chi2_on(const ForwardModel& realisation, ModelParameters p) {
   return converge_ordinary(p, true, true, s, kRefitStep);
 }
 
-const Diagnoser::Reference& Diagnoser::reference_of(const Fit& f) {
+const Diagnoser::Reference& Diagnoser::reference_of(const std::vector<const Mechanism*>& mechanisms) {
   std::vector<const Mechanism*> others;
   std::string label;
-  for (const Mechanism* q : f.mechanisms)
+  for (const Mechanism* q : mechanisms)
     if (q->acts_in != ActsIn::Flow) {
       others.push_back(q);
       label += (label.empty() ? "" : " + ") + q->name;
@@ -368,8 +368,7 @@ void Diagnoser::confirm(Fit& f) {
     if (v.name == "stiffness_scale") v.value = f.params.stiffness_scale;
     else if (v.name == "coefficient_scale") v.value = f.params.coefficient_scale;
   const double ln_n = std::log(std::max(1, n_));
-  Fit baseline_only;  // f's mechanisms cleared: its reference is the baseline's
-  const std::vector<double>& baselines = reference_of(baseline_only).chi2;
+  const std::vector<double>& baselines = reference_of({}).chi2;
   f.delta_bic = *std::min_element(baselines.begin(), baselines.end()) + base.parameters * ln_n - f.bic;
   weigh_against_reference(f);
   f.evaluations += evaluations_ - before;
@@ -384,7 +383,7 @@ void Diagnoser::confirm(Fit& f) {
 }
 
 void Diagnoser::weigh_against_reference(Fit& f) {
-  const Reference& reference = reference_of(f);
+  const Reference& reference = reference_of(f.mechanisms);
   f.reference = reference.fit.label;
   f.reference_chi2 = reference.chi2;
   const auto [best, worst] = std::minmax_element(f.reference_chi2.begin(), f.reference_chi2.end());

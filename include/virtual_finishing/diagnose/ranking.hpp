@@ -185,14 +185,15 @@ class Diagnoser {
     Diagnoser& d_;
   };
   // A flow fit's reference: the same fit without its flow mechanism (the baseline for a flow
-  // mechanism alone), and its chi^2 on each of the baseline machine's DEM realisations, its own
-  // first (the ordinary parameters refitted on each). Made once per reference (reference_of).
+  // mechanism alone, or for no mechanisms), and its chi^2 on each of the baseline machine's DEM
+  // realisations, its own first (the ordinary parameters refitted on each). Made once per
+  // reference (reference_of, given the fit's mechanisms).
   struct Reference {
     Fit fit;
     std::vector<double> chi2;
   };
-  const Reference& reference_of(const Fit& f);
-  // Sets f's reference fields from reference_of(f) and f's BIC.
+  const Reference& reference_of(const std::vector<const Mechanism*>& mechanisms);
+  // Sets f's reference fields from reference_of(f.mechanisms) and f's BIC.
   void weigh_against_reference(Fit& f);
   std::map<std::string, Reference> references_;  // by the reference's label
   std::vector<const Mechanism*> flow_mechanisms_;  // those of the candidates fitted so far
