@@ -9,6 +9,7 @@
 
 #include "virtual_finishing/dem/config_error.hpp"
 #include "virtual_finishing/diagnose/dem_spread.hpp"
+#include "virtual_finishing/diagnose/student_t.hpp"
 
 namespace vf::diagnose {
 
@@ -21,7 +22,7 @@ std::string describe(const Difference& d) {
   if (d.real.part == "roughness") s << " at x_w = " << d.real.interval_text();
   s << " recorded " << d.real.value << " " << d.real.unit << ", simulated " << d.sim.value << " (z = " << d.z
     << ", effect " << d.effect_size << " scatter, p adjusted " << d.p_adjusted;
-  if (d.dof < 1e5) s << ", t with " << std::lround(d.dof) << " degrees of freedom";  // beyond: normal
+  if (d.dof < kNormalFromDof) s << ", t with " << std::lround(d.dof) << " degrees of freedom";
   s << ")";
   return s.str();
 }

@@ -85,6 +85,13 @@ std::string end_of_range(double x, double lo, double hi, double tolerance) {
   return "";
 }
 
+// For the log: the figures, comma-separated.
+std::string joined(const std::vector<double>& values) {
+  std::string s;
+  for (double v : values) s += (s.empty() ? "" : ", ") + std::to_string(v);
+  return s;
+}
+
 }  // namespace
 
 bool survives_confirmation(const Fit& f, double evidence_bic) {
@@ -373,11 +380,9 @@ void Diagnoser::confirm(Fit& f) {
   weigh_against_reference(f);
   f.evaluations += evaluations_ - before;
   if (log_) {
-    std::string realisations;
-    for (double c : f.reference_chi2) realisations += (realisations.empty() ? "" : ", ") + std::to_string(c);
     log_(f.label + ": DEM runs at " + m->parameters.front().name + " = " + std::to_string(x) + ": chi^2 " +
          std::to_string(f.chi2) + " (interpolated " + std::to_string(f.surrogate_chi2) + "); " + f.reference +
-         " on its own and other DEM seeds " + realisations + " (range " + std::to_string(f.reference_range) +
+         " on its own and other DEM seeds " + joined(f.reference_chi2) + " (range " + std::to_string(f.reference_range) +
          "); BIC gain over it " + std::to_string(f.reference_gain) + ", delta BIC " + std::to_string(f.delta_bic));
   }
 }
@@ -397,13 +402,10 @@ void Diagnoser::screen(Fit& f) {
   weigh_against_reference(f);
   f.screened = true;
   f.evaluations += evaluations_ - before;
-  if (log_) {
-    std::string realisations;
-    for (double c : f.reference_chi2) realisations += (realisations.empty() ? "" : ", ") + std::to_string(c);
+  if (log_)
     log_(f.label + ": on the interpolation chi^2 " + std::to_string(f.chi2) + "; " + f.reference +
-         " on its own and other DEM seeds " + realisations + " (range " + std::to_string(f.reference_range) +
+         " on its own and other DEM seeds " + joined(f.reference_chi2) + " (range " + std::to_string(f.reference_range) +
          "); BIC gain over it " + std::to_string(f.reference_gain));
-  }
 }
 
 std::vector<Fit> Diagnoser::rank(const std::vector<Mechanism>& library) {

@@ -46,9 +46,7 @@ double regularized_beta(double a, double b, double x) {
 double two_sided_p(double t, double dof) {
   if (!std::isfinite(t)) return std::isnan(t) ? 1.0 : 0.0;
   if (!(dof > 0)) return 1.0;  // a variance from one value says nothing of the difference
-  // Beyond 1e5 degrees of freedom t and the normal differ by less than 1e-6 in p, and the continued
-  // fraction would need more terms than it is given.
-  if (!(dof < 1e5)) return std::erfc(std::abs(t) / std::sqrt(2.0));
+  if (!(dof < kNormalFromDof)) return std::erfc(std::abs(t) / std::sqrt(2.0));
   return regularized_beta(0.5 * dof, 0.5, dof / (dof + t * t));
 }
 

@@ -6,6 +6,10 @@
 
 namespace vf::diagnose {
 
+// From this many degrees of freedom on, t is read as normal: t and the normal differ there by less
+// than 1e-6 in p, and the continued fraction would need more terms than it is given.
+constexpr double kNormalFromDof = 1e5;
+
 // Two-sided p of t with `dof` degrees of freedom (infinite: the normal distribution; none: 1).
 double two_sided_p(double t, double dof);
 
