@@ -1110,7 +1110,7 @@ TEST(Diagnosis, TheFindingsSayWhenDemRunsLostBodies) {
 }
 
 // Recordings of a machine with rolling resistance (mu_r = 0.065, concealed by f_k; or as
-// `hidden_truth` says, with mu_r 0.065 in the slowed runs), diagnosed blind
+// `hidden_truth` says, its machine slowed by the rolling resistance there, if any), diagnosed blind
 // with rolling resistance and Hertz in the library (or `library`). The flow candidate's DEM runs are the test's
 // slowed populations (by machine_mu_r(mu_r) for the machine asked for at mu_r); the baseline's
 // other realisations (k = 1, 2) are slowed by other_mu_r(k) on seeds of their own. The first run of
@@ -1144,7 +1144,10 @@ RollingCase diagnose_rolling(const std::string& name, const std::function<double
   const auto predictor = vf::predict::load_predictor_config(c.predictor_config);
   const std::vector<RecordedSetting> settings = {{"RS 11 G 140", "RS 11 G", 140, {}}};
   const std::vector<SettingPlan> plans = generator_plans(settings, c, sensor, 0.02);
-  const ForwardModel truth({slowed_runs(0.065)}, plans, sensor, predictor, c.forward);
+  double truth_mu_r = 0.0;  // the recordings' machine: slowed as the hidden truth's rolling resistance says
+  for (const auto& [name, value] : hidden_truth.mechanisms)
+    if (name == "rolling_resistance") truth_mu_r = value;
+  const ForwardModel truth({slowed_runs(truth_mu_r)}, plans, sensor, predictor, c.forward);
   const ForwardModel truth_baseline({slowed_runs(0.0)}, plans, sensor, predictor, c.forward);
   const GeneratedTruth hidden =
       generate_recordings(truth, c, settings, hidden_truth, sensor, dir.string(), 3, &truth_baseline);
@@ -1493,4 +1496,68 @@ TEST(FlowCandidates, SurviveConfirmationOnlyBeyondTheEvidenceLevelPlusTheReferen
   EXPECT_TRUE(survives_confirmation(screened, 10.0)) << "at the level exactly";
   screened.reference_gain = 36.8, screened.reference_range = 43.5;
   EXPECT_TRUE(survives_confirmation(screened, 10.0));
+}
+
+// The library lacks the rolling resistance of the recordings' machine, and one of the baseline
+// machine's other realisations happens to be slowed as that machine is. On the tool's own DEM runs
+// lubrication, media wear and others each absorb part of the slowing and beat the baseline by far;
+// replayed with their fitted values on the slowed realisation, where the baseline itself fits, none
+// beats it by the evidence level, and none is named.
+TEST(Diagnosis, AMechanismIsNamedOnlyWhereItBeatsTheBaselineOnEveryDemRealisation) {
+  const RollingCase k = diagnose_rolling("not everywhere", [](int i) { return i == 2 ? 0.065 : 0.0; }, [](int) { return 0; },
+                                         [](double) { return 0; }, {{{"rolling_resistance", 0.065}}},
+                                         {"lubrication", "media_wear", "zero_offset", "ringing", "hertz"});
+  const DiagnosisResult& r = k.result;
+  const double evidence = k.config.rank.evidence_bic;
+  ASSERT_NE(ranked(r, "lubrication"), nullptr);
+  const Fit& lubrication = *ranked(r, "lubrication");
+  EXPECT_GE(lubrication.delta_bic, 5 * evidence) << "on the tool's own runs it wins by too little to show the rule";
+  ASSERT_EQ(lubrication.realisation_chi2.size(), 3u) << "not replayed on the two other realisations";
+  EXPECT_DOUBLE_EQ(lubrication.realisation_chi2[0], lubrication.chi2);
+  ASSERT_EQ(lubrication.reference_chi2.size(), 3u);
+  const Fit& baseline = *ranked(r, "baseline");
+  EXPECT_DOUBLE_EQ(lubrication.reference_chi2[0], baseline.chi2);
+  EXPECT_LT(lubrication.reference_chi2[2], lubrication.realisation_chi2[2]) << "the slowed realisation fits without it";
+  EXPECT_LT(lubrication.realisation_gain, evidence);
+  EXPECT_NEAR(lubrication.realisation_gain,
+              lubrication.reference_chi2[2] - lubrication.realisation_chi2[2] - (lubrication.bic - lubrication.chi2) +
+                  (baseline.bic - baseline.chi2),
+              1e-9);
+  EXPECT_FALSE(holds_on_realisations(lubrication, evidence));
+  EXPECT_EQ(r.best, "baseline") << ranking_summary(r);
+  for (const Fit& f : r.ranking)
+    if (f.label != "baseline" && f.delta_bic >= evidence) EXPECT_FALSE(f.realisation_chi2.empty()) << f.label << " never weighed";
+  EXPECT_EQ(std::count_if(r.findings.begin(), r.findings.end(), [](const std::string& f) {
+              return f.rfind("lubrication: BIC better than the baseline by", 0) == 0 &&
+                     f.find("on one of the baseline machine's other sets of DEM seeds") != std::string::npos &&
+                     f.find("short of the evidence level 10: not named") != std::string::npos;
+            }),
+            1);
+  EXPECT_TRUE(k.made.empty()) << "no flow candidate in the library";
+}
+
+// A concealed offset of the load cell shows on every realisation of the machine: named, and the
+// report gives its replay on the other realisations.
+TEST(Diagnosis, AMechanismThatBeatsTheBaselineOnEveryDemRealisationIsNamed) {
+  const RollingCase k = diagnose_rolling("everywhere", [](int) { return 0.0; }, [](int) { return 0; }, [](double) { return 0; },
+                                         {{{"zero_offset", 0.1}}}, {"rolling_resistance", "zero_offset"});
+  const DiagnosisResult& r = k.result;
+  ASSERT_EQ(r.best, "zero_offset") << ranking_summary(r);
+  const Fit& offset = *ranked(r, "zero_offset");
+  ASSERT_EQ(offset.realisation_chi2.size(), 3u);
+  EXPECT_GE(offset.realisation_gain, k.config.rank.evidence_bic);
+  EXPECT_LE(offset.realisation_gain, offset.delta_bic) << "the least gain counts, the tool's own runs among them";
+  EXPECT_NEAR(fitted(r, "zero_offset_n").value, 0.1, 0.04);
+  EXPECT_EQ(std::count_if(r.findings.begin(), r.findings.end(), [](const std::string& f) {
+              return f.rfind("  replayed on the baseline machine's own and 2 other sets of DEM seeds", 0) == 0;
+            }),
+            1);
+  const fs::path dir = fs::temp_directory_path() / ("vf_replayed_report" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  write_report(r, dir.string());
+  std::ifstream in(dir / "report.json");
+  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  fs::remove_all(dir);
+  EXPECT_NE(json.find("\"realisation_chi2\": ["), std::string::npos);
+  EXPECT_NE(json.find("\"realisation_gain\": "), std::string::npos);
 }

@@ -165,13 +165,19 @@ std::string joined(const std::vector<std::string>& items) {
   return s;
 }
 
-// The chi^2 of a screened or confirmed flow candidate's reference on each DEM realisation, its own first.
-std::string realisations(const Fit& candidate) {
+// chi^2 figures, comma-separated.
+std::string listed(const std::vector<double>& chi2) {
   std::ostringstream t;
   t.precision(4);
-  for (std::size_t i = 0; i < candidate.reference_chi2.size(); ++i) t << (i ? ", " : "") << candidate.reference_chi2[i];
+  for (std::size_t i = 0; i < chi2.size(); ++i) t << (i ? ", " : "") << chi2[i];
   return t.str();
 }
+
+// The chi^2 of a weighed candidate's reference on each DEM realisation, its own first.
+std::string realisations(const Fit& candidate) { return listed(candidate.reference_chi2); }
+
+// The chi^2 of a candidate replayed on the baseline machine's DEM realisations, its own first.
+std::string realisations_of(const Fit& candidate) { return listed(candidate.realisation_chi2); }
 
 std::string values_of(const Fit& f) {
   std::vector<std::string> values;
@@ -221,33 +227,45 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
   // Before its DEM runs a flow candidate's surrogate score is weighed against the best of its
   // reference's realisations (Diagnoser::screen): one that does not clear the evidence level even
   // on the interpolation it was fitted on is not worth DEM runs at its value.
+  // A candidate without a flow mechanism that would be chosen is first replayed on the baseline
+  // machine's other DEM realisations (Diagnoser::weigh_on_realisations): out of the choice unless
+  // it beats the baseline on each by the evidence level.
   bool confirming = true;
-  const auto unconfirmed = [&](const Fit& f) { return !survives_confirmation(f, config.rank.evidence_bic); };
+  const double evidence_bic = config.rank.evidence_bic;
+  const auto unconfirmed = [&](const Fit& f) { return !survives_confirmation(f, evidence_bic); };
   const auto interpolated_only = [&](const Fit& f) { return !confirming && f.surrogate_chi2 < 0 && acts_on_flow(f); };
   const auto out = [&](const Fit& f) {
-    return unconfirmed(f) || interpolated_only(f) || pinned_value(f, model.baseline()) != nullptr;
+    return unconfirmed(f) || interpolated_only(f) || !holds_on_realisations(f, evidence_bic) ||
+           pinned_value(f, model.baseline()) != nullptr;
   };
   auto choose = [&] {
     const Fit* top = &*std::find_if(r.ranking.begin(), r.ranking.end(), [&](const Fit& f) { return !out(f); });
     for (const Fit& f : r.ranking)
-      if (!out(f) && f.mechanisms.size() < top->mechanisms.size() && f.bic < top->bic + config.rank.evidence_bic) top = &f;
+      if (!out(f) && f.mechanisms.size() < top->mechanisms.size() && f.bic < top->bic + evidence_bic) top = &f;
     return top;
   };
   const Fit* top = choose();
   constexpr int kMostConfirmations = 3;  // each costs population.runs DEM runs per setting
   int confirmed = 0;
-  while (flow && confirmed < kMostConfirmations && top->surrogate_chi2 < 0 && acts_on_flow(*top)) {
+  while (flow) {
     Fit& candidate = r.ranking[top - r.ranking.data()];
-    if (!candidate.screened) {
-      diagnoser.screen(candidate);
-      if (unconfirmed(candidate)) {
-        top = choose();
-        continue;
+    if (acts_on_flow(candidate) && candidate.surrogate_chi2 < 0) {
+      if (confirmed == kMostConfirmations) {
+        confirming = false;  // the flow candidates still on their interpolation leave the choice
+      } else {
+        if (!candidate.screened) diagnoser.screen(candidate);
+        if (!unconfirmed(candidate)) {
+          diagnoser.confirm(candidate);
+          ++confirmed;
+          std::sort(r.ranking.begin(), r.ranking.end(), [](const Fit& a, const Fit& b) { return a.bic < b.bic; });
+        }
       }
+    } else if (!acts_on_flow(candidate) && candidate.label != "baseline" && candidate.delta_bic >= evidence_bic &&
+               candidate.realisation_chi2.empty()) {
+      diagnoser.weigh_on_realisations(candidate);
+    } else {
+      break;
     }
-    diagnoser.confirm(candidate);
-    ++confirmed;
-    std::sort(r.ranking.begin(), r.ranking.end(), [](const Fit& a, const Fit& b) { return a.bic < b.bic; });
     top = choose();
   }
   confirming = false;
@@ -295,6 +313,12 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
         << (confirmed == kMostConfirmations ? "the " + std::to_string(kMostConfirmations) + " confirmations were spent on the candidates above it"
                                             : "the choice settled on " + top->label + " without it")
         << "): not named.";
+    else if (!holds_on_realisations(f, evidence_bic))
+      t << f.label << ": BIC better than the baseline by " << f.delta_bic << " on the tool's DEM runs, but by only "
+        << f.realisation_gain << " on one of the baseline machine's other sets of DEM seeds (chi^2 on its own and the "
+        << "others " << realisations_of(f) << "; the baseline's " << realisations(f) << "), short of the evidence level "
+        << evidence_bic << ": not named; what it fitted is the chance of the tool's own DEM runs, not physics that "
+        << "every realisation of the simulation lacks.";
     if (!t.str().empty()) r.findings.push_back(t.str());
   }
   const bool evidence = top->label != "baseline" && top->delta_bic >= config.rank.evidence_bic;
@@ -321,6 +345,15 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
         << "; it won by " << chosen.reference_gain << ")";
       r.findings.push_back(c.str());
     }
+    if (!chosen.realisation_chi2.empty()) {
+      std::ostringstream c;
+      c.precision(4);
+      c << "  replayed on the baseline machine's own and " << chosen.realisation_chi2.size() - 1
+        << " other sets of DEM seeds, its values kept: chi^2 " << realisations_of(chosen) << " against the baseline's "
+        << realisations(chosen) << " (each refitted there); it beat the baseline on each by " << chosen.realisation_gain
+        << " in BIC or more";
+      r.findings.push_back(c.str());
+    }
   } else {
     // What the choice weighed against the evidence level: the candidate it ended on, or, where
     // that is the baseline, the best candidate still in the choice.
@@ -334,7 +367,7 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
       s << "no candidate inside its range is left to weigh against the baseline with its ordinary parameters refitted ("
         << values_of(*baseline) << ").";
     else
-      s << "the best candidate inside its range (" << runner->label << ") gains only " << runner->delta_bic
+      s << "the best candidate still in the choice (" << runner->label << ") gains only " << runner->delta_bic
         << " in BIC over the baseline with its ordinary parameters refitted (" << values_of(*baseline)
         << "), below the evidence level " << config.rank.evidence_bic << ".";
     r.findings.push_back(s.str());
@@ -441,6 +474,17 @@ void write_report(const DiagnosisResult& r, const std::string& dir) {
       json << ", \"screened\": " << (f.screened ? "true" : "false") << ", \"reference\": " << quote(f.reference)
            << ", \"reference_gain\": " << f.reference_gain << ", \"reference_range\": " << f.reference_range;
     if (f.surrogate_chi2 >= 0) json << ", \"interpolated_chi2\": " << f.surrogate_chi2;
+    // A candidate without a flow mechanism replayed on the baseline machine's realisations.
+    if (!f.realisation_chi2.empty()) {
+      auto array = [](const std::vector<double>& xs) {
+        std::ostringstream a;
+        a << std::setprecision(8) << "[";
+        for (std::size_t k = 0; k < xs.size(); ++k) a << (k ? ", " : "") << xs[k];
+        return a.str() + "]";
+      };
+      json << ", \"realisation_chi2\": " << array(f.realisation_chi2) << ", \"baseline_realisation_chi2\": "
+           << array(f.reference_chi2) << ", \"realisation_gain\": " << f.realisation_gain;
+    }
     json << "}";
   }
   json << "]\n}\n";

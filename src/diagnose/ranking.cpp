@@ -99,6 +99,10 @@ bool survives_confirmation(const Fit& f, double evidence_bic) {
   return !f.screened || f.reference_gain >= evidence_bic;
 }
 
+bool holds_on_realisations(const Fit& f, double evidence_bic) {
+  return f.realisation_chi2.empty() || f.realisation_gain >= evidence_bic;
+}
+
 const FittedValue* pinned_value(const Fit& f, const ModelParameters& baseline) {
   for (const Mechanism* m : f.mechanisms)
     for (const MechanismParameter& q : m->parameters)
@@ -406,6 +410,24 @@ void Diagnoser::screen(Fit& f) {
     log_(f.label + ": on the interpolation chi^2 " + std::to_string(f.chi2) + "; " + f.reference +
          " on its own and other DEM seeds " + joined(f.reference_chi2) + " (range " + std::to_string(f.reference_range) +
          "); BIC gain over it " + std::to_string(f.reference_gain));
+}
+
+void Diagnoser::weigh_on_realisations(Fit& f) {
+  if (!flow_ || !f.realisation_chi2.empty()) return;
+  const int before = evaluations_;
+  const Reference& baseline = reference_of({});
+  f.reference = baseline.fit.label;
+  f.reference_chi2 = baseline.chi2;
+  f.realisation_chi2 = {f.chi2};
+  for (const auto& other : flow_->other_baselines()) f.realisation_chi2.push_back(chi2_on(*other, f.params));
+  const double penalty = (f.parameters - baseline.fit.parameters) * std::log(std::max(1, n_));
+  f.realisation_gain = INFINITY;
+  for (std::size_t k = 0; k < f.realisation_chi2.size(); ++k)
+    f.realisation_gain = std::min(f.realisation_gain, baseline.chi2[k] - f.realisation_chi2[k] - penalty);
+  f.evaluations += evaluations_ - before;
+  if (log_)
+    log_(f.label + ": on the baseline machine's own and other DEM seeds chi^2 " + joined(f.realisation_chi2) +
+         "; the baseline's there " + joined(f.reference_chi2) + "; least BIC gain on one " + std::to_string(f.realisation_gain));
 }
 
 std::vector<Fit> Diagnoser::rank(const std::vector<Mechanism>& library) {

@@ -71,6 +71,13 @@ struct Fit {
   std::vector<double> reference_chi2;
   double reference_range = 0;
   double reference_gain = 0;
+  // A candidate without a flow mechanism, replayed on the baseline machine's other DEM
+  // realisations (Diagnoser::weigh_on_realisations): its chi^2 on each, its own first, its fitted values kept
+  // and the ordinary parameters refitted; and the least of its BIC gains over the baseline on one
+  // realisation (the baseline refitted there too). Empty and 0 until weighed so; reference and
+  // reference_chi2 then name the baseline and hold its chi^2 on each realisation.
+  std::vector<double> realisation_chi2;
+  double realisation_gain = 0;
 };
 
 // Whether a flow candidate scored on DEM runs at its fitted value (Diagnoser::confirm) stays in the
@@ -83,6 +90,12 @@ struct Fit {
 // realisation's luck, their range, is left to its DEM runs. True for a fit neither screened nor
 // confirmed.
 bool survives_confirmation(const Fit& f, double evidence_bic);
+
+// Whether a candidate replayed on the baseline machine's other DEM realisations
+// (Diagnoser::weigh_on_realisations) beats the baseline on every one of them by the evidence level. Physics the
+// simulation left out is missing from every realisation of it; a gain that one realisation's chance
+// gives is not found on the others. True for a fit not weighed so.
+bool holds_on_realisations(const Fit& f, double evidence_bic);
 
 // The first mechanism parameter of `f` whose best value is an end of its physical range other than
 // its value in `baseline` (the mechanism's null value), or nullptr. The search keeps an end itself
@@ -124,6 +137,11 @@ class Diagnoser {
   // drag 0.02 m, forty-fifth session: chi^2 58.1 interpolated, 34.1 on DEM runs at the fitted
   // value), so the screen asks only the evidence level over the best realisation.
   void screen(Fit& f);
+  // For a fit without a flow mechanism: scores it on each of the baseline machine's other DEM
+  // realisations (made if they are not yet), its mechanisms' fitted values kept and its ordinary
+  // parameters refitted there, against the baseline refitted on the same realisation; sets
+  // realisation_chi2 and realisation_gain for holds_on_realisations().
+  void weigh_on_realisations(Fit& f);
 
   // The simulated observables of a fit (with the uncertainty replicates).
   std::vector<Observable> simulated(const ModelParameters& p) const;
