@@ -5,7 +5,9 @@
   fit_roughness.png  per setting, dRa along x_w (interval midpoints, mm): real with error bars,
                      baseline with a +-se band, best fit; significant intervals shaded red;
   ranking.png        delta_BIC per candidate (best at top), dashed line at 10 ("evidence"),
-                     each candidate's fitted values (name=value±error, ±spread(DEM) for the chosen one) next to its bar.
+                     each candidate's fitted values (name=value±error, ±spread(DEM) for the chosen one) next to its bar;
+                     a candidate past the line that was not named hatched and marked so, a flow candidate
+                     screened on its interpolation (no DEM runs at its value) marked "interpolated".
 
 usage: /usr/bin/python3 scripts/plot_diagnosis.py REPORT.json [--out DIR]   (DIR: the JSON's folder)
 Each written path is printed; a plot without data is skipped with the reason on stderr.
@@ -116,20 +118,29 @@ def describe(values):
     return ", ".join(one(v) for v in values)
 
 
-def plot_ranking(ranking, best, path):
-    ranking = sorted(ranking, key=lambda r: num(r.get("delta_bic")))
+def plot_ranking(ranking, best, turned_down, path):
+    # Best (largest delta BIC) first, at the top: the axis is inverted below.
+    ranking = sorted(ranking, key=lambda r: -num(r.get("delta_bic")) if math.isfinite(num(r.get("delta_bic"))) else math.inf)
     delta = np.array([num(r.get("delta_bic")) for r in ranking])
     y = np.arange(len(ranking))
     # The fitted values stand to the right of the axes, which keep their width however long the
     # values are (the saved figure grows to hold them).
     fig, ax = plt.subplots(figsize=(5, 1.0 + 0.5 * len(ranking)))
     colours = ["tab:blue" if r.get("label") == best else "tab:gray" for r in ranking]
-    ax.barh(y, np.nan_to_num(delta), color=colours)
+    # A candidate past the evidence line that was not named is hatched: the findings say why.
+    bars = ax.barh(y, np.nan_to_num(delta), color=colours, edgecolor="white")
+    for bar, r in zip(bars, ranking):
+        if r.get("label") in turned_down:
+            bar.set_hatch("//")
     ax.axvline(10, color="k", ls="--", lw=0.8)
     ax.text(10, 0.01, " evidence", transform=ax.get_xaxis_transform(), va="bottom", fontsize=8)
     beside = matplotlib.transforms.blended_transform_factory(ax.transAxes, ax.transData)
     for row, r in zip(y, ranking):
-        ax.text(1.02, row, f"[{r.get('parameters', '?')} par.] {describe(r.get('values') or [])}", transform=beside,
+        # A flow candidate screened and not run at its value stands at its interpolated score.
+        notes = (["not named"] if r.get("label") in turned_down else []) + \
+                (["interpolated"] if r.get("screened") and "interpolated_chi2" not in r else [])
+        note = f" ({', '.join(notes)})" if notes else ""
+        ax.text(1.02, row, f"[{r.get('parameters', '?')} par.]{note} {describe(r.get('values') or [])}", transform=beside,
                 va="center", fontsize=7)
     ax.set_yticks(y, [r.get("label", "?") for r in ranking])
     ax.invert_yaxis()
@@ -162,7 +173,8 @@ def main():
     part = {p: by_setting([o for o in observables if o.get("part") == p]) for p in ("force", "roughness")}
     plots = [("fit_force.png", plot_force, part["force"], "no force observables"),
              ("fit_roughness.png", plot_roughness, part["roughness"], "no roughness observables"),
-             ("ranking.png", plot_ranking, report.get("ranking") or [], "empty ranking")]
+             ("ranking.png", lambda data, best, path: plot_ranking(data, best, set(report.get("turned_down") or []), path),
+              report.get("ranking") or [], "empty ranking")]
     for filename, plot, data, reason in plots:
         if data:
             plot(data, best, out / filename)

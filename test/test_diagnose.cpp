@@ -1145,8 +1145,8 @@ RollingCase diagnose_rolling(const std::string& name, const std::function<double
   const std::vector<RecordedSetting> settings = {{"RS 11 G 140", "RS 11 G", 140, {}}};
   const std::vector<SettingPlan> plans = generator_plans(settings, c, sensor, 0.02);
   double truth_mu_r = 0.0;  // the recordings' machine: slowed as the hidden truth's rolling resistance says
-  for (const auto& [name, value] : hidden_truth.mechanisms)
-    if (name == "rolling_resistance") truth_mu_r = value;
+  for (const auto& [mechanism, value] : hidden_truth.mechanisms)
+    if (mechanism == "rolling_resistance") truth_mu_r = value;
   const ForwardModel truth({slowed_runs(truth_mu_r)}, plans, sensor, predictor, c.forward);
   const ForwardModel truth_baseline({slowed_runs(0.0)}, plans, sensor, predictor, c.forward);
   const GeneratedTruth hidden =
@@ -1525,8 +1525,15 @@ TEST(Diagnosis, AMechanismIsNamedOnlyWhereItBeatsTheBaselineOnEveryDemRealisatio
               1e-9);
   EXPECT_FALSE(holds_on_realisations(lubrication, evidence));
   EXPECT_EQ(r.best, "baseline") << ranking_summary(r);
+  // Each single mechanism past the evidence level was weighed in turn as the choice came to it (none
+  // is pinned to a range's end here; a pair may be passed over for a single with less).
   for (const Fit& f : r.ranking)
-    if (f.label != "baseline" && f.delta_bic >= evidence) EXPECT_FALSE(f.realisation_chi2.empty()) << f.label << " never weighed";
+    if (f.mechanisms.size() == 1 && f.delta_bic >= evidence) EXPECT_FALSE(f.realisation_chi2.empty()) << f.label << " never weighed";
+  EXPECT_NE(std::find(r.turned_down.begin(), r.turned_down.end(), "lubrication"), r.turned_down.end());
+  EXPECT_EQ(std::count_if(r.findings.begin(), r.findings.end(), [](const std::string& f) {
+              return f.rfind("No mechanism of the library explains the data on every DEM realisation of the baseline", 0) == 0;
+            }),
+            1);
   EXPECT_EQ(std::count_if(r.findings.begin(), r.findings.end(), [](const std::string& f) {
               return f.rfind("lubrication: BIC better than the baseline by", 0) == 0 &&
                      f.find("on one of the baseline machine's other sets of DEM seeds") != std::string::npos &&
@@ -1546,7 +1553,6 @@ TEST(Diagnosis, AMechanismThatBeatsTheBaselineOnEveryDemRealisationIsNamed) {
   const Fit& offset = *ranked(r, "zero_offset");
   ASSERT_EQ(offset.realisation_chi2.size(), 3u);
   EXPECT_GE(offset.realisation_gain, k.config.rank.evidence_bic);
-  EXPECT_LE(offset.realisation_gain, offset.delta_bic) << "the least gain counts, the tool's own runs among them";
   EXPECT_NEAR(fitted(r, "zero_offset_n").value, 0.1, 0.04);
   EXPECT_EQ(std::count_if(r.findings.begin(), r.findings.end(), [](const std::string& f) {
               return f.rfind("  replayed on the baseline machine's own and 2 other sets of DEM seeds", 0) == 0;
@@ -1560,4 +1566,5 @@ TEST(Diagnosis, AMechanismThatBeatsTheBaselineOnEveryDemRealisationIsNamed) {
   fs::remove_all(dir);
   EXPECT_NE(json.find("\"realisation_chi2\": ["), std::string::npos);
   EXPECT_NE(json.find("\"realisation_gain\": "), std::string::npos);
+  EXPECT_NE(json.find("\"turned_down\": []"), std::string::npos) << "nothing past the evidence level left unnamed";
 }

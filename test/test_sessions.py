@@ -3,13 +3,16 @@
 check their bags (every documented topic, sim-time stamps, tf of every frame), that the offline
 runner and the offline predictor give the same results, that a replay regenerates the markers,
 that the simulator's pause, step and stop services hold, advance and end a running session, and
-that Ctrl-C during a session leaves a bag that opens."""
+that Ctrl-C during a session leaves a bag that opens, and that the diagnosis's markers and plots
+show what a report found."""
 import csv
 import glob
+import json
 import os
 import pathlib
 import signal
 import subprocess
+import sys
 import tempfile
 import time
 import unittest
@@ -235,6 +238,40 @@ class Sessions(unittest.TestCase):
             f.write("diagnosis: {best: x}\n")
         r = roslaunch(["diagnosis.launch", "regions:=" + regions, "rviz:=false"], timeout=60)
         self.assertIn("face_width", r.stdout)
+
+    def test_diagnosis_plots_rank_best_first_and_mark_what_was_not_named(self):
+        report = {"best": "hertz", "turned_down": ["media_wear"], "observables": [],
+                  "ranking": [{"label": label, "delta_bic": d, "parameters": 3, "values": [], **extra}
+                              for label, d, extra in [("baseline", 0.0, {}), ("hertz", 12.0, {}),
+                                                      ("media_wear", 19.5, {}),
+                                                      ("rolling_resistance", 4.0, {"screened": True})]]}
+        path = os.path.join(self.tmp, "plot_report.json")
+        with open(path, "w") as f:
+            json.dump(report, f)
+        r = subprocess.run(["/usr/bin/python3", str(ROOT / "scripts/plot_diagnosis.py"), path], stdout=subprocess.PIPE,
+                           stderr=subprocess.STDOUT, text=True, timeout=120)
+        self.assertEqual(r.returncode, 0, r.stdout)
+        self.assertTrue(os.path.getsize(os.path.join(self.tmp, "ranking.png")) > 0)
+        # The figure itself: drawn by the same function, kept instead of saved.
+        sys.path.insert(0, str(ROOT / "scripts"))
+        import plot_diagnosis
+        kept, save = [], plot_diagnosis.save
+        plot_diagnosis.save = lambda fig, _: kept.append(fig)
+        try:
+            plot_diagnosis.plot_ranking(report["ranking"], "hertz", set(report["turned_down"]), "unused.png")
+        finally:
+            plot_diagnosis.save = save
+        ax = kept[0].axes[0]
+        rows = sorted(zip(ax.get_yticks(), [t.get_text() for t in ax.get_yticklabels()]))
+        top_down = [label for _, label in sorted(rows, key=lambda row: ax.transData.transform((0, row[0]))[1], reverse=True)]
+        self.assertEqual(top_down, ["media_wear", "hertz", "rolling_resistance", "baseline"])
+        hatched = {label for (y, label), bar in zip(sorted(rows), sorted(ax.patches, key=lambda p: p.get_y()))
+                   if bar.get_hatch()}
+        self.assertEqual(hatched, {"media_wear"})
+        notes = " ".join(t.get_text() for t in ax.texts)
+        self.assertEqual(notes.count("(not named)"), 1)
+        self.assertEqual(notes.count("(interpolated)"), 1)
+        plot_diagnosis.plt.close(kept[0])
 
     def test_pause_step_and_stop_control_the_simulator(self):
         out = os.path.join(self.tmp, "controlled")

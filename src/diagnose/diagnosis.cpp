@@ -244,6 +244,9 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
       if (!out(f) && f.mechanisms.size() < top->mechanisms.size() && f.bic < top->bic + evidence_bic) top = &f;
     return top;
   };
+  const auto unweighed = [&](const Fit& f) {
+    return !acts_on_flow(f) && f.label != "baseline" && f.delta_bic >= evidence_bic && f.realisation_chi2.empty();
+  };
   const Fit* top = choose();
   constexpr int kMostConfirmations = 3;  // each costs population.runs DEM runs per setting
   int confirmed = 0;
@@ -260,16 +263,18 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
           std::sort(r.ranking.begin(), r.ranking.end(), [](const Fit& a, const Fit& b) { return a.bic < b.bic; });
         }
       }
-    } else if (!acts_on_flow(candidate) && candidate.label != "baseline" && candidate.delta_bic >= evidence_bic &&
-               candidate.realisation_chi2.empty()) {
+    } else if (unweighed(candidate)) {
       diagnoser.weigh_on_realisations(candidate);
     } else {
       break;
     }
     top = choose();
   }
-  confirming = false;
-  top = choose();
+  confirming = false;  // (the loop ends on a top that does not depend on it)
+  // Those as good as the one chosen are weighed too before the report calls them equally good.
+  if (flow && top->label != "baseline" && top->delta_bic >= evidence_bic)
+    for (Fit& f : r.ranking)
+      if (unweighed(f) && !out(f) && std::abs(f.bic - top->bic) <= config.rank.tie_bic) diagnoser.weigh_on_realisations(f);
   if (flow)
     for (const std::string& f : flow->unreported_lost_bodies_findings()) r.findings.push_back(f);
   const Fit* baseline = nullptr;
@@ -314,13 +319,15 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
                                             : "the choice settled on " + top->label + " without it")
         << "): not named.";
     else if (!holds_on_realisations(f, evidence_bic))
-      t << f.label << ": BIC better than the baseline by " << f.delta_bic << " on the tool's DEM runs, but by only "
-        << f.realisation_gain << " on one of the baseline machine's other sets of DEM seeds (chi^2 on its own and the "
-        << "others " << realisations_of(f) << "; the baseline's " << realisations(f) << "), short of the evidence level "
-        << evidence_bic << ": not named; what it fitted is the chance of the tool's own DEM runs, not physics that "
-        << "every realisation of the simulation lacks.";
+      t << f.label << ": BIC better than the baseline by " << f.delta_bic << " on the tool's DEM runs, but by "
+        << f.realisation_gain << " on one of the baseline machine's other sets of DEM seeds, its values kept (chi^2 on "
+        << "its own and the others " << realisations_of(f) << "; the baseline's " << realisations(f)
+        << "), short of the evidence level " << evidence_bic << ": not named. Its gain does not carry over to every "
+        << "realisation of the same simulation, so it is not physics that the simulation lacks wherever it runs.";
     if (!t.str().empty()) r.findings.push_back(t.str());
   }
+  for (const Fit& f : r.ranking)
+    if (out(f) && f.delta_bic >= evidence_bic) r.turned_down.push_back(f.label);
   const bool evidence = top->label != "baseline" && top->delta_bic >= config.rank.evidence_bic;
   Fit& chosen = r.ranking[(evidence ? top : baseline) - r.ranking.data()];
   if (config.dem_spread) add_dem_spread(chosen, model, r.real, config.rank, seed, log);
@@ -360,8 +367,12 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
     const Fit* runner = top;
     for (const Fit& f : r.ranking)
       if (runner == baseline && f.label != "baseline" && !out(f)) runner = &f;
-    s << (pinned_evidence ? "No mechanism of the library explains the data within its physical range"
-                          : "No mechanism of the library is needed")
+    const bool replay_evidence = std::any_of(r.ranking.begin(), r.ranking.end(), [&](const Fit& f) {
+      return !holds_on_realisations(f, evidence_bic) && f.delta_bic >= evidence_bic;
+    });
+    s << (pinned_evidence   ? "No mechanism of the library explains the data within its physical range"
+          : replay_evidence ? "No mechanism of the library explains the data on every DEM realisation of the baseline"
+                            : "No mechanism of the library is needed")
       << ": ";
     if (runner == baseline)
       s << "no candidate inside its range is left to weigh against the baseline with its ordinary parameters refitted ("
@@ -418,6 +429,17 @@ void write_report(const DiagnosisResult& r, const std::string& dir) {
     for (char c : t) o += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
     return o + "\"";
   };
+  // A JSON array of numbers; null where one is not finite (JSON has no NaN).
+  auto numbers = [](const std::vector<double>& xs) {
+    std::ostringstream a;
+    a << std::setprecision(8) << "[";
+    for (std::size_t k = 0; k < xs.size(); ++k) {
+      a << (k ? ", " : "");
+      if (std::isfinite(xs[k])) a << xs[k];
+      else a << "null";
+    }
+    return a.str() + "]";
+  };
   auto quoted = [&](const std::vector<std::string>& items) {
     std::vector<std::string> q;
     for (const std::string& i : items) q.push_back(quote(i));
@@ -426,7 +448,8 @@ void write_report(const DiagnosisResult& r, const std::string& dir) {
   json << "{\n  \"best\": " << quote(r.best) << ",\n  \"evaluations\": " << r.evaluations
        << ",\n  \"chi2_before\": " << r.before.chi2 << ",\n  \"chi2_after\": " << r.after.chi2
        << ",\n  \"equally_good\": [" << quoted(r.equally_good) << "],\n  \"untested\": [" << quoted(r.untested)
-       << "],\n  \"not_run\": [" << quoted(r.not_run) << "],\n  \"findings\": [";
+       << "],\n  \"not_run\": [" << quoted(r.not_run) << "],\n  \"turned_down\": [" << quoted(r.turned_down)
+       << "],\n  \"findings\": [";
   for (std::size_t i = 0; i < r.findings.size(); ++i) json << (i ? ",\n    " : "\n    ") << quote(r.findings[i]);
   json << "],\n  \"observables\": [";
   for (std::size_t i = 0; i < r.before.differences.size(); ++i) {
@@ -444,13 +467,7 @@ void write_report(const DiagnosisResult& r, const std::string& dir) {
     json << ", \"p_adjusted\": " << b.p_adjusted << ", \"significant\": " << (b.significant ? "true" : "false");
     if (a) json << ", \"best\": " << a->sim.value << ", \"best_se\": " << a->sim.se << ", \"z_best\": " << a->z;
     if (const auto z = r.z_other_dem_seeds.find(b.real.key()); z != r.z_other_dem_seeds.end()) {
-      json << ", \"z_best_other_dem_seeds\": [";
-      for (std::size_t k = 0; k < z->second.size(); ++k) {
-        json << (k ? ", " : "");
-        if (std::isfinite(z->second[k])) json << z->second[k];
-        else json << "null";
-      }
-      json << "]";
+      json << ", \"z_best_other_dem_seeds\": " << numbers(z->second);
     }
     json << "}";
   }
@@ -476,14 +493,10 @@ void write_report(const DiagnosisResult& r, const std::string& dir) {
     if (f.surrogate_chi2 >= 0) json << ", \"interpolated_chi2\": " << f.surrogate_chi2;
     // A candidate without a flow mechanism replayed on the baseline machine's realisations.
     if (!f.realisation_chi2.empty()) {
-      auto array = [](const std::vector<double>& xs) {
-        std::ostringstream a;
-        a << std::setprecision(8) << "[";
-        for (std::size_t k = 0; k < xs.size(); ++k) a << (k ? ", " : "") << xs[k];
-        return a.str() + "]";
-      };
-      json << ", \"realisation_chi2\": " << array(f.realisation_chi2) << ", \"baseline_realisation_chi2\": "
-           << array(f.reference_chi2) << ", \"realisation_gain\": " << f.realisation_gain;
+      json << ", \"realisation_chi2\": " << numbers(f.realisation_chi2) << ", \"baseline_realisation_chi2\": "
+           << numbers(f.reference_chi2) << ", \"realisation_gain\": ";
+      if (std::isfinite(f.realisation_gain)) json << f.realisation_gain;
+      else json << "null";
     }
     json << "}";
   }

@@ -24,6 +24,11 @@ struct DiagnosisResult {
   std::vector<std::string> equally_good;  // other candidates within tie_bic of the best
   std::vector<std::string> untested;      // mechanisms acting only where nothing could be compared
   std::vector<std::string> not_run;       // flow mechanisms not fitted: no DEM runs could be made for them
+  // Candidates that beat the baseline by the evidence level on their fit but were not named: pinned
+  // to a range's end, flow candidates turned down by their screen or on their DEM runs or never run
+  // at their fitted value, or candidates not holding on the baseline's other DEM realisations (the
+  // findings say which, and why).
+  std::vector<std::string> turned_down;
   // Where differences remained after the fit (and the chosen fit has no flow mechanism): z of the
   // chosen fit on each of the baseline machine's other sets of DEM seeds (its ordinary parameters
   // refitted there), by observable key; NaN (null in report.json) where a realisation does not

@@ -203,7 +203,8 @@ class Diagnoser {
     Diagnoser& d_;
   };
   // A flow fit's reference: the same fit without its flow mechanism (the baseline for a flow
-  // mechanism alone, or for no mechanisms), and its chi^2 on each of the baseline machine's DEM
+  // mechanism alone, or for no mechanisms; the baseline is also what weigh_on_realisations weighs
+  // the other candidates against), and its chi^2 on each of the baseline machine's DEM
   // realisations, its own first (the ordinary parameters refitted on each). Made once per
   // reference (reference_of, given the fit's mechanisms).
   struct Reference {
