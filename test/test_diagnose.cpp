@@ -1277,6 +1277,17 @@ TEST(FlowCandidates, AreNotNamedWithinTheBaselinesSpreadOverItsRealisations) {
 // contact rate and more away: those differences are not put down to physics the library lacks,
 // but to what another realisation can do.
 namespace {
+// The report.json that write_report writes for r.
+std::string report_json(const DiagnosisResult& r) {
+  const fs::path dir = fs::temp_directory_path() / ("vf_report_json" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  write_report(r, dir.string());
+  std::ifstream in(dir / "report.json");
+  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  fs::remove_all(dir);
+  return json;
+}
+
 const RollingCase& lucky_case() {
   static const RollingCase k = diagnose_rolling("lucky", [](int i) { return i == 2 ? 0.065 : 0.0; });
   return k;
@@ -1342,12 +1353,7 @@ TEST(FlowCandidates, AreNotRunWhereTheirInterpolationDoesNotBeatTheBaselinesBest
             }),
             1);
   // report.json marks it, with the reference it was weighed against, and no interpolated score of a confirmation.
-  const fs::path dir = fs::temp_directory_path() / ("vf_screened_report" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  write_report(r, dir.string());
-  std::ifstream in(dir / "report.json");
-  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  fs::remove_all(dir);
+  const std::string json = report_json(r);
   EXPECT_NE(json.find("\"screened\": true, \"reference\": \"baseline\", \"reference_gain\": "), std::string::npos);
   EXPECT_EQ(json.find("interpolated_chi2"), std::string::npos);
 }
@@ -1558,12 +1564,7 @@ TEST(Diagnosis, AMechanismThatBeatsTheBaselineOnEveryDemRealisationIsNamed) {
               return f.rfind("  replayed on the baseline machine's own and 2 other sets of DEM seeds", 0) == 0;
             }),
             1);
-  const fs::path dir = fs::temp_directory_path() / ("vf_replayed_report" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  write_report(r, dir.string());
-  std::ifstream in(dir / "report.json");
-  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  fs::remove_all(dir);
+  const std::string json = report_json(r);
   EXPECT_NE(json.find("\"realisation_chi2\": ["), std::string::npos);
   EXPECT_NE(json.find("\"realisation_gain\": "), std::string::npos);
   EXPECT_NE(json.find("\"turned_down\": []"), std::string::npos) << "nothing past the evidence level left unnamed";
