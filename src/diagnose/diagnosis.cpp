@@ -284,7 +284,7 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
   }
   bool pinned_evidence = false;  // a candidate beat the baseline by the evidence level, but only at a range's end
   for (const Fit& f : r.ranking)
-    if (const FittedValue* v = pinned_value(f, model.baseline()); v && f.delta_bic >= config.rank.evidence_bic) {
+    if (const FittedValue* v = pinned_value(f, model.baseline()); v && f.delta_bic >= evidence_bic) {
       pinned_evidence = true;
       std::ostringstream t;
       t.precision(4);
@@ -302,7 +302,7 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
     if (unconfirmed(f) && f.surrogate_chi2 < 0)
       t << f.label << ": on the interpolation between its DEM runs chi^2 " << f.chi2 << ", BIC better by "
         << f.reference_gain << " than the best of " << f.reference << "'s DEM realisations (chi^2 " << realisations(f)
-        << "), short of the evidence level " << config.rank.evidence_bic << ": not run at its fitted value, not named; "
+        << "), short of the evidence level " << evidence_bic << ": not run at its fitted value, not named; "
         << (std::min_element(f.reference_chi2.begin(), f.reference_chi2.end()) == f.reference_chi2.begin()
                 ? "it does not clear that level even against " + f.reference + "'s own DEM runs."
                 : f.reference + " on another of its DEM realisations fits about as well.");
@@ -310,9 +310,9 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
       t << f.label << ": on DEM runs at its fitted value chi^2 " << f.chi2 << " (" << f.surrogate_chi2
         << " on the interpolation), BIC better by " << f.reference_gain << " than the best of " << f.reference
         << "'s DEM realisations (chi^2 " << realisations(f) << "), short of the evidence level "
-        << config.rank.evidence_bic << " plus their range " << f.reference_range
+        << evidence_bic << " plus their range " << f.reference_range
         << ": not named; what it fitted was within what another DEM realisation changes.";
-    else if (interpolated_only(f) && f.delta_bic >= config.rank.evidence_bic && !pinned_value(f, model.baseline()))
+    else if (interpolated_only(f) && f.delta_bic >= evidence_bic && !pinned_value(f, model.baseline()))
       t << f.label << ": BIC better than the baseline by " << f.delta_bic << " on the interpolation between its DEM "
         << "runs, but not run at its fitted value ("
         << (confirmed == kMostConfirmations ? "the " + std::to_string(kMostConfirmations) + " confirmations were spent on the candidates above it"
@@ -328,7 +328,7 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
   }
   for (const Fit& f : r.ranking)
     if (out(f) && f.delta_bic >= evidence_bic) r.turned_down.push_back(f.label);
-  const bool evidence = top->label != "baseline" && top->delta_bic >= config.rank.evidence_bic;
+  const bool evidence = top->label != "baseline" && top->delta_bic >= evidence_bic;
   Fit& chosen = r.ranking[(evidence ? top : baseline) - r.ranking.data()];
   if (config.dem_spread) add_dem_spread(chosen, model, r.real, config.rank, seed, log);
   r.best = chosen.label;
@@ -380,7 +380,7 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
     else
       s << "the best candidate still in the choice (" << runner->label << ") gains only " << runner->delta_bic
         << " in BIC over the baseline with its ordinary parameters refitted (" << values_of(*baseline)
-        << "), below the evidence level " << config.rank.evidence_bic << ".";
+        << "), below the evidence level " << evidence_bic << ".";
     r.findings.push_back(s.str());
   }
   for (const Fit& f : r.ranking)
