@@ -1504,6 +1504,53 @@ TEST(FlowCandidates, SurviveConfirmationOnlyBeyondTheEvidenceLevelPlusTheReferen
   EXPECT_TRUE(survives_confirmation(screened, 10.0));
 }
 
+// Recordings of a machine faster than the baseline's: rolling resistance can only slow it, and is
+// fitted at 0, on the baseline's machine. Confirming that fit makes no DEM runs (the loop in
+// diagnose() counts only confirmations that make some: there are three); it is scored on the
+// tool's own runs and weighed against the baseline's realisations, and, being the baseline with a
+// parameter more, is out of the choice.
+TEST(FlowCandidates, FittedAtZeroAreConfirmedOnTheBaselinesOwnRuns) {
+  const DiagnoseConfig c = load_diagnose_config(kRoot + "/config/diagnose.yaml",
+                                                {"diagnose.replay.window_s=2", "diagnose.rank.fit_replicates=4",
+                                                 "diagnose.population.runs=4", "diagnose.rank.uncertainty_replicates=8"});
+  const auto sensor = vf::sensor::load_sensor_config(c.sensor_config);
+  const auto predictor = vf::predict::load_predictor_config(c.predictor_config);
+  const std::vector<SettingPlan> plans = generator_plans({{"RS 11 G 140", "RS 11 G", 140, {}}}, c, sensor, 0.02);
+  const ForwardModel faster({slowed_runs(-0.05, 300)}, plans, sensor, predictor, c.forward);
+  std::vector<Observable> real;
+  for (const SettingData& d : faster.simulate(faster.baseline(), 1, true, false, 5))
+    for (const Observable& o : observables(d, faster.settings().analysis)) real.push_back(o);
+  const ForwardModel tool({slowed_runs(0.0)}, plans, sensor, predictor, c.forward);
+  std::vector<double> made;
+  FlowModels flow(
+      tool,
+      [&](const Mechanism&, double value) {
+        made.push_back(value);
+        return std::make_unique<ForwardModel>(std::vector<SettingRuns>{slowed_runs(value)}, plans, sensor, predictor,
+                                              c.forward);
+      },
+      [&](int k) {
+        return std::make_unique<ForwardModel>(std::vector<SettingRuns>{slowed_runs(0.0, 100 + 10 * k)}, plans, sensor,
+                                              predictor, c.forward);
+      },
+      2);
+  Diagnoser d(tool, real, c.rank, 1, nullptr, &flow);
+  const Fit baseline = d.fit_baseline();
+  Fit rolling = d.fit({&find_mechanism(c.mechanisms, "rolling_resistance")});
+  ASSERT_EQ(rolling.params.rolling_friction, 0.0) << "the recordings' machine is not faster than the fit can tell";
+  const std::vector<double> grid = made;
+  const int sets = flow.dem_sets();
+  EXPECT_FALSE(d.confirm(rolling));
+  EXPECT_EQ(made, grid) << "DEM runs made at 0";
+  EXPECT_EQ(flow.dem_sets(), sets + 2) << "the baseline's two other realisations, to weigh it against";
+  EXPECT_GE(rolling.surrogate_chi2, 0.0) << "not marked as scored on DEM runs";
+  EXPECT_NEAR(rolling.chi2, baseline.chi2, 0.5) << "at 0 it is the baseline";
+  EXPECT_EQ(rolling.reference, "baseline");
+  ASSERT_EQ(rolling.reference_chi2.size(), 3u);
+  EXPECT_LT(rolling.reference_gain, 0.0);
+  EXPECT_FALSE(survives_confirmation(rolling, c.rank.evidence_bic));
+}
+
 // The library lacks the rolling resistance of the recordings' machine, and one of the baseline
 // machine's other realisations happens to be slowed as that machine is. On the tool's own DEM runs
 // lubrication, media wear and others each absorb part of the slowing and beat the baseline by far;

@@ -159,6 +159,13 @@ bool acts_on_flow(const Fit& f) {
   return std::any_of(f.mechanisms.begin(), f.mechanisms.end(), [](const Mechanism* m) { return m->acts_in == ActsIn::Flow; });
 }
 
+// A flow candidate fitted at 0: on the baseline's machine (Diagnoser::confirm makes no DEM runs for it).
+const MechanismParameter* flow_at_zero(const Fit& f) {
+  for (const Mechanism* m : f.mechanisms)
+    if (m->acts_in == ActsIn::Flow && f.params.*(m->parameters.front().field) == 0) return &m->parameters.front();
+  return nullptr;
+}
+
 std::string joined(const std::vector<std::string>& items) {
   std::string s;
   for (const std::string& i : items) s += (s.empty() ? "" : ", ") + i;
@@ -258,8 +265,7 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
       } else {
         if (!candidate.screened) diagnoser.screen(candidate);
         if (!unconfirmed(candidate)) {
-          diagnoser.confirm(candidate);
-          ++confirmed;
+          if (diagnoser.confirm(candidate)) ++confirmed;
           std::sort(r.ranking.begin(), r.ranking.end(), [](const Fit& a, const Fit& b) { return a.bic < b.bic; });
         }
       }
@@ -306,6 +312,10 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
         << (std::min_element(f.reference_chi2.begin(), f.reference_chi2.end()) == f.reference_chi2.begin()
                 ? "it does not clear that level even against " + f.reference + "'s own DEM runs."
                 : f.reference + " on another of its DEM realisations fits about as well.");
+    else if (const MechanismParameter* q = flow_at_zero(f); unconfirmed(f) && q)
+      t << f.label << ": with " << q->name << " fitted at 0, on the baseline's machine, BIC better by " << f.reference_gain
+        << " than " << f.reference << " (chi^2 " << realisations(f) << " on its DEM realisations), short of the evidence level "
+        << evidence_bic << " plus their range " << f.reference_range << ": not named.";
     else if (unconfirmed(f))
       t << f.label << ": on DEM runs at its fitted value chi^2 " << f.chi2 << " (" << f.surrogate_chi2
         << " on the interpolation), BIC better by " << f.reference_gain << " than the best of " << f.reference

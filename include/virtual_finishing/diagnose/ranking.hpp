@@ -128,8 +128,9 @@ class Diagnoser {
   // For a fit with a flow mechanism: runs the DEM at its fitted value and scores the fit there
   // (the ordinary parameters refitted), so that its chi^2 is one simulation's, not the surrogate's;
   // takes its delta BIC against the best of the baseline's DEM realisations (FlowModels), and its
-  // reference's chi^2 on each realisation for survives_confirmation.
-  void confirm(Fit& f);
+  // reference's chi^2 on each realisation for survives_confirmation. Returns whether DEM runs were
+  // made: a fit whose flow mechanisms are all at 0 is scored on the baseline's own runs.
+  bool confirm(Fit& f);
   // For a fit with a flow mechanism, before confirm: weighs its surrogate score against its
   // reference's DEM realisations as confirm weighs its DEM runs (the baseline's other sets of seeds
   // are made if they are not yet), so that survives_confirmation can tell whether DEM runs at its
