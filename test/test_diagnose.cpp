@@ -1224,6 +1224,10 @@ TEST(FlowCandidates, AreFittedOnDemRunsAtTheirValue) {
   EXPECT_TRUE(chosen.screened) << "run on the DEM without being weighed on its interpolation first";
   EXPECT_LT(r.after.chi2, 0.2 * r.before.chi2);
   EXPECT_LT(r.after.significant, r.before.significant);
+  EXPECT_LT(mu.dem_error, 0.0) << "a flow value has no spread over the DEM runs";
+  EXPECT_TRUE(std::any_of(r.findings.begin(), r.findings.end(), [](const std::string& f) {
+    return f.find("The errors of its values are the recordings' alone") != std::string::npos;
+  })) << "the report does not say what the value's error leaves out";
 
   // No DEM runs to be had: the flow candidates are not fitted, and the report says so.
   EXPECT_EQ(k.without_dem.not_run, (std::vector<std::string>{"rolling_resistance", "fluid_drag"}));

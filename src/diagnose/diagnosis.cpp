@@ -359,7 +359,9 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
         << " interpolated between the values run before), against " << chosen.reference << " on its own and on "
         << chosen.reference_chi2.size() - 1 << " other sets of DEM seeds (chi^2 " << realisations(chosen)
         << "; the best counts, and it had to win by the evidence level plus their range " << chosen.reference_range
-        << "; it won by " << chosen.reference_gain << ")";
+        << "; it won by " << chosen.reference_gain << "). The errors of its values are the recordings' alone: each "
+        << "value of a flow mechanism is DEM runs of its own, so there is no spread over the runs to add, and "
+        << "what the DEM realisation puts into the value can be larger (docs/diagnosis.md)";
       r.findings.push_back(c.str());
     }
     if (!chosen.realisation_chi2.empty()) {
