@@ -441,16 +441,18 @@ void write_report(const DiagnosisResult& r, const std::string& dir) {
     for (char c : t) o += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
     return o + "\"";
   };
-  // A JSON array of numbers; null where one is not finite (JSON has no NaN).
-  auto numbers = [](const std::vector<double>& xs) {
+  // A JSON number, or null where it is not finite (JSON has no NaN); and an array of them.
+  auto number = [](double x) {
     std::ostringstream a;
-    a << std::setprecision(8) << "[";
-    for (std::size_t k = 0; k < xs.size(); ++k) {
-      a << (k ? ", " : "");
-      if (std::isfinite(xs[k])) a << xs[k];
-      else a << "null";
-    }
-    return a.str() + "]";
+    a << std::setprecision(8);
+    if (std::isfinite(x)) a << x;
+    else a << "null";
+    return a.str();
+  };
+  auto numbers = [&](const std::vector<double>& xs) {
+    std::string a = "[";
+    for (std::size_t k = 0; k < xs.size(); ++k) a += (k ? ", " : "") + number(xs[k]);
+    return a + "]";
   };
   auto quoted = [&](const std::vector<std::string>& items) {
     std::vector<std::string> q;
@@ -506,9 +508,7 @@ void write_report(const DiagnosisResult& r, const std::string& dir) {
     // A candidate without a flow mechanism replayed on the baseline machine's realisations.
     if (!f.realisation_chi2.empty()) {
       json << ", \"realisation_chi2\": " << numbers(f.realisation_chi2) << ", \"baseline_realisation_chi2\": "
-           << numbers(f.reference_chi2) << ", \"realisation_gain\": ";
-      if (std::isfinite(f.realisation_gain)) json << f.realisation_gain;
-      else json << "null";
+           << numbers(f.reference_chi2) << ", \"realisation_gain\": " << number(f.realisation_gain);
     }
     json << "}";
   }

@@ -369,9 +369,10 @@ bool Diagnoser::confirm(Fit& f) {
   // Fitted at 0, the fit's machine is the baseline's: it is scored on the tool's own DEM runs,
   // and none are made.
   const Mechanism* m = flow_->active(flow_mechanisms_, f.params);
+  const double x = m ? f.params.*(m->parameters.front().field) : 0.0;
   const Fit base = fit_baseline();
   const int before = evaluations_;
-  if (m) flow_->add_value(*m, f.params.*(m->parameters.front().field));  // from now on the surrogate there is that simulation
+  if (m) flow_->add_value(*m, x);  // the DEM runs at x: from now on the surrogate at x is that simulation
   f.surrogate_chi2 = f.chi2;
   const auto [force, roughness] = parts_changed(f.mechanisms);
   score(f, base, force, roughness, f.parameters);
@@ -384,11 +385,10 @@ bool Diagnoser::confirm(Fit& f) {
   weigh_against_reference(f);
   f.evaluations += evaluations_ - before;
   if (log_) {
-    log_(f.label + (m ? ": DEM runs at " + m->parameters.front().name + " = " +
-                            std::to_string(f.params.*(m->parameters.front().field))
-                      : std::string(": its flow mechanism at 0, on the baseline's DEM runs")) +
-         ": chi^2 " +
-         std::to_string(f.chi2) + " (interpolated " + std::to_string(f.surrogate_chi2) + "); " + f.reference +
+    log_(f.label +
+         (m ? ": DEM runs at " + m->parameters.front().name + " = " + std::to_string(x)
+            : std::string(": its flow mechanism at 0, on the baseline's DEM runs")) +
+         ": chi^2 " + std::to_string(f.chi2) + " (interpolated " + std::to_string(f.surrogate_chi2) + "); " + f.reference +
          " on its own and other DEM seeds " + joined(f.reference_chi2) + " (range " + std::to_string(f.reference_range) +
          "); BIC gain over it " + std::to_string(f.reference_gain) + ", delta BIC " + std::to_string(f.delta_bic));
   }
