@@ -823,6 +823,14 @@ const Fit* ranked(const DiagnosisResult& r, const std::string& label) {
   return f == r.ranking.end() ? nullptr : &*f;
 }
 
+// The finding that says the DEM stage's realisations, not the recordings, decided against
+// candidates that beat the baseline on the tool's own runs ("" when there is none).
+std::string undecided_finding(const DiagnosisResult& r) {
+  for (const std::string& f : r.findings)
+    if (f.rfind("The DEM stage decides here, not the recordings: ", 0) == 0) return f;
+  return "";
+}
+
 FittedValue fitted(const DiagnosisResult& r, const std::string& parameter) {
   if (const Fit* f = ranked(r, r.best))
     for (const FittedValue& v : f->values)
@@ -1356,6 +1364,12 @@ TEST(FlowCandidates, AreNotRunWhereTheirInterpolationDoesNotBeatTheBaselinesBest
                      f.find("short of the evidence level 10: not run at its fitted value, not named") != std::string::npos;
             }),
             1);
+  // The report says what would decide it: more or longer DEM runs, not other recordings.
+  const std::string undecided = undecided_finding(r);
+  EXPECT_NE(undecided.find("rolling_resistance"), std::string::npos) << undecided;
+  EXPECT_NE(undecided.find("Each realisation is " + std::to_string(k.config.population_runs) + " DEM runs per setting"),
+            std::string::npos)
+      << undecided;
   // report.json marks it, with the reference it was weighed against, and no interpolated score of a confirmation.
   const std::string json = report_json(r);
   EXPECT_NE(json.find("\"screened\": true, \"reference\": \"baseline\", \"reference_gain\": "), std::string::npos);
@@ -1383,6 +1397,8 @@ TEST(FlowCandidates, AreNotNamedWhereTheirDemRunsShowLessThanTheirInterpolation)
               return f.rfind("rolling_resistance: on DEM runs at its fitted value", 0) == 0 && f.find("plus their range") != std::string::npos;
             }),
             1);
+  // Its own DEM runs showed nothing: the recordings decided against it, not the DEM stage's chance.
+  EXPECT_EQ(undecided_finding(r), "");
 }
 
 // Without a flow candidate in the library nothing is confirmed, so the check of what remains is
@@ -1597,6 +1613,7 @@ TEST(Diagnosis, AMechanismIsNamedOnlyWhereItBeatsTheBaselineOnEveryDemRealisatio
                      f.find("short of the evidence level 10: not named") != std::string::npos;
             }),
             1);
+  EXPECT_NE(undecided_finding(r).find("lubrication"), std::string::npos) << undecided_finding(r);
   EXPECT_TRUE(k.made.empty()) << "no flow candidate in the library";
 }
 
@@ -1619,4 +1636,5 @@ TEST(Diagnosis, AMechanismThatBeatsTheBaselineOnEveryDemRealisationIsNamed) {
   EXPECT_NE(json.find("\"realisation_chi2\": ["), std::string::npos);
   EXPECT_NE(json.find("\"realisation_gain\": "), std::string::npos);
   EXPECT_NE(json.find("\"turned_down\": []"), std::string::npos) << "nothing past the evidence level left unnamed";
+  EXPECT_EQ(undecided_finding(r), "") << "named, yet the report says the DEM stage did not decide";
 }

@@ -172,6 +172,17 @@ std::string joined(const std::vector<std::string>& items) {
   return s;
 }
 
+// What would tell the candidates that beat the baseline on the tool's own DEM runs but not on its
+// other DEM realisations from the baseline: the DEM stage's chance decided, not the recordings.
+std::string undecided_finding(const std::vector<std::string>& labels, int runs) {
+  const bool one = labels.size() == 1;
+  return "The DEM stage decides here, not the recordings: " + joined(labels) + (one ? " beats" : " beat") +
+         " the baseline by the evidence level on the tool's own DEM runs, but not the baseline on its other DEM "
+         "realisations, which differ among themselves as much. Each realisation is " + std::to_string(runs) +
+         " DEM runs per setting; more or longer runs (diagnose.population.runs; the duration of the baseline's machine "
+         "experiment) make them differ less, and may then tell " + (one ? "it" : "them") + " from the baseline.";
+}
+
 // chi^2 figures, comma-separated.
 std::string listed(const std::vector<double>& chi2) {
   std::ostringstream t;
@@ -394,6 +405,12 @@ DiagnosisResult diagnose(const ForwardModel& model, const std::vector<SettingDat
         << " in BIC over the baseline with its ordinary parameters refitted (" << values_of(*baseline)
         << "), below the evidence level " << evidence_bic << ".";
     r.findings.push_back(s.str());
+    std::vector<std::string> undecided;
+    for (const Fit& f : r.ranking)
+      if (f.label != "baseline" && f.delta_bic >= evidence_bic && !pinned_value(f, model.baseline()) &&
+          ((unconfirmed(f) && f.reference == "baseline") || !holds_on_realisations(f, evidence_bic)))
+        undecided.push_back(f.label);
+    if (!undecided.empty()) r.findings.push_back(undecided_finding(undecided, config.population_runs));
   }
   for (const Fit& f : r.ranking)
     if (&f != &chosen && f.label != "baseline" && !out(f) && std::abs(f.bic - chosen.bic) <= config.rank.tie_bic && evidence)
