@@ -1636,5 +1636,5 @@ TEST(Diagnosis, AMechanismThatBeatsTheBaselineOnEveryDemRealisationIsNamed) {
   EXPECT_NE(json.find("\"realisation_chi2\": ["), std::string::npos);
   EXPECT_NE(json.find("\"realisation_gain\": "), std::string::npos);
   EXPECT_NE(json.find("\"turned_down\": []"), std::string::npos) << "nothing past the evidence level left unnamed";
-  EXPECT_EQ(undecided_finding(r), "") << "named, yet the report says the DEM stage did not decide";
+  EXPECT_EQ(undecided_finding(r), "") << "named, yet the report says the DEM stage decided";
 }
