@@ -268,14 +268,15 @@ def main():
     plot_forces(forces, measured, out / "forces_vs_speed.png")
     plot_windows(windows, out / "sensor_windows.png")
 
+    # The protocol the command gave; a report of finished runs has each run's own in its row instead.
+    protocol_given = "" if args.report_only else (
+        (f", {args.spin_up:g} s of disc before the drop" if args.spin_up is not None else "")
+        + (f", {args.duration:g} s measured after it" if args.duration is not None else ""))
     lines = ["# Validation report: machine model", "",
              f"Media {', '.join(args.media)}; disc speeds {', '.join(f'{s:g}' for s in args.speeds)} min^-1; "
              f"{args.mass if args.mass is not None else 30:g} kg of media"
              + (f", f_k = {args.stiffness_factor:g}" if args.stiffness_factor is not None else "")
-             # A report of finished runs takes their protocols from their configs (in the rows), not from here.
-             + (f", {args.spin_up:g} s of disc before the drop" if args.spin_up is not None and not args.report_only else "")
-             + (f", {args.duration:g} s measured after it" if args.duration is not None and not args.report_only else "")
-             + ".", "",
+             + protocol_given + ".", "",
              "The instrument's figures are means over each run's measurement windows after the first "
              "(the first holds the sensor's fall into the bed), +- one standard error over the windows; "
              "each run's protocol is in its row (s of disc before the drop / s after it, windows).", "",
