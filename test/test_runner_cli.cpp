@@ -217,6 +217,29 @@ TEST_F(RunnerCli, CtrlCOnAMachineRunKeepsTheBagAndWritesTheSummary) {
   EXPECT_GT(view.size(), 5u);  // the pour's frames and the turning phase's first
 }
 
+// A machine run that becomes unstable once the disc turns (here: a speed limit below the speeds
+// the disc throws the media at) ends with the error and exit status 3, and keeps what it recorded:
+// the bag closed, and the summary of the time it ran saying where and why it stopped.
+TEST_F(RunnerCli, AnUnstableMachineRunKeepsTheBagAndWritesTheSummary) {
+  const fs::path cfg = dir_ / "machine.yaml";
+  std::ofstream(cfg) << machine_config_head() << "  media: RS 11 G\n  media_mass: 1.0\n  settle_time: 0.1\n"
+                     << "  spin_up_time: 0.1\n  duration: 5\n";
+  const RunResult r =
+      run(cfg.string() + " --out " + (dir_ / "out").string() + " --set 'dem_overrides={max_speed: 2}'");
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_NE(r.output.find("error: unstable run at t = "), std::string::npos) << r.output;
+  std::ifstream in(dir_ / "out" / "summary.txt");
+  const std::string summary((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(summary.find("stopped unstable at t = "), std::string::npos) << summary;
+  EXPECT_NE(summary.find("(limit dem.max_speed = 2 m/s)"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("simulated_seconds_since_disc_start"), std::string::npos) << summary;
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "region_contacts.csv"));
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "flow_profile.csv"));
+  rosbag::Bag bag((dir_ / "out" / "session.bag").string(), rosbag::bagmode::Read);
+  rosbag::View view(bag, rosbag::TopicQuery("/dem/media"));
+  EXPECT_GT(view.size(), 5u);  // the pour's frames and the turning phase's first
+}
+
 // The recorders' side of a stop (SimRecorder::stop_requested), which the Ctrl-C test above meets
 // only when the signal lands inside a frame: a run that has not asked (a pour) must be thrown out
 // by write, one that asks (a machine run once its fill is made) must not, and ends itself.

@@ -80,6 +80,13 @@ bool mentions_number(const std::string& text, double value, double rel = 1e-5) {
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
+// The first match of `pattern` in `text` (empty when there is none); `text` must outlive it.
+std::smatch match(const std::string& text, const std::string& pattern) {
+  std::smatch m;
+  std::regex_search(text, m, std::regex(pattern));
+  return m;
+}
+
 TEST(CriticalTimestep, CeramicPairMatchesHandComputation) {
   Table m = make_table();
   Simulation sim(m.t, quiet());
@@ -189,6 +196,32 @@ TEST(Stability, OverlapBeyondLimitStopsTheRunNamingTheBody) {
   EXPECT_FALSE(contains(msg, "body 0")) << msg;
   EXPECT_TRUE(contains(msg, "max_overlap_fraction")) << msg;
   EXPECT_TRUE(contains(msg, "timestep")) << msg;
+}
+
+// The sensor's case in miniature: a sphere pressed into the soft disc by another body on top. The
+// message names the wall, the force there and what pressed it in, so that the load is plain.
+TEST(Stability, OverlapWithAWallNamesItsForceAndWhatPressedTheSphereIn) {
+  Table m = make_table();
+  Settings s = quiet(0.99 * ceramic_pair_timestep());
+  s.max_overlap_fraction = 0.3;
+  Simulation sim(m.t, s);
+  sim.add_wall(make_plate("disc", 0.1, 0.1, 0.0), m.pu);
+  const double z = kRadius - 0.4 * 2 * kRadius;   // 40 % of the size in the disc, the centre above it
+  sim.add_body(solid_sphere(kRadius, kDensity, m.ceramic, Vec3(0, 0, z)));
+  sim.add_body(solid_sphere(kRadius, kDensity, m.ceramic, Vec3(0, 0, z + 2 * kRadius - 1e-4)));  // on top
+  sim.add_body(solid_sphere(kRadius, kDensity, m.ceramic, Vec3(0.05, 0, kRadius)));  // a bystander on the disc
+  sim.initialize();
+  const std::string msg = run_until_unstable(sim, 10);
+  ASSERT_FALSE(msg.empty()) << "no InstabilityError";
+  EXPECT_TRUE(contains(msg, "between body 0 ")) << msg;
+  // k_n = 998.7 N/m at 4 mm; the sphere on top presses with 0.1 mm of a ceramic pair's 3.85e5 N/m.
+  const std::smatch wall = match(msg, "and wall disc \\(F_n = ([0-9.e+-]+) N\\)");
+  ASSERT_FALSE(wall.empty()) << msg;
+  EXPECT_NEAR(std::stod(wall[1]), 4.0, 0.4) << msg;
+  const std::smatch top = match(msg, "the largest other forces on it: body 1 ([0-9.e+-]+) N");
+  ASSERT_FALSE(top.empty()) << msg;
+  EXPECT_NEAR(std::stod(top[1]), 38.5, 4.0) << msg;
+  EXPECT_FALSE(contains(msg, "body 2")) << msg;
 }
 
 TEST(Stability, ExplodingOverlapExceedsMaxSpeedNamingTheBody) {

@@ -342,39 +342,56 @@ void Simulation::check_stability(int bad) {
       << bodies_.velocity[bad].norm() << " m/s (limit dem.max_speed = " << settings_.max_speed << " m/s)";
   } else {
     s << "an overlap reached " << 100.0 * worst_overlap_ratio_ << " % of the body size L (limit "
-      << "dem.max_overlap_fraction = " << settings_.max_overlap_fraction << ")";
-    // Name the bodies of the deepest contact (searched only here, on the error path).
-    double deepest = -1.0;
-    int body = -1;
-    std::string other;
-    for (int k = 0; k < neighbors_.pairs(); ++k) {
-      if (!neighbors_.touching(k)) continue;
-      const PairHistory& h = neighbors_.history(k);
-      const int a = neighbors_.first_of(k), b = neighbors_.partner(k);
-      const double ratio = h.overlap / (2.0 * std::min(spheres_.radius[a], spheres_.radius[b]));
-      if (ratio > deepest) {
-        deepest = ratio;
-        body = spheres_.body[a];
-        other = "body " + std::to_string(body_id(spheres_.body[b]));
-      }
-    }
-    for (int sp = 0; sp < spheres_.size(); ++sp)
-      for (int k = 0; k < wall_count_[sp]; ++k) {
-        const WallContact& c = wall_contact(sp, k);
-        const double ratio = c.overlap / (2.0 * spheres_.radius[sp]);
-        if (ratio > deepest) {
-          deepest = ratio;
-          body = spheres_.body[sp];
-          other = "wall " + walls_[c.mesh].mesh.name;
-        }
-      }
-    if (body >= 0)
-      s << " between body " << body_id(body) << " at (" << bodies_.position[body].transpose() << ") m and " << other;
+      << "dem.max_overlap_fraction = " << settings_.max_overlap_fraction << ")" << deepest_contact_text();
   }
   s << ". Likely cause: the timestep " << dt_ << " s is too large for the stiffness (critical " << limit_.timestep
     << " s, set by " << limit_.pair << "), the stiffness factor f_k = " << settings_.stiffness_factor
     << " is too low for the load, or bodies were placed overlapping.";
   throw InstabilityError(s.str());
+}
+
+std::string Simulation::deepest_contact_text() const {
+  int sphere = -1;
+  double deepest = -1.0;
+  for (int k = 0; k < neighbors_.pairs(); ++k) {
+    if (!neighbors_.touching(k)) continue;
+    const int a = neighbors_.first_of(k), b = neighbors_.partner(k);
+    const double ratio = neighbors_.history(k).overlap / (2.0 * std::min(spheres_.radius[a], spheres_.radius[b]));
+    if (ratio > deepest) std::tie(deepest, sphere) = std::make_tuple(ratio, a);
+  }
+  for (int sp = 0; sp < spheres_.size(); ++sp)
+    for (int k = 0; k < wall_count_[sp]; ++k) {
+      const double ratio = wall_contact(sp, k).overlap / (2.0 * spheres_.radius[sp]);
+      if (ratio > deepest) std::tie(deepest, sphere) = std::make_tuple(ratio, sp);
+    }
+  if (sphere < 0) return "";
+
+  struct Touch {
+    double ratio, force;
+    std::string what;
+  };
+  std::vector<Touch> touches;   // every contact of that sphere
+  for (int k = 0; k < neighbors_.pairs(); ++k) {
+    const int a = neighbors_.first_of(k), b = neighbors_.partner(k);
+    if (!neighbors_.touching(k) || (a != sphere && b != sphere)) continue;
+    const PairHistory& h = neighbors_.history(k);
+    touches.push_back({h.overlap / (2.0 * std::min(spheres_.radius[a], spheres_.radius[b])), h.normal_force,
+                       "body " + std::to_string(body_id(spheres_.body[a == sphere ? b : a]))});
+  }
+  for (int k = 0; k < wall_count_[sphere]; ++k) {
+    const WallContact& c = wall_contact(sphere, k);
+    touches.push_back({c.overlap / (2.0 * spheres_.radius[sphere]), c.normal_force, "wall " + walls_[c.mesh].mesh.name});
+  }
+  std::sort(touches.begin(), touches.end(), [](const Touch& x, const Touch& y) { return x.ratio > y.ratio; });
+  std::sort(touches.begin() + 1, touches.end(), [](const Touch& x, const Touch& y) { return x.force > y.force; });
+  const int body = spheres_.body[sphere];
+  std::ostringstream s;
+  s << " between body " << body_id(body) << " at (" << bodies_.position[body].transpose() << ") m and "
+    << touches.front().what << " (F_n = " << touches.front().force << " N)";
+  const std::size_t shown = std::min<std::size_t>(touches.size(), 4);
+  for (std::size_t k = 1; k < shown; ++k)
+    s << (k == 1 ? "; the largest other forces on it: " : ", ") << touches[k].what << " " << touches[k].force << " N";
+  return s.str();
 }
 
 void Simulation::set_wall_motion(int w, const MeshMotion& motion) {

@@ -11,6 +11,25 @@ namespace vf::experiments {
 
 using dem::YamlReader;
 
+namespace {
+
+// results.csv and summary.txt in `output_dir` (none when it is empty), added to r.files.
+void write_result_files(ExperimentResult& r, const std::string& config_path, const std::string& output_dir) {
+  if (output_dir.empty()) return;
+  const std::string csv = output_dir + "/results.csv";
+  std::ofstream out(csv);
+  out << "label,quantity,configured,measured,relative_error\n";
+  for (const Measurement& m : r.measurements)
+    out << '"' << m.label << "\"," << m.quantity << ',' << m.configured << ',' << m.measured << ','
+        << m.relative_error() << '\n';
+  r.files.push_back(csv);
+  const std::string txt = output_dir + "/summary.txt";
+  std::ofstream(txt) << "experiment: " << r.experiment << " (" << config_path << ")\n" << format_result(r);
+  r.files.push_back(txt);
+}
+
+}  // namespace
+
 ExperimentResult run_experiment(const std::string& config_path, const std::string& output_dir, FrameSink* sink,
                                 std::function<void(const std::string&)> log,
                                 const std::vector<std::string>& overrides) {
@@ -35,25 +54,18 @@ ExperimentResult run_experiment(const std::string& config_path, const std::strin
   }
 
   ExperimentResult r;
-  if (type == "drop_test") r = run_drop_test(in);
-  else if (type == "incline") r = run_incline(in);
-  else if (type == "pendulum") r = run_pendulum(in);
-  else if (type == "bowl_fill") r = run_bowl_fill(in);
-  else if (type == "machine") r = run_machine(in);
-  else root.fail("experiment", "'" + type + "' is not an experiment (drop_test, incline, pendulum, bowl_fill, machine)");
-
-  if (!output_dir.empty()) {
-    const std::string csv = output_dir + "/results.csv";
-    std::ofstream out(csv);
-    out << "label,quantity,configured,measured,relative_error\n";
-    for (const Measurement& m : r.measurements)
-      out << '"' << m.label << "\"," << m.quantity << ',' << m.configured << ',' << m.measured << ','
-          << m.relative_error() << '\n';
-    r.files.push_back(csv);
-    const std::string txt = output_dir + "/summary.txt";
-    std::ofstream(txt) << "experiment: " << r.experiment << " (" << config_path << ")\n" << format_result(r);
-    r.files.push_back(txt);
+  try {
+    if (type == "drop_test") r = run_drop_test(in);
+    else if (type == "incline") r = run_incline(in);
+    else if (type == "pendulum") r = run_pendulum(in);
+    else if (type == "bowl_fill") r = run_bowl_fill(in);
+    else if (type == "machine") r = run_machine(in);
+    else root.fail("experiment", "'" + type + "' is not an experiment (drop_test, incline, pendulum, bowl_fill, machine)");
+  } catch (UnstableRun& e) {
+    write_result_files(e.result, config_path, output_dir);
+    throw;
   }
+  write_result_files(r, config_path, output_dir);
   return r;
 }
 

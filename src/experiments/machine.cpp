@@ -188,21 +188,24 @@ class ProgressLog {
   double computed_last_;
 };
 
-// Where a run stopped by its user ended, and what its results then cover.
-std::string stop_note(double t, double t_disc, double t_drop, const MachineSetup& setup, const FlowProfile& flow) {
+// Where a run stopped before its end (`how`: "on request" by its user, or "unstable") ended, and
+// what its results then cover.
+std::string stop_note(const std::string& how, double t, double t_disc, double t_drop, const MachineSetup& setup,
+                      const FlowProfile& flow) {
+  const std::string stopped = "stopped " + how;
   char line[300];
   if (t <= t_disc)
-    return "stopped on request before the disc started: the fill is made, nothing ran after it";
+    return stopped + " before the disc started: the fill is made, nothing ran after it";
   if (setup.workpieces.empty())
-    std::snprintf(line, sizeof line, "stopped on request at t = %.3f s, %.3f s after the disc started (of %g s configured)",
-                  t, t - t_disc, setup.spin_up_time + setup.duration);
+    std::snprintf(line, sizeof line, " at t = %.3f s, %.3f s after the disc started (of %g s configured)", t,
+                  t - t_disc, setup.spin_up_time + setup.duration);
   else if (t < t_drop)
-    std::snprintf(line, sizeof line, "stopped on request at t = %.3f s, %.3f s into the spin-up, before the workpieces "
-                  "dropped", t, t - t_disc);
+    std::snprintf(line, sizeof line, " at t = %.3f s, %.3f s into the spin-up, before the workpieces dropped", t,
+                  t - t_disc);
   else
-    std::snprintf(line, sizeof line, "stopped on request at t = %.3f s, %.3f s after the drop (of %g s configured)", t,
-                  t - t_drop, setup.duration);
-  std::string note = line;
+    std::snprintf(line, sizeof line, " at t = %.3f s, %.3f s after the drop (of %g s configured)", t, t - t_drop,
+                  setup.duration);
+  std::string note = stopped + line;
   long samples = 0;
   for (long c : flow.count) samples += c;
   if (samples == 0)
@@ -299,6 +302,9 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   const auto running = [&] { return sim.time() + 0.5 * sim.timestep() < t_end; };
   // A stop asked for while the fill settled (no frames there) ends the run with its fill.
   bool stopped = in.sink && in.sink->stop_requested();
+  // Why the run became unstable (empty while it is not): it ends there, with its results, and
+  // says so by UnstableRun after they are made.
+  std::string unstable;
   while (!stopped && running()) {
     if (pieces.size() < setup.workpieces.size() && sim.time() >= t_drop) {
       for (const WorkpieceDrop& w : setup.workpieces) {
@@ -316,7 +322,12 @@ ExperimentResult run_machine(const ExperimentInput& in) {
       }
       if (in.sink) in.sink->on_layout(sim, layout);
     }
-    sim.step();
+    try {
+      sim.step();
+    } catch (const InstabilityError& e) {
+      unstable = e.what();
+      break;
+    }
     progress.tick(sim);
     if (sim.time() + 0.5 * sim.timestep() < next_frame) continue;
     next_frame += in.sink_period;
@@ -350,7 +361,12 @@ ExperimentResult run_machine(const ExperimentInput& in) {
     r.figures.push_back({"simulated_seconds_since_disc_start", sim.time() - sim_start});
   }
   r.figures.push_back({"stopped_on_request", stopped ? 1.0 : 0.0});
-  if (stopped) r.notes.push_back(stop_note(sim.time(), sim_start, t_drop, setup, flow));
+  r.figures.push_back({"stopped_unstable", unstable.empty() ? 0.0 : 1.0});
+  if (stopped) r.notes.push_back(stop_note("on request", sim.time(), sim_start, t_drop, setup, flow));
+  if (!unstable.empty()) {
+    r.notes.push_back(stop_note("unstable", sim.time(), sim_start, t_drop, setup, flow));
+    r.notes.push_back(unstable);
+  }
   r.figures.push_back({"spheres", static_cast<double>(sim.spheres().size())});
   r.figures.push_back({"bodies_lost", static_cast<double>(sim.lost_bodies())});
   rusage usage{};
@@ -388,6 +404,7 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   std::snprintf(line, sizeof line, "%ld steps, %.3f s simulated, %d neighbour-list rebuilds", sim.steps(), sim.time(),
                 sim.neighbors().rebuild_count());
   r.notes.push_back(line);
+  if (!unstable.empty()) throw UnstableRun(unstable, std::move(r));
   return r;
 }
 

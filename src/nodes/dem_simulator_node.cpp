@@ -119,6 +119,7 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
 
     vf::experiments::ExperimentResult r;
+    int status = 0;
     try {
       r = vf::experiments::run_experiment(config, out_dir, &recorder, [](const std::string& line) {
         ROS_INFO_STREAM("dem: " << line);
@@ -131,10 +132,15 @@ int main(int argc, char** argv) {
       for (const std::string& f : r.files) ROS_INFO_STREAM("  wrote " << f);
     } catch (const StopRequested&) {
       ROS_WARN("dem_simulator: stopped before the end of the experiment");
+    } catch (const vf::experiments::UnstableRun& e) {
+      ROS_FATAL_STREAM("dem_simulator: " << e.what() << "\nthe results cover the time run until then\n"
+                                         << vf::experiments::format_result(e.result));
+      for (const std::string& f : e.result.files) ROS_INFO_STREAM("  wrote " << f);
+      status = 3;
     }
     // Let subscribers take the last messages before this node (required in the launch files) ends the session.
     ros::WallDuration(vf::nodes::param_positive(pnh, "linger", 2.0)).sleep();
-    return 0;
+    return status;
   } catch (const vf::dem::ConfigError& e) {
     ROS_FATAL_STREAM("dem_simulator: " << e.what());
     return 1;

@@ -111,6 +111,24 @@ int main(int argc, char** argv) {
     StoppableRecorder recorder(outlet, periods);
     recorder.set_experiment(YamlReader::open(config, overrides).text("experiment"));
 
+    // The sensor's and predictor's last output, the bag closed, and what was written listed.
+    const auto report = [&](vf::experiments::ExperimentResult& r) {
+      sensor_chain.finish(outlet);
+      predictor_chain.publish(outlet);
+      std::cout << "experiment " << r.experiment << " (" << config << ")\n" << vf::experiments::format_result(r);
+      if (bag) {
+        session_bag.close();
+        r.files.push_back(bag_file);
+        std::cout << "bag: " << outlet.messages() << " messages\n";
+      }
+      if (!sensor_chain.summaries().empty() || std::filesystem::exists(sensor_chain.log_file())) {
+        r.files.push_back(sensor_chain.log_file());
+        r.files.push_back(sensor_chain.summary_file());
+      }
+      for (const std::string& f : predictor_chain.profile_files()) r.files.push_back(f);
+      std::cout << "results in " << out << ":\n";
+      for (const std::string& f : r.files) std::cout << "  " << f << '\n';
+    };
     vf::experiments::ExperimentResult r;
     try {
       std::string last;
@@ -124,22 +142,12 @@ int main(int argc, char** argv) {
       if (bag) session_bag.close();
       std::cerr << "interrupted: the bag recorded so far is closed at " << bag_file << "\n";
       return 130;
+    } catch (vf::experiments::UnstableRun& e) {
+      report(e.result);
+      std::cerr << "error: " << e.what() << "\nthe results above cover the time run until then\n";
+      return 3;
     }
-    sensor_chain.finish(outlet);
-    predictor_chain.publish(outlet);
-    std::cout << "experiment " << r.experiment << " (" << config << ")\n" << vf::experiments::format_result(r);
-    if (bag) {
-      session_bag.close();
-      r.files.push_back(bag_file);
-      std::cout << "bag: " << outlet.messages() << " messages\n";
-    }
-    if (!sensor_chain.summaries().empty() || std::filesystem::exists(sensor_chain.log_file())) {
-      r.files.push_back(sensor_chain.log_file());
-      r.files.push_back(sensor_chain.summary_file());
-    }
-    for (const std::string& f : predictor_chain.profile_files()) r.files.push_back(f);
-    std::cout << "results in " << out << ":\n";
-    for (const std::string& f : r.files) std::cout << "  " << f << '\n';
+    report(r);
     if (recorder.stopped()) {
       std::cerr << "interrupted: the results above cover the time run\n";
       return 130;

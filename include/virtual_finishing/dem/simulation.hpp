@@ -163,6 +163,9 @@ class Simulation {
   int first_unstable_body() const;  // the lowest such index that is not, or the body count
   // Stops the run (InstabilityError) when body `bad` (< body count) moves insanely or an overlap is too deep.
   void check_stability(int bad);
+  // " between body .. and .." of the deepest contact, with its normal force and the largest other
+  // forces on its sphere (what pressed it in); searched only on the error path.
+  std::string deepest_contact_text() const;
   void notify_observers();
   bool watched_wall_contact(int s, int wall) const;
   ContactState pair_state(int k) const;

@@ -5,8 +5,10 @@
 
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "virtual_finishing/dem/config_error.hpp"
 #include "virtual_finishing/dem/materials.hpp"
 #include "virtual_finishing/dem/settings.hpp"
 #include "virtual_finishing/dem/simulation.hpp"
@@ -81,8 +83,19 @@ struct ExperimentInput {
   std::function<void(const std::string&)> log;  // progress lines (the chosen timestep, ...)
 };
 
+// A machine run that became unstable once the disc turned: what it ran until then is in `result`,
+// and written like a finished run's (summary.txt says where it stopped and why), so that a long
+// run's recordings are not lost. A caller that only needs the error catches dem::InstabilityError.
+class UnstableRun : public dem::InstabilityError {
+ public:
+  UnstableRun(const std::string& what, ExperimentResult partial)
+      : InstabilityError(what), result(std::move(partial)) {}
+  ExperimentResult result;
+};
+
 // Reads the config (with `overrides`, see YamlReader::open), runs the experiment it names,
-// writes results.csv and summary.txt (and config_used.yaml when there are overrides).
+// writes results.csv and summary.txt (and config_used.yaml when there are overrides); throws
+// UnstableRun after writing them for a machine run that stopped unstable.
 ExperimentResult run_experiment(const std::string& config_path, const std::string& output_dir,
                                 FrameSink* sink = nullptr,
                                 std::function<void(const std::string&)> log = nullptr,
