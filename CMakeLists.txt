@@ -78,6 +78,7 @@ add_library(vf_experiments
   src/experiments/contact_stream.cpp
   src/experiments/drop_test.cpp
   src/experiments/experiment.cpp
+  src/experiments/flow_profile.cpp
   src/experiments/incline.cpp
   src/experiments/machine.cpp
   src/experiments/machine_setup.cpp

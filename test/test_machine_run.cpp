@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <cmath>
 #include <fstream>
 #include <iterator>
 #include <map>
@@ -209,7 +210,7 @@ TEST(MachineRun, AStoppedRunReportsWhatItRanAndLoggedEachPeriod) {
   fs::create_directories(dir);
   const std::string cfg = write_config(dir, "stop.yaml", "  media: RS 11 G\n  media_mass: 1.0\n",
                                        "  settle_time: 0.1\n  spin_up_time: 0.1\n  duration: 0.4\n"
-                                       "  progress_period: 0.05\n");
+                                       "  progress_period: 0.05\n  profile_window: 0.07\n");
   StopAtFrame sink(11);   // the first at the disc's first step, the 11th at 0.2 s
   std::vector<std::string> progress;
   const ExperimentResult r = vf::experiments::run_experiment(
@@ -224,6 +225,21 @@ TEST(MachineRun, AStoppedRunReportsWhatItRanAndLoggedEachPeriod) {
   for (const std::string& n : r.notes) noted = noted || n.find("stopped on request") != std::string::npos;
   EXPECT_TRUE(noted);
   EXPECT_NE(file_text(dir / "out" / "summary.txt").find("stopped on request"), std::string::npos);
+  // The flow profile of the last whole 0.07 s before the stop (blocks counted back from the
+  // configured end at 0.5 s: 0.08 to 0.15 s after the disc started), not of none: three or four
+  // frames of every medium.
+  const std::string summary = file_text(dir / "out" / "summary.txt");
+  EXPECT_NE(summary.find("flow_profile.csv and the bed tops cover t = "), std::string::npos) << summary;
+  EXPECT_FALSE(std::isnan(f.at("bed_top_wall_m")));
+  std::ifstream profile(dir / "out" / "flow_profile.csv");
+  std::string row;
+  std::getline(profile, row);
+  long samples = 0;
+  while (std::getline(profile, row)) samples += std::stol(row.substr(row.rfind(',') + 1));
+  const long media = static_cast<long>(f.at("media_bodies"));
+  EXPECT_EQ(samples % media, 0) << samples;
+  EXPECT_GE(samples / media, 3) << samples;
+  EXPECT_LE(samples / media, 4) << samples;
   // One line per 0.05 s of the 0.2 s run, each with the period's cost and the engine's pairs.
   ASSERT_EQ(progress.size(), 4u);
   EXPECT_NE(progress.back().find("0.200 of 0.500 s since the disc started"), std::string::npos) << progress.back();
@@ -243,6 +259,15 @@ TEST(MachineRun, AStoppedRunReportsWhatItRanAndLoggedEachPeriod) {
   EXPECT_EQ(g.count("simulated_seconds_since_disc_start"), 0u);
   EXPECT_EQ(at_once.frames, 0);
   EXPECT_NE(file_text(dir / "early" / "summary.txt").find("before the disc started"), std::string::npos);
+
+  // Stopped at 0.04 s, in the second block: the first (to 0.01 s) began before the disc did, so
+  // no whole one is there to average.
+  StopAtFrame soon(3);
+  const ExperimentResult second = vf::experiments::run_experiment(cfg, (dir / "soon").string(), &soon, nullptr,
+                                                                  {"output_period=0.02"});
+  EXPECT_NE(file_text(dir / "soon" / "summary.txt").find("flow_profile.csv has no samples"), std::string::npos)
+      << file_text(dir / "soon" / "summary.txt");
+  EXPECT_TRUE(std::isnan(figures(second).at("bed_top_wall_m")));
   fs::remove_all(dir);
 }
 

@@ -34,5 +34,6 @@ machine:
                                       # more pour a large fill faster (each falls further, up to k + 1 layer spacings)
   profile_bins: 10                    # -, [1, 200], default 10: radial bins of flow_profile.csv
   profile_window: 0.5                 # s, default 0.5: time at the end averaged in flow_profile.csv
+                                      # (a run stopped early: the last whole window before the stop)
   progress_period: 0.5                # s, [0.001, 1000], default 1: simulated time between progress lines after
                                       # the disc starts (each gives the computation the last period cost)

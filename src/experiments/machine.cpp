@@ -20,6 +20,7 @@
 #include "virtual_finishing/dem/space_filling_order.hpp"
 #include "virtual_finishing/dem/state_file.hpp"
 #include "virtual_finishing/experiments/experiment.hpp"
+#include "virtual_finishing/experiments/flow_profile.hpp"
 #include "virtual_finishing/experiments/machine_setup.hpp"
 
 namespace vf::experiments {
@@ -52,28 +53,6 @@ class RegionTally : public ContactObserver {
  private:
   const Simulation& sim_;
 };
-
-// Mean tangential and vertical media speed in radial bins, and bed height at wall and centre.
-struct FlowProfile {
-  std::vector<double> tangential, vertical, top;  // m/s, m/s, m (per radial bin)
-  std::vector<long> count;
-};
-
-void accumulate_flow(const Simulation& sim, int media_count, double bowl_radius, FlowProfile& f) {
-  const int bins = static_cast<int>(f.count.size());
-  const BodyStore& b = sim.bodies();
-  for (int i = 0; i < media_count; ++i) {
-    if (b.is_fixed(i)) continue;  // lost from the machine (media are never fixed otherwise)
-    const Vec3& x = b.position[i];
-    const double r = x.head<2>().norm();
-    const int k = std::min(bins - 1, static_cast<int>(r / bowl_radius * bins));
-    const Vec3 t = r > 0.0 ? Vec3(-x.y() / r, x.x() / r, 0.0) : Vec3::Zero();
-    f.tangential[k] += b.velocity[i].dot(t);
-    f.vertical[k] += b.velocity[i].z();
-    f.top[k] = std::isnan(f.top[k]) ? x.z() : std::max(f.top[k], x.z());  // NaN: no media in the bin yet
-    ++f.count[k];
-  }
-}
 
 // tf frame of the k-th dropped piece: "sensor" (then "sensor_1", ...), or "workpiece_<k>".
 std::string piece_frame(const std::vector<WorkpieceDrop>& drops, std::size_t k) {
@@ -191,7 +170,7 @@ class ProgressLog {
 // Where a run stopped before its end (`how`: "on request" by its user, or "unstable") ended, and
 // what its results then cover.
 std::string stop_note(const std::string& how, double t, double t_disc, double t_drop, const MachineSetup& setup,
-                      const FlowProfile& flow) {
+                      const FlowWindows& flow) {
   const std::string stopped = "stopped " + how;
   char line[300];
   if (t <= t_disc)
@@ -206,11 +185,15 @@ std::string stop_note(const std::string& how, double t, double t_disc, double t_
     std::snprintf(line, sizeof line, " at t = %.3f s, %.3f s after the drop (of %g s configured)", t, t - t_drop,
                   setup.duration);
   std::string note = stopped + line;
-  long samples = 0;
-  for (long c : flow.count) samples += c;
-  if (samples == 0)
-    note += "; flow_profile.csv has no samples, the run stopped before its last " + number_text(setup.profile_window) +
-            " s (profile_window)";
+  const FlowProfile& profile = flow.result();
+  if (profile.samples() == 0) {
+    note += "; flow_profile.csv has no samples, the run stopped before a whole " + number_text(setup.profile_window) +
+            " s (profile_window) of the disc turning";
+  } else if (!flow.at_end()) {
+    std::snprintf(line, sizeof line, "; flow_profile.csv and the bed tops cover t = %.3f to %.3f s, the last whole "
+                  "profile_window before the stop", profile.from, profile.to);
+    note += line;
+  }
   return note + "; every other figure covers the time run";
 }
 
@@ -291,10 +274,8 @@ ExperimentResult run_machine(const ExperimentInput& in) {
     path << "time_s,workpiece,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,media_contacts\n";
     r.files.push_back(in.output_dir + "/workpiece_path.csv");
   }
-  FlowProfile flow{std::vector<double>(setup.profile_bins), std::vector<double>(setup.profile_bins),
-                   std::vector<double>(setup.profile_bins, std::nan("")), std::vector<long>(setup.profile_bins)};
   const double t_end = t_drop + setup.duration;
-  const double t_profile = t_end - setup.profile_window;
+  FlowWindows flow(setup.profile_bins, setup.bowl_radius, t_end, setup.profile_window);
   double next_frame = sim.time();
   const ComputeClock clock(in.sink);
   const double sim_start = sim.time();
@@ -332,7 +313,7 @@ ExperimentResult run_machine(const ExperimentInput& in) {
     if (sim.time() + 0.5 * sim.timestep() < next_frame) continue;
     next_frame += in.sink_period;
     if (in.sink) in.sink->write(sim);
-    if (sim.time() >= t_profile) accumulate_flow(sim, static_cast<int>(count), setup.bowl_radius, flow);
+    flow.add(sim, static_cast<int>(count));
     for (std::size_t k = 0; k < pieces.size() && path.is_open(); ++k) {
       const int b = pieces[k];
       int touching = 0;
@@ -352,6 +333,7 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   }
 
   if (in.sink) in.sink->on_end(sim);
+  const FlowProfile& profile = flow.result();
   const double compute_seconds = clock.seconds();
   // Speed of the machine phase (disc turning, fill done): wall-clock less the sink's waits, so it
   // varies between runs.
@@ -377,9 +359,9 @@ ExperimentResult run_machine(const ExperimentInput& in) {
     prof << "radius_m,mean_tangential_speed_m_s,mean_vertical_speed_m_s,bed_top_m,samples\n";
     for (int k = 0; k < setup.profile_bins; ++k) {
       const double rc = (k + 0.5) * setup.bowl_radius / setup.profile_bins;
-      const double n = std::max<long>(1, flow.count[k]);
-      prof << rc << ',' << flow.tangential[k] / n << ',' << flow.vertical[k] / n << ',' << flow.top[k] << ','
-           << flow.count[k] << '\n';
+      const double n = std::max<long>(1, profile.count[k]);
+      prof << rc << ',' << profile.tangential[k] / n << ',' << profile.vertical[k] / n << ',' << profile.top[k] << ','
+           << profile.count[k] << '\n';
     }
     r.files.push_back(in.output_dir + "/flow_profile.csv");
     std::ofstream regions(in.output_dir + "/region_contacts.csv");
@@ -389,8 +371,8 @@ ExperimentResult run_machine(const ExperimentInput& in) {
               << ',' << t.work_sum << ',' << t.duration_sum / std::max(1L, t.contacts) << '\n';
     r.files.push_back(in.output_dir + "/region_contacts.csv");
   }
-  r.figures.push_back({"bed_top_centre_m", flow.top.front()});
-  r.figures.push_back({"bed_top_wall_m", flow.top.back()});
+  r.figures.push_back({"bed_top_centre_m", profile.top.front()});
+  r.figures.push_back({"bed_top_wall_m", profile.top.back()});
   for (const auto& [key, t] : tally.totals) {
     r.figures.push_back({"contacts_" + std::to_string(key.first) + "_" + key.second, static_cast<double>(t.contacts)});
     r.figures.push_back({"mean_peak_force_N_" + std::to_string(key.first) + "_" + key.second,
