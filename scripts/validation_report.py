@@ -69,6 +69,15 @@ def read_summary(folder):
     return figures
 
 
+def stop_note(folder):
+    """The summary's lines on where a run that stopped early stopped, what its figures cover and,
+    for an unstable one, the error (None for a run that ran to its end)."""
+    lines = (folder / "summary.txt").read_text().splitlines()
+    stop = next((line for line in lines if line.startswith("stopped ")), None)
+    error = next((line for line in lines if line.startswith("unstable run at ")), None)
+    return stop and stop + (f". The error: {error}" if error else "")
+
+
 def read_csv(path):
     with open(path, newline="") as f:
         return list(csv.DictReader(f))
@@ -305,6 +314,9 @@ def main():
         lines.append(f"| {media} | {speed:g} | {protocol} | {n} | {f:.3f} | {with_error(mf, ef, 3)} | {with_error(mq, eq, 1)} "
                      f"| {nw} | {fw:.3f} | {1e3 * s.get('bed_top_centre_m', nan):.0f} / "
                      f"{1e3 * s.get('bed_top_wall_m', nan):.0f} |")
+    stops = [(media, speed, stop_note(folder)) for (media, speed), folder in runs.items() if stop_note(folder)]
+    if stops:
+        lines += [""] + [f"- {media} at {speed:g} min^-1 {note}" for media, speed, note in stops]
     lines += ["", "Forces grow with disc speed (rising at every step; 'yes' when lowest to highest speed "
                   "differ by more than 2 standard errors):"]
     for media in measured:
