@@ -17,7 +17,7 @@ out="$root/results/sessions/force_measurement-$(date +%Y%m%d-%H%M%S)"
 # the disc's surface, which stops the run as unstable (in 30 kg the bed carries it).
 roslaunch virtual_finishing force_measurement.launch media_mass:=2 f_k:=0.01 measurement_duration:=0.5 \
   repetitions:=2 spin_up:=0.3 "sensor_position:=[0.1, 0.0, 0.09]" out:="$out" "$@"
-if [ ! -f "$out/summary.txt" ] || grep -Eq '^stopped_on_request +1$' "$out/summary.txt"; then
+if [ ! -f "$out/summary.txt" ] || grep -Eq '^stopped_(on_request|unstable) +1$' "$out/summary.txt"; then
   echo "error: the simulation did not finish (see the dem_simulator lines above); what was recorded is in $out" >&2
   exit 1
 fi

@@ -263,11 +263,13 @@ def main():
                 folder.mkdir(parents=True, exist_ok=True)
                 cfg, duration = write_config(folder, media, speed, args)
                 print(f"running {media} at {speed:g} min^-1 -> {folder}", flush=True)
+                (folder / "summary.txt").unlink(missing_ok=True)  # an earlier run's must not stand for this one
                 done = subprocess.run([str(RUNNER), str(cfg), "--out", str(folder), "--no-bag",
                                        "--sensor-set", f"sensor.measurement_duration_s={duration / args.windows!r}",
                                        "--sensor-set", f"sensor.repetitions={args.windows}"])
                 # An unstable run (status 3) has written what it ran: its row says where it stopped.
-                if done.returncode == 3 and read_summary(folder).get("stopped_unstable"):
+                if done.returncode == 3 and (folder / "summary.txt").exists() and \
+                        read_summary(folder).get("stopped_unstable"):
                     print(f"{media} at {speed:g} min^-1 stopped unstable: its row covers the time it ran", flush=True)
                 elif done.returncode != 0:
                     raise subprocess.CalledProcessError(done.returncode, done.args)
@@ -310,7 +312,7 @@ def main():
                     f"{len(windows[(media, speed)])}")
         if s.get("stopped_unstable"):
             ran = s.get("simulated_seconds_since_disc_start", nan) - machine.get("spin_up_time", nan)
-            protocol += f", stopped unstable {ran:.2f} s after the drop"
+            protocol += f", stopped unstable {ran:.2f} s after the drop" if ran >= 0 else ", stopped unstable before the drop"
         lines.append(f"| {media} | {speed:g} | {protocol} | {n} | {f:.3f} | {with_error(mf, ef, 3)} | {with_error(mq, eq, 1)} "
                      f"| {nw} | {fw:.3f} | {1e3 * s.get('bed_top_centre_m', nan):.0f} / "
                      f"{1e3 * s.get('bed_top_wall_m', nan):.0f} |")

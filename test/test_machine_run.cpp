@@ -32,6 +32,16 @@ std::string file_text(const fs::path& file) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+// The body samples in a run's flow_profile.csv (its last column, summed over the bins).
+long profile_samples(const fs::path& out) {
+  std::ifstream profile(out / "flow_profile.csv");
+  std::string row;
+  std::getline(profile, row);
+  long samples = 0;
+  while (std::getline(profile, row)) samples += std::stol(row.substr(row.rfind(',') + 1));
+  return samples;
+}
+
 std::map<std::string, double> figures(const ExperimentResult& r) {
   return {r.figures.begin(), r.figures.end()};
 }
@@ -229,17 +239,21 @@ TEST(MachineRun, AStoppedRunReportsWhatItRanAndLoggedEachPeriod) {
   // configured end at 0.5 s: 0.08 to 0.15 s after the disc started), not of none: three or four
   // frames of every medium.
   const std::string summary = file_text(dir / "out" / "summary.txt");
-  EXPECT_NE(summary.find("flow_profile.csv and the bed tops cover t = "), std::string::npos) << summary;
+  EXPECT_NE(summary.find("flow_profile.csv and the bed tops cover t = 0.08"), std::string::npos) << summary;
   EXPECT_FALSE(std::isnan(f.at("bed_top_wall_m")));
-  std::ifstream profile(dir / "out" / "flow_profile.csv");
-  std::string row;
-  std::getline(profile, row);
-  long samples = 0;
-  while (std::getline(profile, row)) samples += std::stol(row.substr(row.rfind(',') + 1));
   const long media = static_cast<long>(f.at("media_bodies"));
-  EXPECT_EQ(samples % media, 0) << samples;
-  EXPECT_GE(samples / media, 3) << samples;
-  EXPECT_LE(samples / media, 4) << samples;
+  const long frames = profile_samples(dir / "out") / media;
+  EXPECT_EQ(profile_samples(dir / "out") % media, 0);
+  EXPECT_GE(frames, 3);
+  EXPECT_LE(frames, 4);
+  // Stopped at 0.44 s, inside the last block (from 0.43 s): the whole one before it, not the one
+  // frame of the last.
+  StopAtFrame late(23);
+  vf::experiments::run_experiment(cfg, (dir / "late").string(), &late, nullptr, {"output_period=0.02"});
+  EXPECT_NE(file_text(dir / "late" / "summary.txt").find("cover t = 0.3"), std::string::npos)
+      << file_text(dir / "late" / "summary.txt");
+  EXPECT_GE(profile_samples(dir / "late") / media, 3);
+  EXPECT_LE(profile_samples(dir / "late") / media, 4);
   // One line per 0.05 s of the 0.2 s run, each with the period's cost and the engine's pairs.
   ASSERT_EQ(progress.size(), 4u);
   EXPECT_NE(progress.back().find("0.200 of 0.500 s since the disc started"), std::string::npos) << progress.back();

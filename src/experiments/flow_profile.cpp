@@ -15,19 +15,21 @@ long FlowProfile::samples() const {
 }
 
 FlowWindows::FlowWindows(int bins, double bowl_radius, double t_end, double window)
-    : bowl_radius_(bowl_radius), t_end_(t_end), window_(window), current_(bins), last_whole_(bins) {}
+    : bowl_radius_(bowl_radius), t_end_(t_end), window_(window), current_(bins), last_whole_(bins), none_(bins) {}
 
-int FlowWindows::block_of(double t) const {
+long FlowWindows::block_of(double t) const {
   if (t >= t_end_ - window_) return 0;
   if (window_ <= 0.0) return 1;  // only the frame at the end is averaged
-  return static_cast<int>(std::ceil((t_end_ - t) / window_)) - 1;
+  // Capped so that a tiny window cannot overflow the count (blocks that far back are never whole).
+  return static_cast<long>(std::min(std::ceil((t_end_ - t) / window_), 1e15)) - 1;
 }
 
 void FlowWindows::add(const dem::Simulation& sim, int media_count) {
-  const int block = block_of(sim.time());
+  const long block = block_of(sim.time());
   if (block != block_) {
     if (block_ >= 0 && current_whole_) last_whole_ = current_;
-    current_whole_ = block_ >= 0;
+    // Entered from the block before, or at its very start (the disc's start on a block boundary).
+    current_whole_ = window_ > 0.0 && (block_ >= 0 || sim.time() <= t_end_ - (block + 1) * window_ + 0.5 * sim.timestep());
     current_ = FlowProfile(static_cast<int>(current_.count.size()));
     current_.from = sim.time();
     block_ = block;
@@ -48,6 +50,9 @@ void FlowWindows::add(const dem::Simulation& sim, int media_count) {
   }
 }
 
-const FlowProfile& FlowWindows::result() const { return block_ == 0 ? current_ : last_whole_; }
+const FlowProfile& FlowWindows::result(bool ran_to_end) const {
+  if (ran_to_end) return block_ == 0 ? current_ : none_;
+  return last_whole_;
+}
 
 }  // namespace vf::experiments

@@ -185,11 +185,11 @@ std::string stop_note(const std::string& how, double t, double t_disc, double t_
     std::snprintf(line, sizeof line, " at t = %.3f s, %.3f s after the drop (of %g s configured)", t, t - t_drop,
                   setup.duration);
   std::string note = stopped + line;
-  const FlowProfile& profile = flow.result();
+  const FlowProfile& profile = flow.result(false);
   if (profile.samples() == 0) {
-    note += "; flow_profile.csv has no samples, the run stopped before a whole " + number_text(setup.profile_window) +
-            " s (profile_window) of the disc turning";
-  } else if (!flow.at_end()) {
+    note += "; flow_profile.csv has no samples: no whole profile_window (" + number_text(setup.profile_window) +
+            " s, counted back from the configured end) lies between the disc's start and the stop";
+  } else {
     std::snprintf(line, sizeof line, "; flow_profile.csv and the bed tops cover t = %.3f to %.3f s, the last whole "
                   "profile_window before the stop", profile.from, profile.to);
     note += line;
@@ -333,7 +333,7 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   }
 
   if (in.sink) in.sink->on_end(sim);
-  const FlowProfile& profile = flow.result();
+  const FlowProfile& profile = flow.result(!stopped && unstable.empty());
   const double compute_seconds = clock.seconds();
   // Speed of the machine phase (disc turning, fill done): wall-clock less the sink's waits, so it
   // varies between runs.

@@ -25,19 +25,17 @@ class FlowWindows {
   FlowWindows(int bins, double bowl_radius, double t_end, double window);
   // One frame: the first `media_count` bodies are the media.
   void add(const dem::Simulation& sim, int media_count);
-  // The block that ends at t_end when the run got into it, else the last whole block before the
-  // run's stop (no samples when there is none).
-  const FlowProfile& result() const;
-  // Whether result() is the block ending at t_end.
-  bool at_end() const { return block_ == 0; }
+  // A run that ran to t_end: its frames of the last `window` (as many as fell there); one that
+  // stopped before: the last whole block before its stop (no samples when there is none).
+  const FlowProfile& result(bool ran_to_end) const;
 
  private:
-  int block_of(double t) const;  // 0: the last `window` before t_end, 1: the one before, ...
+  long block_of(double t) const;  // 0: the last `window` before t_end, 1: the one before, ...
 
   double bowl_radius_, t_end_, window_;
-  int block_ = -1;              // of the frames in current_ (-1: none yet)
-  bool current_whole_ = false;  // current_ was entered at its start (from the block before)
-  FlowProfile current_, last_whole_;
+  long block_ = -1;             // of the frames in current_ (-1: none yet)
+  bool current_whole_ = false;  // current_ holds its block from its start
+  FlowProfile current_, last_whole_, none_;
 };
 
 }  // namespace vf::experiments
