@@ -316,7 +316,7 @@ def main():
         lines.append(f"| {media} | {speed:g} | {protocol} | {n} | {f:.3f} | {with_error(mf, ef, 3)} | {with_error(mq, eq, 1)} "
                      f"| {nw} | {fw:.3f} | {1e3 * s.get('bed_top_centre_m', nan):.0f} / "
                      f"{1e3 * s.get('bed_top_wall_m', nan):.0f} |")
-    stops = [(media, speed, stop_note(folder)) for (media, speed), folder in runs.items() if stop_note(folder)]
+    stops = [(media, speed, note) for (media, speed), folder in runs.items() if (note := stop_note(folder))]
     if stops:
         lines += [""] + [f"- {media} at {speed:g} min^-1 {note}" for media, speed, note in stops]
     lines += ["", "Forces grow with disc speed (rising at every step; 'yes' when lowest to highest speed "

@@ -15,7 +15,7 @@ long FlowProfile::samples() const {
 }
 
 FlowWindows::FlowWindows(int bins, double bowl_radius, double t_end, double window)
-    : bowl_radius_(bowl_radius), t_end_(t_end), window_(window), current_(bins), last_whole_(bins), none_(bins) {}
+    : bowl_radius_(bowl_radius), t_end_(t_end), window_(window), current_(bins), last_whole_(bins) {}
 
 long FlowWindows::block_of(double t) const {
   if (t >= t_end_ - window_) return 0;
@@ -50,8 +50,8 @@ void FlowWindows::add(const dem::Simulation& sim, int media_count) {
   }
 }
 
-const FlowProfile& FlowWindows::result(bool ran_to_end) const {
-  if (ran_to_end) return block_ == 0 ? current_ : none_;
+FlowProfile FlowWindows::result(bool ran_to_end) const {
+  if (ran_to_end) return block_ == 0 ? current_ : FlowProfile(static_cast<int>(current_.count.size()));
   return last_whole_;
 }
 

@@ -185,7 +185,7 @@ std::string stop_note(const std::string& how, double t, double t_disc, double t_
     std::snprintf(line, sizeof line, " at t = %.3f s, %.3f s after the drop (of %g s configured)", t, t - t_drop,
                   setup.duration);
   std::string note = stopped + line;
-  const FlowProfile& profile = flow.result(false);
+  const FlowProfile profile = flow.result(false);
   if (profile.samples() == 0) {
     note += "; flow_profile.csv has no samples: no whole profile_window (" + number_text(setup.profile_window) +
             " s, counted back from the configured end) lies between the disc's start and the stop";
@@ -333,7 +333,7 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   }
 
   if (in.sink) in.sink->on_end(sim);
-  const FlowProfile& profile = flow.result(!stopped && unstable.empty());
+  const FlowProfile profile = flow.result(!stopped && unstable.empty());
   const double compute_seconds = clock.seconds();
   // Speed of the machine phase (disc turning, fill done): wall-clock less the sink's waits, so it
   // varies between runs.

@@ -27,7 +27,7 @@ class FlowWindows {
   void add(const dem::Simulation& sim, int media_count);
   // A run that ran to t_end: its frames of the last `window` (as many as fell there); one that
   // stopped before: the last whole block before its stop (no samples when there is none).
-  const FlowProfile& result(bool ran_to_end) const;
+  FlowProfile result(bool ran_to_end) const;
 
  private:
   long block_of(double t) const;  // 0: the last `window` before t_end, 1: the one before, ...
@@ -35,7 +35,7 @@ class FlowWindows {
   double bowl_radius_, t_end_, window_;
   long block_ = -1;             // of the frames in current_ (-1: none yet)
   bool current_whole_ = false;  // current_ holds its block from its start
-  FlowProfile current_, last_whole_, none_;
+  FlowProfile current_, last_whole_;
 };
 
 }  // namespace vf::experiments
