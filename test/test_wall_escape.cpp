@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "virtual_finishing/dem/config_error.hpp"
 #include "virtual_finishing/dem/materials.hpp"
 #include "virtual_finishing/dem/mesh.hpp"
 #include "virtual_finishing/dem/mesh_body.hpp"
@@ -129,6 +130,63 @@ TEST(WallEscape, ASphereDrivenPastTheWallPlaneIsPushedBackOut) {
   EXPECT_GT(deepest, 0.1 * kRadius) << "the centre passed the plane";
   EXPECT_LT(sim.bodies().position[0].x(), -kRadius) << "back out in front, off the wall";
   EXPECT_LT(sim.bodies().velocity[0].x(), 0.0) << "rebounding";
+}
+
+namespace {
+
+// The force sensor's case at f_k = 1e-3: a load that presses a sphere into the soft disc by more
+// than its size. The turning plate carries it across its triangles (from a corner where six
+// meet) and the wall lists are rebuilt while it is that deep (a thin skin: without the deep
+// lists its face would be out of reach). It is held out of the plate where the spring balances
+// the load, and the run goes on; with the overlap guard below that depth the run stops instead
+// of the sphere passing through.
+std::unique_ptr<Simulation> pressed_into_a_turning_plate(double max_overlap_fraction, double static_overlap) {
+  Table m = make_table();
+  m.t.set_pair(m.ceramic, m.wall, {0.93, 0.1, 0.0, 0.0});  // well damped: it settles near the static depth
+  Settings s;
+  s.threads = 1;
+  s.timestep = 5e-5;
+  s.skin = 0.05;
+  s.max_overlap_fraction = max_overlap_fraction;
+  // k_n of SPEC 5: the ceramic's and the wall's f_k E L (L the diameter) in series.
+  const double L = 2 * kRadius;
+  const double k_ceramic = s.stiffness_factor * 77e9 * L, k_wall = s.stiffness_factor * 0.1e9 * L;
+  const double k = k_ceramic * k_wall / (k_ceramic + k_wall);
+  const double mass = 4.0 / 3.0 * M_PI * std::pow(kRadius, 3) * kDensity;
+  s.gravity = Vec3(0, 0, -k * static_overlap / mass);
+  auto sim = std::make_unique<Simulation>(m.t, s);
+  sim->add_body(solid_sphere(kRadius, kDensity, m.ceramic, Vec3(0.03, 0, kRadius)));  // touching, at rest
+  MeshMotion turning;
+  turning.kind = MeshMotion::Kind::Rotation;
+  turning.speed_rpm = 60;
+  turning.start_time = 0.05;  // once the sphere has settled
+  sim->add_wall(make_plate("disc", 0.05, 0.05, 0.0, 10, 10), m.wall, turning);
+  sim->initialize();
+  return sim;
+}
+
+}  // namespace
+
+TEST(WallEscape, ASpherePressedDeeperThanItsSizeIntoATurningPlateIsHeldOut) {
+  const double static_overlap = 2.2 * kRadius;  // 1.1 L: the centre 1.2 r behind the face
+  const auto sim = pressed_into_a_turning_plate(1.4, static_overlap);
+  sim->run_until(0.55);                          // half a turn: across about ten triangles
+  const Vec3 p = sim->bodies().position[0];
+  EXPECT_NEAR(p.z(), kRadius - static_overlap, 0.02 * static_overlap) << "held where the spring balances the load";
+  EXPECT_NEAR(std::atan2(p.y(), p.x()), 0.99 * M_PI, 0.05) << "carried round by the plate";
+  EXPECT_NEAR(std::hypot(p.x(), p.y()), 0.03, 1e-3);
+  EXPECT_EQ(sim->wall_contact_count(0), 1);
+}
+
+TEST(WallEscape, AGuardBelowThatDepthStopsTheRunInsteadOfLettingItThrough) {
+  const auto sim = pressed_into_a_turning_plate(1.0, 2.2 * kRadius);
+  try {
+    sim->run_until(0.55);
+    FAIL() << "no InstabilityError; the sphere is at z = " << sim->bodies().position[0].z() << " m";
+  } catch (const InstabilityError& e) {
+    EXPECT_NE(std::string(e.what()).find("max_overlap_fraction = 1"), std::string::npos) << e.what();
+    EXPECT_LT(sim->time(), 0.05) << "while it sank, before the plate turned";
+  }
 }
 
 TEST(WallEscape, ASphereBehindTheWallFallsFreelyAndIsFrozenBelowTheMachine) {

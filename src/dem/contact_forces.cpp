@@ -316,7 +316,7 @@ void Simulation::sphere_wall_forces() {
         if (candidates.begin == candidates.end) continue;
         WallHit hits[kMaxWallContacts];
         const int n_hits =
-            find_wall_hits(walls_[w], wall_poses_[w], c, r, cos_merge, candidates, HeldContacts{old, n_old, w}, hits,
+            find_wall_hits(walls_[w], wall_poses_[w], c, r, cos_merge, candidates, HeldContacts{old, n_old, w, wall_hold_depth(r, m.stiffness_length)}, hits,
                            kMaxWallContacts - n_new);
         for (int h = 0; h < n_hits; ++h) {
           const WallHit& hit = hits[h];

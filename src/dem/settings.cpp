@@ -14,7 +14,7 @@ Settings parse_settings(const YamlReader& r, Settings s) {
   s.gravity = r.vec3("gravity", s.gravity);
   s.skin = r.in_range("skin", 0.01, 2.0, s.skin);
   s.max_speed = r.positive("max_speed", s.max_speed);
-  s.max_overlap_fraction = r.in_range("max_overlap_fraction", 0.01, 1.0, s.max_overlap_fraction);
+  s.max_overlap_fraction = r.in_range("max_overlap_fraction", 0.01, 1.4, s.max_overlap_fraction);
   s.mesh_merge_angle_deg = r.in_range("mesh_merge_angle_deg", 0.0, 60.0, s.mesh_merge_angle_deg);
   s.threads = static_cast<int>(r.in_range("threads", 0, 256, s.threads));
   s.sphere_orientation = r.flag("sphere_orientation", s.sphere_orientation);

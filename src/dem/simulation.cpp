@@ -254,9 +254,20 @@ void Simulation::rebuild_neighbors() {
 void Simulation::update_wall_proximity() {
   if (wall_set_changed_) wall_proximity_.prepare(walls_, max_radius_, 0.5 * neighbors_.skin());
   wall_set_changed_ = false;
-  wall_proximity_.update(walls_, time_, spheres_, neighbors_.built_at(), bodies_);
+  held_wall_depths(held_depth_);
+  wall_proximity_.update(walls_, time_, spheres_, neighbors_.built_at(), held_depth_, bodies_);
   balance_wall_split();
   step_clock_.lap(step_times_.wall);
+}
+
+void Simulation::held_wall_depths(std::vector<double>& depth) const {
+  const int n = spheres_.size();
+  depth.assign(n, 0.0);
+  for (int s = 0; s < n; ++s)
+    for (int k = 0; k < wall_count_[s]; ++k) {
+      const WallContact& c = wall_contact(s, k);
+      if (!walls_[c.mesh].is_body_surface()) depth[s] = std::max(depth[s], c.overlap - spheres_.radius[s]);
+    }
 }
 
 // The weights are rough costs in units of a pair that does not touch (a distance test): a row's

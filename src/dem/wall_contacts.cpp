@@ -14,18 +14,24 @@ constexpr int kMaxCandidates = 32;
 // A sphere touches a triangle when the closest point is nearer than r. Face contacts use the
 // signed distance to the triangle's plane so that a sphere pressed deeper than its radius is
 // still pushed back to the front side (the walls are one-sided and must not be tunnelled): such
-// a hit has an overlap of r or more, and find_wall_hits decides whether it stands. Edge and
-// vertex contacts count only for a centre in front of the plane.
-bool touch(const Vec3& c, double r, const PackedTriangle& t, WallHit& hit) {
+// a hit has an overlap of r or more, and find_wall_hits decides whether it stands. Its centre
+// may be up to `depth` (>= r) behind the plane. Edge and vertex contacts count only for a centre
+// in front of the plane.
+bool touch(const Vec3& c, double r, double depth, const PackedTriangle& t, WallHit& hit) {
   const Vec3& a = t.a;
   const Vec3& n = t.normal;
   const double height = (c - a).dot(n);
-  if (height >= r || height <= -r) return false;
-  // Every point of the triangle farther than r (the margin keeps rounding from rejecting a
+  if (height >= r || height <= -depth) return false;
+  // Every point of the triangle out of reach (the margin keeps rounding from rejecting a
   // triangle that is touched).
-  if (t.distance2_lower_bound(c, height) >= r * r * (1.0 + 1e-6)) return false;
+  const double reach = height < 0.0 ? depth : r;
+  if (t.distance2_lower_bound(c, height) >= reach * reach * (1.0 + 1e-6)) return false;
   const ClosestPoint cp = closest_point_on_triangle(c, a, t.b, t.c);
-  if (cp.feature == TriangleFeature::Face) {
+  // A foot on an edge or corner of the face (the boundary counts as edge) is on the face: a
+  // sphere pressed through the plane there, where coplanar triangles meet, keeps its contact.
+  const bool on_face = cp.feature == TriangleFeature::Face ||
+                       (height <= 0.0 && (c - height * n - cp.point).squaredNorm() <= 1e-18 * r * r);
+  if (on_face) {
     hit.point = cp.point;
     hit.normal = n;
     hit.overlap = r - height;
@@ -105,18 +111,21 @@ int find_wall_hits(const Wall& wall, const WallPose& pose, const Vec3& c, double
                    MeshGrid::Range candidates, const HeldContacts& held, WallHit* hits, int max_hits) {
   const Vec3 c_ref = pose.to_reference(c);
 
+  // A body's surface is closed: behind a face is inside it, and deeper than r the nearest face
+  // may be another one.
+  const double depth = wall.is_body_surface() ? r : std::max(r, held.depth);
   WallHit found[kMaxCandidates];
   int n_found = 0;
   for (const int* it = candidates.begin; it != candidates.end && n_found < kMaxCandidates; ++it) {
     const int tri = *it;
     WallHit h;
-    if (touch(c_ref, r, wall.packed[tri], h)) {
+    if (touch(c_ref, r, depth, wall.packed[tri], h)) {
       // A centre behind a machine wall's face that no contact of the last step pressed there (a
-      // contact's point is the middle of its overlap, less than r from the face's closest point):
-      // the sphere came from the far side (over the top of the bowl wall), which an open,
-      // one-sided wall does not stop. A body's surface is closed: behind a face is inside it.
+      // contact's point is the middle of its overlap, half the overlap from the face's closest
+      // point): the sphere came from the far side (over the top of the bowl wall), which an open,
+      // one-sided wall does not stop.
       if (h.overlap >= r && !wall.is_body_surface() &&
-          !held.pressed_here(pose.to_world(h.point), pose.moved ? Vec3(pose.rotation * h.normal) : h.normal, 2.0 * r))
+          !held.pressed_here(pose.to_world(h.point), pose.moved ? Vec3(pose.rotation * h.normal) : h.normal, r + depth))
         continue;
       h.triangle = tri;
       found[n_found++] = h;

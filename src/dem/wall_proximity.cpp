@@ -15,6 +15,7 @@ void WallProximity::prepare(const std::vector<Wall>& walls, double r_max, double
   const int nw = static_cast<int>(walls.size());
   listed_.assign(nw, 0);
   grid_.assign(nw, MeshGrid());
+  deep_grid_.assign(nw, MeshGrid());
   reach_radius_.assign(nw, 0.0);
   angle_at_update_.assign(nw, 0.0);
   surface_radius_.assign(nw, 0.0);
@@ -28,6 +29,7 @@ void WallProximity::prepare(const std::vector<Wall>& walls, double r_max, double
     if (wall.mesh.size() == 0) continue;
     listed_[w] = 1;
     grid_[w] = MeshGrid(wall.mesh, reach, reach);
+    deep_grid_[w] = MeshGrid(wall.mesh, reach + r_max, reach + r_max);
     if (wall.motion.kind == MeshMotion::Kind::Rotation) {
       double rho = 0.0;
       for (const Vec3& v : wall.mesh.vertices) {
@@ -40,7 +42,7 @@ void WallProximity::prepare(const std::vector<Wall>& walls, double r_max, double
 }
 
 void WallProximity::update(const std::vector<Wall>& walls, double time, const SphereStore& spheres,
-                           const std::vector<Vec3>& at, const BodyStore& bodies) {
+                           const std::vector<Vec3>& at, const std::vector<double>& depth, const BodyStore& bodies) {
   const int n = static_cast<int>(at.size());
   const int nw = static_cast<int>(walls.size());
   poses_.resize(nw);
@@ -63,16 +65,19 @@ void WallProximity::update(const std::vector<Wall>& walls, double time, const Sp
     tris.clear();
     near_surface_[s] = 0;
     // Grown a little so that rounding never drops a triangle that the sphere touches.
-    const double limit = (spheres.radius[s] + 2.0 * travel_) * (1.0 + 1e-9);
+    const double r = spheres.radius[s];
+    const double surface_limit = (r + 2.0 * travel_) * (1.0 + 1e-9);
+    const bool deep = depth[s] > r;
+    const double limit = deep ? (depth[s] + 2.0 * travel_) * (1.0 + 1e-9) : surface_limit;
     for (int w = 0; w < nw; ++w) {
       if (walls[w].is_body_surface()) {
-        const double reach = surface_radius_[w] + limit;
+        const double reach = surface_radius_[w] + surface_limit;
         if ((at[s] - centre_at_update_[w]).squaredNorm() < reach * reach) near_surface_[s] = 1;
         continue;
       }
       if (!listed_[w]) continue;
       const Vec3 p = poses_[w].to_reference(at[s]);
-      const MeshGrid::Range range = grid_[w].candidates(p);
+      const MeshGrid::Range range = (deep ? deep_grid_[w] : grid_[w]).candidates(p);
       const int first = static_cast<int>(tris.size());
       for (const int* it = range.begin; it != range.end; ++it) {
         const PackedTriangle& t = walls[w].packed[*it];

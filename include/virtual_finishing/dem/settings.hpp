@@ -16,6 +16,7 @@ struct Settings {
   double skin = 0.25;                 // neighbour-list skin as a fraction of the largest sphere diameter
   double max_speed = 50.0;            // m/s; a faster body stops the run
   double max_overlap_fraction = 0.5;  // of the smaller body size (stiffness length L); more stops the run
+                                      //   (at most 1.4: Simulation::wall_hold_depth)
   double mesh_merge_angle_deg = 15.0; // wall contacts of one sphere closer in normal are one contact
   int threads = 0;                    // OpenMP threads, 0 = all cores
   // Turn centred spheres (bodies whose orientation acts on nothing) as they spin. Off, they keep

@@ -2,6 +2,7 @@
 // section 5, velocity Verlet integration, and the contact record stream.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -145,6 +146,15 @@ class Simulation {
   void compute_forces();
   void sphere_sphere_forces();
   void sphere_wall_forces();
+  // How far (m) behind a machine wall's face a pressed contact holds the centre of a sphere of
+  // radius r on a body of size L: until the overlap guard has stopped the run (overlap
+  // max_overlap_fraction L), so that a sphere pressed that deep into a wall stops the run instead
+  // of passing through it; at least r, at most 2 r (an overlap of 3 r).
+  double wall_hold_depth(double r, double size) const {
+    return std::clamp(settings_.max_overlap_fraction * size - 0.9 * r, r, 2.0 * r);
+  }
+  // Per sphere, how far behind a machine wall's face its deepest contact holds it (0 in front).
+  void held_wall_depths(std::vector<double>& depth) const;
   void gather_body_forces();
   void add_fluid_forces();
   void add_surface_reactions();
@@ -258,6 +268,7 @@ class Simulation {
   // Wall contacts: kMaxWallContacts slots per sphere.
   std::vector<WallContact> wall_slots_;
   std::vector<int> wall_count_;
+  std::vector<double> held_depth_;  // scratch of update_wall_proximity: held_wall_depths
   // Contacts of watched bodies or walls that ended this step, collected by each thread of the
   // force loops under the key 2 x sphere + (0: pair, 1: wall); sorted by it, observers hear of
   // them in sphere order whatever the schedule. And the active ones, told every step.

@@ -102,7 +102,9 @@ struct WallHit {
 struct HeldContacts {
   const WallContact* contacts = nullptr;
   int count = 0;
-  int mesh = -1;  // the wall (index in the simulation's walls) being searched
+  int mesh = -1;       // the wall (index in the simulation's walls) being searched
+  double depth = 0.0;  // m: how far behind a machine wall's face a contact pressed there holds the
+                       //   centre (at least r; Simulation::wall_hold_depth)
   // Some contact with that wall lay within `reach` of this point, its normal within 45 degrees
   // of this one (world).
   bool pressed_here(const Vec3& point, const Vec3& normal, double reach) const;
@@ -113,9 +115,10 @@ struct HeldContacts {
 // surface patch: hits are taken deepest first, and a hit is dropped when its normal is within
 // the merge angle of an accepted one or its point does not stand out of an accepted contact's
 // tangent plane (a ghost contact at an edge or vertex of a flat or gently curved surface).
-// A centre behind a face's plane (closer than r) is pushed back by a body's surface, and by a
-// machine wall only where one of `held` lay within 2 r of the face's closest point with about
-// the face's normal (pressed_here): a new contact with a machine wall needs a centre in front.
+// A centre behind a face's plane is pushed back by a body's surface (closer than r), and by a
+// machine wall (closer than held.depth) only where one of `held` lay within r + held.depth of
+// the face's closest point with about the face's normal (pressed_here): a new contact with a
+// machine wall needs a centre in front.
 // Writes at most `max_hits` hits and returns their number.
 int find_wall_hits(const Wall& wall, const WallPose& pose, const Vec3& c, double r, double cos_merge,
                    MeshGrid::Range candidates, const HeldContacts& held, WallHit* hits, int max_hits);

@@ -8,7 +8,8 @@
 // farther than `travel` (half the skin) from there. A rotating wall also moves: its lists are
 // rebuilt as well when any point of it that a sphere can reach has turned by more than
 // `travel` since they were built. A triangle is listed when it is within r + 2 travel of the
-// sphere (in the wall's frame), so every triangle the sphere touches meanwhile is listed. The
+// sphere (in the wall's frame), so every triangle the sphere touches meanwhile is listed; for a
+// sphere pressed deeper than r behind a face (by d, up to 2 r), within d + 2 travel. The
 // surfaces of free bodies move with their bodies and have no lists: the force loop queries
 // their grids every step, but only for the spheres marked near one. A sphere is marked when its
 // centre is within R + r + 2 travel of the body's centre (R: the surface's radius about it), and
@@ -29,10 +30,11 @@ class WallProximity {
   // Prepares the walls for spheres of radius up to r_max that move up to `travel` between builds.
   void prepare(const std::vector<Wall>& walls, double r_max, double travel);
   // Lists, for every sphere at `at` (the positions of the last neighbour-list build), the
-  // triangles of every listed wall in its pose at `time`.
+  // triangles of every listed wall in its pose at `time`; `depth`: per sphere, how far (m) its
+  // centre is behind the face of a machine wall it is pressed into (0 in front).
   // Also marks the spheres near the surfaces of free bodies, at the bodies' positions now.
   void update(const std::vector<Wall>& walls, double time, const SphereStore& spheres, const std::vector<Vec3>& at,
-              const BodyStore& bodies);
+              const std::vector<double>& depth, const BodyStore& bodies);
   // True when a rotating wall has turned, or a free body moved, so far since the last update
   // that the lists must be rebuilt.
   bool outdated(const std::vector<Wall>& walls, double time, const BodyStore& bodies) const;
@@ -66,6 +68,7 @@ class WallProximity {
   double r_max_ = 0.0, travel_ = 0.0;
   std::vector<unsigned char> listed_;
   std::vector<MeshGrid> grid_;               // per listed wall, reach r_max + 2 travel
+  std::vector<MeshGrid> deep_grid_;          // per listed wall, reach 2 r_max + 2 travel: spheres pressed in
   std::vector<double> reach_radius_;         // per rotating wall: largest distance from its axis a touching sphere can have
   std::vector<double> angle_at_update_;      // rad, per wall
   std::vector<double> surface_radius_;       // m, per body surface
