@@ -8,6 +8,8 @@
 #include <numeric>
 #include <random>
 #include <set>
+#include <tuple>
+#include <utility>
 
 #include "virtual_finishing/dem/closest_point.hpp"
 #include "virtual_finishing/dem/mesh.hpp"
@@ -60,6 +62,9 @@ std::set<int> touched(const Wall& wall, const WallPose& pose, const Vec3& p, dou
 
 const BodyStore kNoBodies;
 
+// No sphere pressed behind a wall's face.
+std::vector<double> in_front(const SphereStore& s) { return std::vector<double>(s.size(), 0.0); }
+
 }  // namespace
 
 TEST(WallLists, EveryTouchedTriangleIsListedUntilOutdated) {
@@ -69,7 +74,7 @@ TEST(WallLists, EveryTouchedTriangleIsListedUntilOutdated) {
   WallProximity lists;
   lists.prepare(walls, kRMax, kTravel);
   const double t0 = 0.3;
-  lists.update(walls, t0, spheres, spheres.position, kNoBodies);
+  lists.update(walls, t0, spheres, spheres.position, in_front(spheres), kNoBodies);
   ASSERT_TRUE(lists.listed(0));
   ASSERT_TRUE(lists.listed(1));
 
@@ -112,6 +117,51 @@ TEST(WallLists, EveryTouchedTriangleIsListedUntilOutdated) {
   EXPECT_LT(static_cast<double>(listed) / with_list, 12.0);
 }
 
+// Spheres pressed through the disc's face, their centres 1.05 r to 1.9 r behind it (a sphere the
+// force sensor presses in at f_k = 1e-3): the lists hold every triangle within that depth of the
+// centre, wherever it moves within half the skin while the disc turns.
+TEST(WallLists, ASpherePressedBehindTheDiscsFaceListsTheFacesItIsHeldBy) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const std::vector<Wall> walls = machine_walls(160.0);
+  const TriangleMesh& disc = walls[1].mesh;
+  SphereStore spheres;
+  std::vector<double> depth;
+  for (int i = 0; i < 300; ++i) {
+    const int t = static_cast<int>(u(rng) * disc.size()) % disc.size();
+    double a = u(rng), b = u(rng);
+    if (a + b > 1.0) std::tie(a, b) = std::make_pair(1.0 - a, 1.0 - b);
+    const Vec3 on_face = disc.vertex(t, 0) + a * (disc.vertex(t, 1) - disc.vertex(t, 0)) +
+                         b * (disc.vertex(t, 2) - disc.vertex(t, 0));
+    const double r = 0.004 + 0.0015 * u(rng);
+    depth.push_back((1.05 + 0.85 * u(rng)) * r);
+    spheres.body.push_back(i);
+    spheres.radius.push_back(r);
+    spheres.position.push_back(on_face - depth.back() * disc.normals[t]);
+  }
+  WallProximity lists;
+  lists.prepare(walls, kRMax, kTravel);
+  const double t0 = 0.2;
+  lists.update(walls, t0, spheres, spheres.position, depth, kNoBodies);
+  std::normal_distribution<double> g(0.0, 1.0);
+  int checked = 0;
+  for (double t = t0; !lists.outdated(walls, t, kNoBodies); t += 4e-5) {
+    for (int s = 0; s < spheres.size(); ++s) {
+      const Vec3 d(g(rng), g(rng), g(rng));
+      const Vec3 p = spheres.position[s] + d.normalized() * (kTravel * std::cbrt(u(rng)));
+      const MeshGrid::Range r = lists.triangles(s, 1);
+      const std::set<int> in_list(r.begin, r.end);
+      for (int tri : touched(walls[1], WallPose::of_motion(walls[1].motion, t), p, depth[s])) {
+        ++checked;
+        EXPECT_TRUE(in_list.count(tri)) << "sphere " << s << " " << depth[s] / spheres.radius[s]
+                                        << " r behind the disc is within that of triangle " << tri
+                                        << " at t = " << t << " but it is not listed";
+      }
+    }
+  }
+  EXPECT_GT(checked, 300);
+}
+
 TEST(WallLists, SpheresFarFromEveryWallHaveNoList) {
   const std::vector<Wall> walls = machine_walls(140.0);
   SphereStore s;
@@ -122,14 +172,14 @@ TEST(WallLists, SpheresFarFromEveryWallHaveNoList) {
   }
   WallProximity lists;
   lists.prepare(walls, kRMax, kTravel);
-  lists.update(walls, 0.0, s, s.position, kNoBodies);
+  lists.update(walls, 0.0, s, s.position, in_front(s), kNoBodies);
   for (int i = 0; i < s.size(); ++i) EXPECT_FALSE(lists.near_listed_wall(i)) << "sphere at z = " << s.position[i].z();
   // A disc at rest never outdates its lists.
   std::vector<Wall> resting = walls;
   resting[1].motion = MeshMotion{};
   WallProximity still;
   still.prepare(resting, kRMax, kTravel);
-  still.update(resting, 0.0, s, s.position, kNoBodies);
+  still.update(resting, 0.0, s, s.position, in_front(s), kNoBodies);
   EXPECT_FALSE(still.outdated(resting, 100.0, kNoBodies));
 }
 
@@ -164,7 +214,7 @@ TEST(WallLists, SpheresThatCanReachABodySurfaceAreMarkedUntilOutdated) {
   }
   WallProximity lists;
   lists.prepare(walls, kRMax, kTravel);
-  lists.update(walls, 0.0, spheres, spheres.position, bodies);
+  lists.update(walls, 0.0, spheres, spheres.position, in_front(spheres), bodies);
   int marked = 0;
   for (int s = 0; s < spheres.size(); ++s) marked += lists.near_body_surface(s);
   EXPECT_EQ(static_cast<int>(lists.body_surface_spheres().size()), marked);
