@@ -324,6 +324,26 @@ class Sessions(unittest.TestCase):
         with open(os.path.join(out, "summary.txt")) as f:
             self.assertIn("stopped on request", f.read())
 
+    def test_unstable_run_keeps_its_bag_and_summary(self):
+        # A speed limit the pour of 1 kg stays under and the media the disc throws pass (at 0.34 s):
+        # the simulator stops unstable, and the session ends with a bag that opens and the summary
+        # of the time run, which says why it stopped.
+        out = os.path.join(self.tmp, "unstable")
+        r = roslaunch(["session.launch", "name:=unstable", "out:=" + out,
+                       "config:=" + str(ROOT / "config/experiments/machine_sensor.yaml"),
+                       "set:=['machine.media_mass=1', 'machine.spin_up_time=0.2', 'machine.duration=1.0',"
+                       " 'machine.workpieces.0.position=[0.1, 0.0, 0.08]', 'dem_overrides.max_speed=2']"])
+        self.assertIn("(limit dem.max_speed = 2 m/s)", r.stdout, r.stdout[-3000:])
+        self.assertIn("the results cover the time run until then", r.stdout)
+        with rosbag.Bag(session_bag(out, "unstable")) as b:
+            self.assertGreater(b.get_message_count("/dem/media"), 0)
+            end = b.get_end_time()
+        with open(os.path.join(out, "summary.txt")) as f:
+            summary = f.read()
+        self.assertRegex(summary, r"(?m)^stopped_unstable +1$")
+        self.assertIn("(limit dem.max_speed = 2 m/s)", summary)
+        self.assertLess(end, 1.0, "the run went on to its end")
+
 
 if __name__ == "__main__":
     rospy.init_node("test_sessions", anonymous=True)

@@ -315,9 +315,9 @@ void Simulation::sphere_wall_forces() {
                                                : walls_[w].grid.candidates(wall_poses_[w].to_reference(c));
         if (candidates.begin == candidates.end) continue;
         WallHit hits[kMaxWallContacts];
+        const HeldContacts held{old, n_old, w, wall_hold_depth(r, m.stiffness_length)};
         const int n_hits =
-            find_wall_hits(walls_[w], wall_poses_[w], c, r, cos_merge, candidates, HeldContacts{old, n_old, w, wall_hold_depth(r, m.stiffness_length)}, hits,
-                           kMaxWallContacts - n_new);
+            find_wall_hits(walls_[w], wall_poses_[w], c, r, cos_merge, candidates, held, hits, kMaxWallContacts - n_new);
         for (int h = 0; h < n_hits; ++h) {
           const WallHit& hit = hits[h];
           // The same surface patch as a contact of the last step keeps that contact's history.

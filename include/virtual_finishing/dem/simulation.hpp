@@ -147,9 +147,9 @@ class Simulation {
   void sphere_sphere_forces();
   void sphere_wall_forces();
   // How far (m) behind a machine wall's face a pressed contact holds the centre of a sphere of
-  // radius r on a body of size L: until the overlap guard has stopped the run (overlap
-  // max_overlap_fraction L), so that a sphere pressed that deep into a wall stops the run instead
-  // of passing through it; at least r, at most 2 r (an overlap of 3 r).
+  // radius r on a body of size L: until the overlap is 0.1 r past the guard's
+  // (max_overlap_fraction L), so that a sphere pressed that deep into a wall stops the run at the
+  // step the guard sees it, instead of passing through; at least r, at most 2 r (an overlap of 3 r).
   double wall_hold_depth(double r, double size) const {
     return std::clamp(settings_.max_overlap_fraction * size - 0.9 * r, r, 2.0 * r);
   }
