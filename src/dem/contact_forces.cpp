@@ -295,6 +295,7 @@ void Simulation::sphere_wall_forces() {
       const Vec3 c = m.position;
       const double r = m.radius;
       const int b = m.body;
+      const double hold_depth = wall_hold_depth(r, m.stiffness_length);
       WallContact* slots = &wall_slots_[static_cast<std::size_t>(s) * kMaxWallContacts];
       WallContact old[kMaxWallContacts];
       std::copy(slots, slots + n_old, old);
@@ -315,7 +316,7 @@ void Simulation::sphere_wall_forces() {
                                                : walls_[w].grid.candidates(wall_poses_[w].to_reference(c));
         if (candidates.begin == candidates.end) continue;
         WallHit hits[kMaxWallContacts];
-        const HeldContacts held{old, n_old, w, wall_hold_depth(r, m.stiffness_length)};
+        const HeldContacts held{old, n_old, w, hold_depth};
         const int n_hits =
             find_wall_hits(walls_[w], wall_poses_[w], c, r, cos_merge, candidates, held, hits, kMaxWallContacts - n_new);
         for (int h = 0; h < n_hits; ++h) {
