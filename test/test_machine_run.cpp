@@ -69,6 +69,9 @@ TEST(MachineRun, FillIsSavedReusedAndTheWorkpieceIsHitInTheBulk) {
   EXPECT_NEAR(first.at("fill_mass_kg"), 2.0, 0.5 * body_mass);  // every body inside the bowl
   EXPECT_EQ(first.at("media_bodies"), std::round(2.0 / body_mass));
   EXPECT_LT(first.at("largest_media_overlap_fraction"), 0.01);  // no overlap above 1 % of the size
+  // Since the disc started: the media it throws, and the workpiece's fall, press some deeper.
+  EXPECT_GT(first.at("largest_overlap_fraction_since_disc_start"), 0.01);
+  EXPECT_LT(first.at("largest_overlap_fraction_since_disc_start"), 0.5);
   // At rest when the disc starts: the media fell into the bowl at about 1 m/s, and 0.3 s of settling
   // leaves them moving at a mean of under 1 cm/s.
   EXPECT_LT(first.at("settled_mean_media_speed_m_s"), 0.01);

@@ -176,6 +176,9 @@ TEST(WallEscape, ASpherePressedDeeperThanItsSizeIntoATurningPlateIsHeldOut) {
   EXPECT_NEAR(std::atan2(p.y(), p.x()), 0.99 * M_PI, 0.05) << "carried round by the plate";
   EXPECT_NEAR(std::hypot(p.x(), p.y()), 0.03, 1e-3);
   EXPECT_EQ(sim->wall_contact_count(0), 1);
+  // The deepest it went: past its size (the settling overshoots the static depth a little).
+  EXPECT_GT(sim->largest_overlap_fraction(), 1.1);
+  EXPECT_LT(sim->largest_overlap_fraction(), 1.3);
 }
 
 TEST(WallEscape, AGuardBelowThatDepthStopsTheRunInsteadOfLettingItThrough) {

@@ -342,6 +342,7 @@ int Simulation::first_unstable_body() const {
 }
 
 void Simulation::check_stability(int bad) {
+  largest_overlap_ratio_ = std::max(largest_overlap_ratio_, worst_overlap_ratio_);
   const int nb = bodies_.size();
   const bool overlap_bad = worst_overlap_ratio_ > settings_.max_overlap_fraction;
   if (bad == nb && !overlap_bad) return;

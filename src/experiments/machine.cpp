@@ -257,6 +257,7 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   spin.speed_rpm = setup.disc_speed_rpm;
   sim.set_wall_motion(disc, spin);
   const double t_drop = sim.time() + setup.spin_up_time;
+  sim.reset_largest_overlap();
   if (in.log) {
     char line[160];
     std::snprintf(line, sizeof line, "disc at %s min^-1 from t = %.3f s; ", number_text(setup.disc_speed_rpm).c_str(),
@@ -344,6 +345,7 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   }
   r.figures.push_back({"stopped_on_request", stopped ? 1.0 : 0.0});
   r.figures.push_back({"stopped_unstable", unstable.empty() ? 0.0 : 1.0});
+  r.figures.push_back({"largest_overlap_fraction_since_disc_start", sim.largest_overlap_fraction()});
   if (stopped) r.notes.push_back(stop_note("on request", sim.time(), sim_start, t_drop, setup, flow));
   if (!unstable.empty()) {
     r.notes.push_back(stop_note("unstable", sim.time(), sim_start, t_drop, setup, flow));

@@ -105,6 +105,10 @@ class Simulation {
   int sphere_contact_count() const;
   // Largest sphere-sphere overlap this step as a share of the smaller body size L.
   double largest_sphere_overlap() const;
+  // Largest overlap of any contact (pair or wall) as a share of L, over the steps since
+  // reset_largest_overlap() or the start: how near the run came to dem.max_overlap_fraction.
+  double largest_overlap_fraction() const { return largest_overlap_ratio_; }
+  void reset_largest_overlap() { largest_overlap_ratio_ = 0.0; }
 
   // Bodies that fell, all of them, dem.loss_depth below the machine walls and were frozen there
   // (lost_bodies.cpp). Each is logged in a line holding kLeftTheMachine, which tools that pass on
@@ -277,8 +281,9 @@ class Simulation {
   std::vector<EndedContact> ended_;
   std::vector<ContactState> active_;
   std::vector<int> watched_pairs_;  // scratch of notify_observers
-  // Worst overlap / diameter this step, for the stability check.
+  // Worst overlap / diameter this step, for the stability check, and since the last reset.
   double worst_overlap_ratio_ = 0.0;
+  double largest_overlap_ratio_ = 0.0;
   StepTimes step_times_;
   StepClock step_clock_;
 
