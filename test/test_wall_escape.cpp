@@ -107,6 +107,32 @@ TEST(WallHits, ACentreBehindTheFaceIsPushedBackOnlyWhereAContactWasPressedIn) {
   EXPECT_NEAR(hits[0].overlap, 0.7 * kRadius, 1e-12);
 }
 
+// Pressed behind the valley between two faces of one wall (a flat one and one rising at 10
+// degrees, as the disc's rim rises from its flat centre in facets of about 8 degrees), just past
+// the crease: the centre's foot lies off each face. The faces' planes still push it back, as one
+// contact (their normals are within the merge angle).
+TEST(WallHits, ACentrePressedBehindAValleyBetweenTwoFacesIsPushedBack) {
+  const Table m = make_table();
+  const double h = 0.05, rise = std::tan(10.0 * M_PI / 180.0);
+  Wall wall;
+  wall.mesh = make_mesh("valley", {{-h, -h, 0}, {0, -h, 0}, {0, h, 0}, {-h, h, 0}, {h, -h, h * rise}, {h, h, h * rise}},
+                        {{0, 1, 2}, {0, 2, 3}, {1, 4, 5}, {1, 5, 2}});
+  wall.material = m.wall;
+  wall.build_lookup(kRadius);
+  const std::vector<int> all = {0, 1, 2, 3};
+  const MeshGrid::Range candidates{all.data(), all.data() + all.size()};
+  const Vec3 behind(0.1 * kRadius, 0.001, -1.2 * kRadius);  // 1.2 r below the flat face, 0.1 r past the crease
+  WallContact pressed{};
+  pressed.mesh = 0;
+  pressed.normal = Vec3(0, 0, 1);
+  pressed.point = Vec3(0.1 * kRadius, 0.001, -0.5 * kRadius);
+  WallHit hits[Simulation::kMaxWallContacts];
+  ASSERT_EQ(find_wall_hits(wall, WallPose{}, behind, kRadius, 0.97, candidates, HeldContacts{&pressed, 1, 0, 1.7 * kRadius},
+                           hits, 6), 1);
+  EXPECT_GT(hits[0].normal.z(), 0.98) << "pushed up, out of the valley";
+  EXPECT_NEAR(hits[0].overlap, 2.2 * kRadius, 0.1 * kRadius);
+}
+
 // The other side of the rule: a sphere driven into the wall so hard that its centre passes the
 // face's plane is still pushed back out (the wall is not tunnelled), because it was pressed in.
 TEST(WallEscape, ASphereDrivenPastTheWallPlaneIsPushedBackOut) {

@@ -254,20 +254,28 @@ void Simulation::rebuild_neighbors() {
 void Simulation::update_wall_proximity() {
   if (wall_set_changed_) wall_proximity_.prepare(walls_, max_radius_, 0.5 * neighbors_.skin());
   wall_set_changed_ = false;
-  held_wall_depths(held_depth_);
-  wall_proximity_.update(walls_, time_, spheres_, neighbors_.built_at(), held_depth_, bodies_);
+  wall_list_depths(list_depth_);
+  wall_proximity_.update(walls_, time_, spheres_, neighbors_.built_at(), list_depth_, bodies_);
   balance_wall_split();
   step_clock_.lap(step_times_.wall);
 }
 
-void Simulation::held_wall_depths(std::vector<double>& depth) const {
+// Until the next update a centre moves up to `travel` from where the lists were built (which,
+// for an update a turning wall asks for, is up to `travel` from where it is now) and the wall
+// up to `travel`: its depth behind a face grows by at most 3 travel.
+void Simulation::wall_list_depths(std::vector<double>& depth) const {
   const int n = spheres_.size();
+  const double growth = 1.5 * neighbors_.skin();
   depth.assign(n, 0.0);
-  for (int s = 0; s < n; ++s)
+  for (int s = 0; s < n; ++s) {
+    const double r = spheres_.radius[s];
+    const double hold = wall_hold_depth(r, spheres_.stiffness_length[s]);
+    if (hold <= r) continue;
     for (int k = 0; k < wall_count_[s]; ++k) {
       const WallContact& c = wall_contact(s, k);
-      if (!walls_[c.mesh].is_body_surface()) depth[s] = std::max(depth[s], c.overlap - spheres_.radius[s]);
+      if (!walls_[c.mesh].is_body_surface() && c.overlap - r + growth > r) depth[s] = hold;
     }
+  }
 }
 
 // The weights are rough costs in units of a pair that does not touch (a distance test): a row's

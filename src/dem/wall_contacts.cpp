@@ -17,20 +17,24 @@ constexpr int kMaxCandidates = 32;
 // a hit has an overlap of r or more, and find_wall_hits decides whether it stands. Its centre
 // may be up to `depth` (>= r) behind the plane. Edge and vertex contacts count only for a centre
 // in front of the plane.
-bool touch(const Vec3& c, double r, double depth, const PackedTriangle& t, WallHit& hit) {
+// Behind the plane, an open wall's face (a machine wall's, `open`) pushes back also where the
+// centre's foot lies off the triangle by no more than the centre's depth (within 45 degrees of
+// the normal): in a valley between two faces of a curved wall (the disc's rim), a centre pressed
+// behind both has its foot off each of them. On a body's closed surface only a foot on the
+// triangle's boundary (an edge or corner where coplanar triangles meet) counts.
+bool touch(const Vec3& c, double r, double depth, bool open, const PackedTriangle& t, WallHit& hit) {
   const Vec3& a = t.a;
   const Vec3& n = t.normal;
   const double height = (c - a).dot(n);
   if (height >= r || height <= -depth) return false;
   // Every point of the triangle out of reach (the margin keeps rounding from rejecting a
-  // triangle that is touched).
-  const double reach = height < 0.0 ? depth : r;
-  if (t.distance2_lower_bound(c, height) >= reach * reach * (1.0 + 1e-6)) return false;
+  // triangle that is touched; off the triangle by at most the depth, behind).
+  const double reach2 = height < 0.0 ? 2.0 * depth * depth : r * r;
+  if (t.distance2_lower_bound(c, height) >= reach2 * (1.0 + 1e-6)) return false;
   const ClosestPoint cp = closest_point_on_triangle(c, a, t.b, t.c);
-  // A foot on an edge or corner of the face (the boundary counts as edge) is on the face: a
-  // sphere pressed through the plane there, where coplanar triangles meet, keeps its contact.
-  const bool on_face = cp.feature == TriangleFeature::Face ||
-                       (height <= 0.0 && (c - height * n - cp.point).squaredNorm() <= 1e-18 * r * r);
+  bool on_face = cp.feature == TriangleFeature::Face;
+  if (!on_face && height <= 0.0)
+    on_face = (c - height * n - cp.point).squaredNorm() <= (open ? height * height : 1e-18 * r * r);
   if (on_face) {
     hit.point = cp.point;
     hit.normal = n;
@@ -119,13 +123,15 @@ int find_wall_hits(const Wall& wall, const WallPose& pose, const Vec3& c, double
   for (const int* it = candidates.begin; it != candidates.end && n_found < kMaxCandidates; ++it) {
     const int tri = *it;
     WallHit h;
-    if (touch(c_ref, r, depth, wall.packed[tri], h)) {
+    if (touch(c_ref, r, depth, !wall.is_body_surface(), wall.packed[tri], h)) {
       // A centre behind a machine wall's face that no contact of the last step pressed there (a
-      // contact's point is the middle of its overlap, half the overlap from the face's closest
-      // point): the sphere came from the far side (over the top of the bowl wall), which an open,
-      // one-sided wall does not stop.
+      // contact's point is the middle of its overlap, less than (r + depth) / 2 from the face's
+      // foot, and the closest point is at most the centre's depth off the foot): the sphere came
+      // from the far side (over the top of the bowl wall), which an open, one-sided wall does not
+      // stop.
       if (h.overlap >= r && !wall.is_body_surface() &&
-          !held.pressed_here(pose.to_world(h.point), pose.moved ? Vec3(pose.rotation * h.normal) : h.normal, r + depth))
+          !held.pressed_here(pose.to_world(h.point), pose.moved ? Vec3(pose.rotation * h.normal) : h.normal,
+                             depth + 0.5 * (r + depth)))
         continue;
       h.triangle = tri;
       found[n_found++] = h;

@@ -36,7 +36,7 @@ void WallProximity::prepare(const std::vector<Wall>& walls, double r_max, double
         const Vec3 d = v - wall.motion.axis_point;
         rho = std::max(rho, (d - d.dot(wall.motion.axis) * wall.motion.axis).norm());
       }
-      reach_radius_[w] = rho + reach;
+      reach_radius_[w] = rho + reach + r_max;  // a sphere may be held up to 2 r behind a face
     }
   }
 }

@@ -157,8 +157,10 @@ class Simulation {
   double wall_hold_depth(double r, double size) const {
     return std::clamp(settings_.max_overlap_fraction * size - 0.9 * r, r, 2.0 * r);
   }
-  // Per sphere, how far behind a machine wall's face its deepest contact holds it (0 in front).
-  void held_wall_depths(std::vector<double>& depth) const;
+  // Per sphere, for the wall lists: its hold depth if it may be held more than r behind a
+  // machine wall's face before the lists are next updated (its deepest machine-wall contact
+  // within 3 travel of that; 0 for every other sphere).
+  void wall_list_depths(std::vector<double>& depth) const;
   void gather_body_forces();
   void add_fluid_forces();
   void add_surface_reactions();
@@ -272,7 +274,7 @@ class Simulation {
   // Wall contacts: kMaxWallContacts slots per sphere.
   std::vector<WallContact> wall_slots_;
   std::vector<int> wall_count_;
-  std::vector<double> held_depth_;  // scratch of update_wall_proximity: held_wall_depths
+  std::vector<double> list_depth_;  // scratch of update_wall_proximity: wall_list_depths
   // Contacts of watched bodies or walls that ended this step, collected by each thread of the
   // force loops under the key 2 x sphere + (0: pair, 1: wall); sorted by it, observers hear of
   // them in sphere order whatever the schedule. And the active ones, told every step.

@@ -116,9 +116,9 @@ struct HeldContacts {
 // the merge angle of an accepted one or its point does not stand out of an accepted contact's
 // tangent plane (a ghost contact at an edge or vertex of a flat or gently curved surface).
 // A centre behind a face's plane is pushed back by a body's surface (closer than r), and by a
-// machine wall (closer than held.depth) only where one of `held` lay within r + held.depth of
-// the face's closest point with about the face's normal (pressed_here): a new contact with a
-// machine wall needs a centre in front.
+// machine wall (closer than held.depth, its foot on the face or off it by less than its depth)
+// only where one of `held` lay near the face's closest point with about the face's normal
+// (pressed_here): a new contact with a machine wall needs a centre in front.
 // Writes at most `max_hits` hits and returns their number.
 int find_wall_hits(const Wall& wall, const WallPose& pose, const Vec3& c, double r, double cos_merge,
                    MeshGrid::Range candidates, const HeldContacts& held, WallHit* hits, int max_hits);

@@ -9,7 +9,8 @@
 // rebuilt as well when any point of it that a sphere can reach has turned by more than
 // `travel` since they were built. A triangle is listed when it is within r + 2 travel of the
 // sphere (in the wall's frame), so every triangle the sphere touches meanwhile is listed; for a
-// sphere pressed deeper than r behind a face (by d, up to 2 r), within d + 2 travel. The
+// sphere that may be held more than r behind a face meanwhile, up to a depth d (<= 2 r), within
+// d + 2 travel. The
 // surfaces of free bodies move with their bodies and have no lists: the force loop queries
 // their grids every step, but only for the spheres marked near one. A sphere is marked when its
 // centre is within R + r + 2 travel of the body's centre (R: the surface's radius about it), and
@@ -30,8 +31,8 @@ class WallProximity {
   // Prepares the walls for spheres of radius up to r_max that move up to `travel` between builds.
   void prepare(const std::vector<Wall>& walls, double r_max, double travel);
   // Lists, for every sphere at `at` (the positions of the last neighbour-list build), the
-  // triangles of every listed wall in its pose at `time`; `depth`: per sphere, how far (m) its
-  // centre is behind the face of a machine wall it is pressed into (0 in front).
+  // triangles of every listed wall in its pose at `time`; `depth`: per sphere, how far (m, at
+  // most 2 r) behind a machine wall's face it may be held until the next update, or 0 (r).
   // Also marks the spheres near the surfaces of free bodies, at the bodies' positions now.
   void update(const std::vector<Wall>& walls, double time, const SphereStore& spheres, const std::vector<Vec3>& at,
               const std::vector<double>& depth, const BodyStore& bodies);
