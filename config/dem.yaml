@@ -7,7 +7,8 @@ skin: 0.25                   # -, [0.01, 2]: neighbour-list skin as a fraction o
 max_speed: 50.0              # m/s, > 0: a faster body stops the run as unstable
 max_overlap_fraction: 0.5    # -, [0.01, 1.4]: an overlap above this share of the smaller body size L stops the run.
                              #   Above 1 only a wall can press a sphere so far (its centre behind the wall's face): a
-                             #   machine wall holds such a contact until the run stops, up to 1.4 (centre 1.9 r behind)
+                             #   machine wall holds a sphere's contact until the run stops, up to 1.4 (the centre then
+                             #   up to 1.9 r behind; a clump's spheres are held at most 2 r behind, their L is the body's)
 mesh_merge_angle_deg: 15.0   # deg, [0, 60]: wall contacts of one sphere whose normals differ less are one contact
 threads: 0                   # -, [0, 256]: OpenMP threads, 0 = all cores (results are identical for a fixed count)
                              #   Runs sharing the cores should split them (e.g. 1 each): a thread waiting for a

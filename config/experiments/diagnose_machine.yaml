@@ -7,13 +7,15 @@ experiment: machine
 materials: ../materials.yaml
 dem: ../dem.yaml                      # f_k = 1e-3: the stiffness the contacts are replayed at. vf_diagnose
                                       #   runs the DEM at population.stiffness_factor (0.01); run by hand
-                                      #   through vf_run, add --set dem_overrides.stiffness_factor=0.01:
-                                      #   at 1e-3 the 562 g sensor can press a sphere through the disc
+                                      #   through vf_run, add --set dem_overrides.stiffness_factor=0.01 for
+                                      #   the same machine (at 1e-3 the 562 g sensor in this small bed can
+                                      #   press a sphere beyond 0.9 of its size, which stops the run)
 # rolling_friction: 0.0               # -, [0, 1], optional (any experiment; default: each pair's of the
                                       #   materials file): one mu_r for every pair. vf_diagnose sets it for
                                       #   its rolling-resistance candidate, as it sets dem_overrides.fluid for fluid drag
 dem_overrides:
-  max_overlap_fraction: 0.9           # -, default 0.5: see machine_sensor.yaml
+  max_overlap_fraction: 0.9           # -, default 0.5: the disc's start (machine_sensor.yaml); kept at 0.9
+                                      #   here, so that the diagnosis' populations stay those it made
 output_period: 0.02                   # s, between frames
 machine:
   machine: ../machine.yaml
