@@ -14,7 +14,7 @@ set -u
 out="$root/results/sessions/force_measurement-$(date +%Y%m%d-%H%M%S)"
 # f_k = 0.01 instead of the study's 0.001, for a short first run: sqrt(10) fewer steps, and in this
 # second of 2 kg the contact body meets some 30 media (2 at f_k = 0.001, which runs as well: the
-# walls hold out a medium the sensor presses beyond its size into the soft polyurethane).
+# walls hold out a medium the sensor presses near or past its size into the soft polyurethane).
 roslaunch virtual_finishing force_measurement.launch media_mass:=2 f_k:=0.01 measurement_duration:=0.5 \
   repetitions:=2 spin_up:=0.3 "sensor_position:=[0.1, 0.0, 0.09]" out:="$out" "$@"
 if [ ! -f "$out/summary.txt" ] || grep -Eq '^stopped_(on_request|unstable) +1$' "$out/summary.txt"; then

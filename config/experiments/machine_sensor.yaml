@@ -9,9 +9,9 @@ dem_overrides:
   # -, default 0.5: the disc starts at full speed, and in that instant the soft polyurethane
   # (f_k = 1e-3) lets a few media at the steep part of the rim sink past half their size
   # (seen with 30 kg of RS 11 G); they come back out, so the run is allowed to go on. The sensor
-  # can press one further, beyond its size (11.9 N at 160 min^-1 after 5.9 s in 30 kg holds it
-  # 1.13 L deep): the disc holds it out up to the limit (dem.yaml), and the run stops there
-  # rather than let a medium through, keeping its results (README, issue 3).
+  # can press one further, near or past its size (0.91 L with 11.9 N at 160 min^-1 after 5.9 s in
+  # 30 kg): the walls hold a medium out up to the limit (dem.yaml), and the run stops there
+  # rather than let it through, keeping its results (README, issue 3).
   max_overlap_fraction: 1.3
 output_period: 0.02                   # s, between recorded frames (default 0.02)
 machine:
