@@ -2,8 +2,8 @@
      measurements of `measurement_duration` each. Example (short, reduced fill):
        roslaunch virtual_finishing force_measurement.launch media_mass:=2 measurement_duration:=0.5 repetitions:=2
      In a reduced fill the 562 g sensor rests on a few media, and at the study's f_k = 0.001 it can
-     press one of them near its size into the soft polyurethane (0.90 L with 14 N into the bowl
-     wall 1.4 s after a drop into 2 kg); the machine walls hold it out, up to dem.max_overlap_fraction
+     press one of them near its size into the soft polyurethane (0.90 L, 14 N into the bowl wall,
+     in one run of 2 kg); the machine walls hold it out, up to dem.max_overlap_fraction
      (1.3 L in machine_sensor.yaml), where the run stops as unstable rather than let it through. -->
 <launch>
   <arg name="media" default="RS 11 G"/>              <!-- media type of config/media.yaml -->
