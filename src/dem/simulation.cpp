@@ -273,7 +273,10 @@ void Simulation::wall_list_depths(std::vector<double>& depth) const {
     if (hold <= r) continue;
     for (int k = 0; k < wall_count_[s]; ++k) {
       const WallContact& c = wall_contact(s, k);
-      if (!walls_[c.mesh].is_body_surface() && c.overlap - r + growth > r) depth[s] = hold;
+      if (!walls_[c.mesh].is_body_surface() && c.overlap - r + growth > r) {
+        depth[s] = hold;
+        break;
+      }
     }
   }
 }

@@ -168,9 +168,9 @@ class ProgressLog {
 };
 
 // Where a run stopped before its end (`how`: "on request" by its user, or "unstable") ended, and
-// what its results then cover.
+// what its results then cover (`profile`: its flow profile).
 std::string stop_note(const std::string& how, double t, double t_disc, double t_drop, const MachineSetup& setup,
-                      const FlowWindows& flow) {
+                      const FlowProfile& profile) {
   const std::string stopped = "stopped " + how;
   char line[300];
   if (t <= t_disc)
@@ -185,7 +185,6 @@ std::string stop_note(const std::string& how, double t, double t_disc, double t_
     std::snprintf(line, sizeof line, " at t = %.3f s, %.3f s after the drop (of %g s configured)", t, t - t_drop,
                   setup.duration);
   std::string note = stopped + line;
-  const FlowProfile profile = flow.result(false);
   if (profile.samples() == 0) {
     note += "; flow_profile.csv has no samples: no whole profile_window (" + number_text(setup.profile_window) +
             " s, counted back from the configured end) lies between the disc's start and the stop";
@@ -346,9 +345,9 @@ ExperimentResult run_machine(const ExperimentInput& in) {
   r.figures.push_back({"stopped_on_request", stopped ? 1.0 : 0.0});
   r.figures.push_back({"stopped_unstable", unstable.empty() ? 0.0 : 1.0});
   r.figures.push_back({"largest_overlap_fraction_since_disc_start", sim.largest_overlap_fraction()});
-  if (stopped) r.notes.push_back(stop_note("on request", sim.time(), sim_start, t_drop, setup, flow));
+  if (stopped) r.notes.push_back(stop_note("on request", sim.time(), sim_start, t_drop, setup, profile));
   if (!unstable.empty()) {
-    r.notes.push_back(stop_note("unstable", sim.time(), sim_start, t_drop, setup, flow));
+    r.notes.push_back(stop_note("unstable", sim.time(), sim_start, t_drop, setup, profile));
     r.notes.push_back(unstable);
   }
   r.figures.push_back({"spheres", static_cast<double>(sim.spheres().size())});
